@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(gymsim VERSION 0.1.0 DESCRIPTION "Simulation and control of underactuated link chains on MuJoCo"
+        LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GYMSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+add_library(gymsim_warnings INTERFACE)
+target_compile_options(gymsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion)
+
+find_package(mujoco 2.2.2 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+
+# Where the shipped models live, for tests and the command line's defaults.
+set(GYMSIM_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
+
+add_subdirectory(controllers)
+add_subdirectory(plugins)
+add_subdirectory(tools)
+
+if(GYMSIM_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

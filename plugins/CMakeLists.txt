@@ -1,0 +1,22 @@
+# Everything that touches mjModel/mjData: loading, scenarios, the event-exact
+# loop, Poincaré maps, shooting, controller bindings, output files.
+add_library(gymsim_plugins
+  atomic_file.cc
+  chain.cc
+  control_binding.cc
+  controller.cc
+  model_builder.cc
+  mujoco_handles.cc
+  parameters.cc
+  periodic_orbit.cc
+  poincare_map.cc
+  run.cc
+  run_files.cc
+  scenario.cc
+  simulator.cc
+  text.cc
+)
+target_include_directories(gymsim_plugins PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gymsim_plugins
+  PUBLIC gymsim_controllers mujoco::mujoco Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
+  PRIVATE gymsim_warnings)

@@ -1,0 +1,27 @@
+#include "plugins/controller.h"
+
+#include <stdexcept>
+
+namespace gymsim {
+namespace {
+
+// controller = none: free motion, zero input at every crossing
+class FreeMotion final : public Controller {
+ public:
+  explicit FreeMotion(int nu) : nu_(nu) {}
+  std::string name() const override { return "none"; }
+  Hold on_section(long, const Crossing&) override { return {Eigen::VectorXd::Zero(nu_)}; }
+
+ private:
+  int nu_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> make_controller(const Scenario& scenario) {
+  const std::string& name = scenario.params.text("controller");
+  if (name == "none") return std::make_unique<FreeMotion>(scenario.model->nu);
+  throw std::invalid_argument("controller '" + name + "' is not available");
+}
+
+}  // namespace gymsim

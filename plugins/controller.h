@@ -1,0 +1,38 @@
+// The plugin side of a control law in a run: what the event loop asks of it.
+//
+// At each located section crossing (between steps, never inside an RK4 stage)
+// the loop hands the controller the crossing; the controller commits its
+// discrete update and answers with the input to hold and for how long. The
+// loop ends a hold exactly at its end time (a fractional step) and then holds zero.
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "plugins/scenario.h"
+#include "plugins/simulator.h"
+
+namespace gymsim {
+
+struct Hold {
+  Eigen::VectorXd u;  // actuator inputs (nu) [N m]
+  double until = std::numeric_limits<double>::infinity();  // end of the hold [s]
+  bool active = false;                                       // the law acted at this crossing
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+  virtual Hold on_section(long k, const Crossing& x) = 0;
+  // extra summary keys (design, spectrum, ...)
+  virtual nlohmann::json summary() const { return nlohmann::json::object(); }
+};
+
+// The controller named by the scenario's `controller` parameter.
+std::unique_ptr<Controller> make_controller(const Scenario& scenario);
+
+}  // namespace gymsim

@@ -1,0 +1,40 @@
+// RAII owners for MuJoCo's model and data, and checked loading.
+//
+// Every mj_make*/mj_load* in gymsim goes through these so that each handle has
+// exactly one matching free. Errors become exceptions with a one-line message.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+
+namespace gymsim {
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+// Loads an MJCF file; throws std::runtime_error "cannot load PATH: reason"
+// (missing file, malformed XML, compiler error) on one line.
+ModelPtr load_model(const std::string& path);
+
+// Loads MJCF from a string (tests, genmodel's self-check). `label` names it in errors.
+ModelPtr load_model_from_string(const std::string& xml, const std::string& label);
+
+// Deep copy, so that each simulator may change its own opt.timestep.
+ModelPtr copy_model(const mjModel* m);
+
+DataPtr make_data(const mjModel* m);
+
+// Installs MuJoCo error/warning handlers that print one line on stderr (and,
+// for errors, exit with status 2: MuJoCo's error handler must not return).
+// Idempotent and thread-safe.
+void install_mujoco_handlers();
+
+}  // namespace gymsim

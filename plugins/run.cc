@@ -1,0 +1,115 @@
+#include "plugins/run.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace gymsim {
+
+RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& progress) {
+  using Clock = std::chrono::steady_clock;
+  const auto wall_start = Clock::now();
+  auto last_report = wall_start;
+
+  const double duration = scenario.params.number("run.duration");
+  const double log_dt = scenario.params.number("run.log_dt");
+  const double tol = scenario.params.number("run.converge_tol");
+
+  Simulator sim(scenario.model.get(), scenario.section());
+  sim.set_state(0.0, scenario.initial_qpos(), scenario.initial_qvel());
+  std::unique_ptr<Controller> controller = make_controller(scenario);
+  const int nu = scenario.model->nu;
+
+  RunResult r;
+  r.energy_start = sim.energy();
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(nu);
+  double hold_until = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd previous;  // last section state
+  double next_log = 0;
+
+  auto log_sample = [&](bool force) {
+    if (!force && sim.time() + 1e-12 < next_log) return;
+    sink.sample(sim.time(), sim.qpos(), sim.qvel(), u, sim.revolutions());
+    next_log = log_dt > 0 ? (std::floor(sim.time() / log_dt + 1e-9) + 1) * log_dt : sim.time();
+  };
+  log_sample(true);
+
+  while (sim.time() < duration) {
+    const double limit = std::min(duration, hold_until);
+    const StepStatus status = sim.step(limit);
+    if (status == StepStatus::diverged) {
+      r.status = "diverged";
+      r.message = sim.divergence();
+      break;
+    }
+    if (sim.time() >= hold_until) {  // the hold ends exactly here
+      u.setZero();
+      sim.set_ctrl(u);
+      hold_until = std::numeric_limits<double>::infinity();
+    }
+    if (status == StepStatus::crossed) {
+      const Crossing& x = sim.last_crossing();
+      SectionRecord rec;
+      rec.k = ++r.sections;
+      rec.t = x.t;
+      rec.qpos = x.qpos;
+      rec.qvel = x.qvel;
+      Eigen::VectorXd state(x.qpos.size() + x.qvel.size());
+      state << x.qpos, x.qvel;
+      rec.step_norm = previous.size() ? (state - previous).norm() : std::numeric_limits<double>::quiet_NaN();
+      previous = state;
+      Hold hold = controller->on_section(rec.k, x);
+      u = hold.u;
+      sim.set_ctrl(u);
+      hold_until = hold.until;
+      rec.u = u;
+      rec.active = hold.active;
+      r.max_abs_u = std::max(r.max_abs_u, u.size() ? u.cwiseAbs().maxCoeff() : 0.0);
+      r.step_norm = rec.step_norm;
+      r.fixed_point = state;
+      sink.section(rec);
+      log_sample(true);
+    } else {
+      log_sample(false);
+    }
+    if (progress) {
+      const auto now = Clock::now();
+      if (now - last_report > std::chrono::seconds(2)) {
+        progress(sim.time(), duration, r.sections);
+        last_report = now;
+      }
+    }
+  }
+  r.t_end = sim.time();
+  r.revolutions = sim.revolutions();
+  r.energy_end = sim.energy();
+  r.converged = r.status == "ok" && std::isfinite(r.step_norm) && r.step_norm < tol;
+  r.controller = controller->summary();
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  return r;
+}
+
+nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j;
+  j["scenario"] = scenario.name;
+  j["model"] = scenario.path;
+  j["controller"] = scenario.params.text("controller");
+  j["status"] = r.status;
+  if (!r.message.empty()) j["message"] = r.message;
+  j["duration"] = r.t_end;
+  j["sections"] = r.sections;
+  j["revolutions"] = r.revolutions;
+  j["converged"] = r.converged;
+  j["fixed_point"] = r.fixed_point.size() ? nlohmann::json(std::vector<double>(r.fixed_point.data(), r.fixed_point.data() + r.fixed_point.size()))
+                                          : nlohmann::json(nullptr);
+  j["step_norm"] = num(r.step_norm);
+  j["max_abs_u"] = r.max_abs_u;
+  j["energy_start"] = r.energy_start;
+  j["energy_end"] = r.energy_end;
+  j["wall_seconds"] = r.wall_seconds;
+  if (!r.controller.empty()) j["controller_summary"] = r.controller;
+  j["settings"] = scenario.params.effective();
+  return j;
+}
+
+}  // namespace gymsim

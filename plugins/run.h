@@ -1,0 +1,57 @@
+// `gymsim run`: simulate a scenario headless with its controller, streaming
+// trajectory samples and section records to a sink.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "plugins/controller.h"
+#include "plugins/scenario.h"
+
+namespace gymsim {
+
+// One Poincaré crossing, as sections.csv records it.
+struct SectionRecord {
+  long k = 0;                  // crossing number, 1 for the first
+  double t = 0;                // located crossing time [s]
+  Eigen::VectorXd qpos, qvel;  // located state (section joint reduced to the level)
+  Eigen::VectorXd u;           // input held from this crossing on [N m]
+  double step_norm = 0;        // |x(k) - x(k-1)| over (q, qd); NaN for k = 1
+  bool active = false;         // the control law acted
+};
+
+class RunSink {
+ public:
+  virtual ~RunSink() = default;
+  // a trajectory sample: time, state (section joint as simulated, see revolutions), input
+  virtual void sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
+                      const Eigen::VectorXd& u, long revolutions) = 0;
+  virtual void section(const SectionRecord& record) = 0;
+};
+
+struct RunResult {
+  std::string status = "ok";  // "ok" or "diverged"
+  std::string message;        // why it stopped early
+  double t_end = 0;
+  long sections = 0;
+  long revolutions = 0;
+  bool converged = false;          // step_norm below run.converge_tol at the last crossing
+  Eigen::VectorXd fixed_point;     // last section state (q, qd); empty before any crossing
+  double step_norm = std::numeric_limits<double>::quiet_NaN();
+  double max_abs_u = 0;            // [N m]
+  double energy_start = 0, energy_end = 0;  // [J]
+  double wall_seconds = 0;
+  nlohmann::json controller;       // the controller's own summary keys
+};
+
+// progress(t, duration, sections) is called every couple of wall-clock seconds.
+using Progress = std::function<void(double t, double duration, long sections)>;
+
+RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& progress = {});
+
+// The summary.json object the contract names (scenario, controller, duration, ...).
+nlohmann::json summary_json(const Scenario& scenario, const RunResult& result);
+
+}  // namespace gymsim

@@ -1,0 +1,31 @@
+// The files of a run directory: trajectory.csv, sections.csv, summary.json,
+// each written under a temporary name and renamed only when complete.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "plugins/atomic_file.h"
+#include "plugins/run.h"
+
+namespace gymsim {
+
+class RunFiles final : public RunSink {
+ public:
+  // Creates DIR if needed; throws std::runtime_error if it cannot write there.
+  RunFiles(const std::string& dir, int n, int nu);
+
+  void sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel, const Eigen::VectorXd& u,
+              long revolutions) override;
+  void section(const SectionRecord& record) override;
+
+  // Renames the CSVs into place and writes summary.json.
+  void commit(const nlohmann::json& summary);
+
+ private:
+  std::string dir_;
+  std::unique_ptr<AtomicFile> trajectory_, sections_;
+  std::string line_;
+};
+
+}  // namespace gymsim

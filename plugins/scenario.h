@@ -1,0 +1,38 @@
+// A scenario: an MJCF file that <include>s a robot, adds the keyframe named
+// `initial` (the initial state) and <custom> parameters (<numeric>/<text>
+// entries named as in parameters.h). `--set name=value` overrides any of them.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "plugins/chain.h"
+#include "plugins/mujoco_handles.h"
+#include "plugins/parameters.h"
+#include "plugins/simulator.h"
+
+namespace gymsim {
+
+struct Scenario {
+  std::string path;
+  std::string name;  // the file's stem
+  ModelPtr model;
+  ChainInfo chain;
+  Parameters params;  // custom entries, then overrides; checked
+
+  Eigen::VectorXd initial_qpos() const;
+  Eigen::VectorXd initial_qvel() const;
+  Section section() const;
+};
+
+// Loads, checks the robot, reads the keyframe `initial` (the model's reference
+// pose and zero velocity if there is none) and the custom parameters, then
+// applies `overrides` ("name=value" each). Throws std::runtime_error or
+// std::invalid_argument with a one-line message.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Loads a bare robot file (no parameters needed) and checks it is a chain.
+Scenario load_robot(const std::string& path);
+
+}  // namespace gymsim

@@ -1,0 +1,16 @@
+include(GoogleTest)
+
+# One executable per test file; each test knows where the models and gymsim are.
+function(gymsim_test name)
+  add_executable(${name} ${name}.cc ${ARGN})
+  target_link_libraries(${name} PRIVATE gymsim_plugins GTest::gtest_main gymsim_warnings)
+  target_compile_definitions(${name} PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}"
+                                             GYMSIM_EXE="$<TARGET_FILE:gymsim>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(source ${test_sources})
+  get_filename_component(name ${source} NAME_WE)
+  gymsim_test(${name})
+endforeach()

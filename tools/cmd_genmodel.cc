@@ -1,0 +1,46 @@
+// gymsim genmodel --links "m,I,l,a;..." [--convention gymnast|chain] -o FILE.xml
+#include <cstdio>
+
+#include "plugins/atomic_file.h"
+#include "plugins/chain.h"
+#include "plugins/model_builder.h"
+#include "plugins/mujoco_handles.h"
+#include "tools/commands.h"
+
+namespace gymsim::tools {
+
+Command add_genmodel(CLI::App& app) {
+  struct Args {
+    std::string links, convention = "gymnast", out, name, source;
+    double gravity = 9.81;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* c = app.add_subcommand("genmodel", "write a robot MJCF from link parameters");
+  c->add_option("--links", args->links, "m,I,l,a per link (kg, kg m^2, m, m), links separated by ';'")->required();
+  c->add_option("--convention", args->convention, "gymnast (q = 0 hangs down) or chain (q = 0 upright)")
+      ->capture_default_str();
+  c->add_option("-o,--output", args->out, "output MJCF file")->required();
+  c->add_option("--name", args->name, "model name (default: the file's stem)");
+  c->add_option("--gravity", args->gravity, "|g| [m/s^2]")->capture_default_str();
+  c->add_option("--source", args->source, "where the numbers come from (written into the file)");
+  return [args] {
+    ChainSpec spec;
+    spec.links = parse_links(args->links);
+    spec.convention = parse_convention(args->convention);
+    spec.gravity = args->gravity;
+    spec.source = args->source;
+    spec.name = args->name.empty() ? std::filesystem::path(args->out).stem().string() : args->name;
+    const std::string xml = chain_mjcf(spec);
+    // check that MuJoCo compiles it into the chain we meant before writing it
+    ModelPtr m = load_model_from_string(xml, args->out);
+    inspect_chain(m.get());
+    AtomicFile f(args->out);
+    f.write(xml);
+    f.commit();
+    std::fprintf(stderr, "genmodel: wrote %s (%zu links, %s convention)\n", args->out.c_str(), spec.links.size(),
+                 to_string(spec.convention));
+    return 0;
+  };
+}
+
+}  // namespace gymsim::tools

@@ -1,0 +1,20 @@
+// The `gymsim` subcommands. Each adds itself to the CLI11 app and returns the
+// function that runs it once the arguments are parsed (returning the exit code).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace gymsim::tools {
+
+using Command = std::function<int()>;
+
+Command add_run(CLI::App& app);
+Command add_shoot(CLI::App& app);
+Command add_genmodel(CLI::App& app);
+
+// one-line progress on stderr, overwritten in place when stderr is a terminal
+void progress_line(const std::string& text);
+void progress_done();
+
+}  // namespace gymsim::tools
