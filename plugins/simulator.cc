@@ -20,7 +20,7 @@ long section_index(double q, double level, int s) {
 }
 
 int warning_count(const mjData* d) {
-  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number +
+  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number + d->warning[mjWARN_BADCTRL].number +
          d->warning[mjWARN_BADQACC].number;
 }
 

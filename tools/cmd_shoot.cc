@@ -25,9 +25,9 @@ Command add_shoot(CLI::App& app) {
       const std::vector<double> g = parse_numbers(args->guess);
       options.guess = Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(g.size()));
     }
-    std::fprintf(stderr, "shoot: %s, qd1 = %g rad/s, %s\n", robot.path.c_str(), args->qd1,
-                 options.guess ? "from the guess" : "seeds from a grid search");
     const PeriodicOrbit orbit = find_symmetric_orbit(robot.model.get(), robot.chain, args->qd1, options);
+    std::fprintf(stderr, "shoot: %s, qd1 = %g rad/s, Newton from %s: %d iterations\n", robot.path.c_str(),
+                 args->qd1, options.guess ? "the guess" : "grid-search seeds", orbit.iterations);
     nlohmann::json j;
     j["x0"] = std::vector<double>(orbit.x0.data(), orbit.x0.data() + orbit.x0.size());
     j["period"] = orbit.period;

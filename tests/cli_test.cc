@@ -1,0 +1,212 @@
+// The command line's contract: results as JSON and files, and for bad input one
+// line on stderr, a non-zero exit and no file that looks finished.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tests/test_support.h"
+
+namespace gymsim {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::model_path;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("gymsim_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result gymsim(const std::string& args) {
+    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
+    const std::string cmd = std::string(GYMSIM_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+  // bad input: non-zero exit, exactly one line on stderr, saying what is wrong
+  void expect_one_line_error(const std::string& args, const std::string& says) {
+    const Result r = gymsim(args);
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\nstderr: " << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << "\nstderr: " << r.err;
+    EXPECT_EQ(r.err.rfind("gymsim: ", 0), 0u) << r.err;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, RunWritesTrajectorySectionsAndSummary) {
+  const fs::path out = dir_ / "run";
+  const Result r = gymsim("run " + model_path("scenarios/free-grm1-case1.xml") + " --duration 3 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  for (const char* key : {"scenario", "controller", "duration", "sections", "converged", "fixed_point", "step_norm",
+                          "max_abs_u", "wall_seconds"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["scenario"], "free-grm1-case1");
+  EXPECT_EQ(summary["controller"], "none");
+  EXPECT_DOUBLE_EQ(summary["duration"].get<double>(), 3.0);
+  EXPECT_EQ(summary["sections"], 4);  // T = 0.700 s
+  EXPECT_EQ(summary["fixed_point"].size(), 6u);
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "summary.json")), summary);
+
+  // sections.csv: header and one row per crossing, each on the section
+  std::istringstream sections(slurp(out / "sections.csv"));
+  std::string line;
+  std::getline(sections, line);
+  EXPECT_EQ(line, "k,t,q1,q2,q3,qd1,qd2,qd3,u2,u3,step_norm,active");
+  int rows = 0;
+  while (std::getline(sections, line)) {
+    ++rows;
+    const double q1 = std::stod(line.substr(line.find(',', line.find(',') + 1) + 1));
+    EXPECT_NEAR(q1, -M_PI, 1e-12);
+  }
+  EXPECT_EQ(rows, 4);
+  // trajectory.csv: 5 ms samples from 0 to 3 s
+  std::istringstream traj(slurp(out / "trajectory.csv"));
+  int samples = -1;
+  while (std::getline(traj, line)) ++samples;
+  EXPECT_NEAR(samples, 601 + 4, 5);
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().extension(), ".partial") << e.path();
+}
+
+TEST_F(Cli, SetOverridesTheScenario) {
+  const fs::path out = dir_ / "run";
+  const Result r = gymsim("run " + model_path("scenarios/free-grm1-case1.xml") +
+                          " --duration 1 --set initial.qvel.0=7.0 --set=initial.qpos=-3.141592653589793,0.1,0 --out " +
+                          out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto s = nlohmann::json::parse(r.out)["settings"];
+  EXPECT_DOUBLE_EQ(s["initial.qvel"][0].get<double>(), 7.0);
+  EXPECT_DOUBLE_EQ(s["initial.qvel"][1].get<double>(), -0.278);
+  EXPECT_DOUBLE_EQ(s["initial.qpos"][1].get<double>(), 0.1);
+}
+
+TEST_F(Cli, ShootPrintsTheOrbit) {
+  const Result r = gymsim("shoot " + model_path("gymnast-grm1.xml") + " --qd1 7.483 --guess=-0.3,4.4");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["x0"].size(), 6u);
+  EXPECT_NEAR(j["x0"][4].get<double>(), -0.278, 5e-4);
+  EXPECT_LT(j["residual"].get<double>(), 1e-6);
+  EXPECT_NEAR(j["period"].get<double>(), 0.700, 1e-3);
+}
+
+TEST_F(Cli, DivergedRunSaysSoInTheSummary) {
+  const fs::path out = dir_ / "run";
+  const Result r = gymsim("run " + model_path("scenarios/free-grm1-case1.xml") +
+                          " --duration 1 --set initial.qvel=1e12,0,0 --out " + out.string());
+  EXPECT_EQ(r.code, 3);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "diverged");
+  EXPECT_FALSE(j["message"].get<std::string>().empty());
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "summary.json"))["status"], "diverged");
+}
+
+TEST_F(Cli, BadFilesAreOneLineErrors) {
+  const std::string scenario = model_path("scenarios/free-grm1-case1.xml");
+  expect_one_line_error("run " + (dir_ / "missing.xml").string(), "no such file");
+  expect_one_line_error("run " + write("broken.xml", "<mujoco><worldbody><body></mujoco>").string(), "cannot load");
+  expect_one_line_error("shoot " + (dir_ / "missing.xml").string() + " --qd1 7", "no such file");
+  // not a planar chain of hinges with a passive first joint
+  expect_one_line_error(
+      "run " + write("slide.xml", "<mujoco><worldbody><body><joint type='slide'/><geom size='.1'/>"
+                                  "<body><joint/><geom size='.1'/></body></body></worldbody>"
+                                  "<actuator><motor joint='unnamed'/></actuator></mujoco>")
+                   .string(),
+      "not");
+  expect_one_line_error("run " + write("free.xml", "<mujoco><worldbody><body><freejoint/><geom size='.1'/></body>"
+                                                   "</worldbody></mujoco>")
+                                     .string(),
+                        "not a planar chain");
+  expect_one_line_error(
+      "run " + write("actuated.xml", "<mujoco><worldbody><body><joint name='a' axis='0 1 0'/><geom size='.1'/>"
+                                     "<body><joint name='b' axis='0 1 0'/><geom size='.1'/></body></body>"
+                                     "</worldbody><actuator><motor joint='a'/></actuator></mujoco>")
+                   .string(),
+      "passive");
+  expect_one_line_error(
+      "run " + write("skew.xml", "<mujoco><worldbody><body><joint name='a' axis='0 1 0'/><geom size='.1'/>"
+                                 "<body><joint name='b' axis='1 0 0'/><geom size='.1'/></body></body>"
+                                 "</worldbody><actuator><motor joint='b'/></actuator></mujoco>")
+                   .string(),
+      "axis");
+  expect_one_line_error("run " + scenario + " --out /proc/gymsim/forbidden", "cannot");
+}
+
+TEST_F(Cli, BadParametersAreOneLineErrors) {
+  const std::string run = "run " + model_path("scenarios/free-grm1-case1.xml") + " --out " + (dir_ / "r").string();
+  expect_one_line_error(run + " --set no.such=1", "unknown parameter 'no.such'");
+  expect_one_line_error(run + " --set initial.qpos=1,2", "needs 3 value(s)");
+  expect_one_line_error(run + " --set initial.qvel.0=nan", "not a finite number");
+  expect_one_line_error(run + " --set initial.qvel.7=1", "out of range");
+  expect_one_line_error(run + " --set run.duration", "name=value");
+  expect_one_line_error(run + " --set run.duration=-1", "outside");
+  expect_one_line_error(run + " --set section.direction=0.5", "whole number");
+  expect_one_line_error(run + " --set controller=pid", "not one of");
+  expect_one_line_error(run + " --duration nan", "duration");
+  // a scenario with an unknown custom entry
+  // (MuJoCo resolves includes relative to the including file)
+  const std::string robot = fs::relative(model_path("gymnast-grm1.xml"), dir_).string();
+  const fs::path bad = write("bad-scenario.xml", "<mujoco><include file='" + robot +
+                                                     "'/><custom><numeric name='ddfc.mew' data='1'/></custom></mujoco>");
+  expect_one_line_error("run " + bad.string(), "unknown parameter 'ddfc.mew'");
+  EXPECT_FALSE(fs::exists(dir_ / "r" / "summary.json"));
+}
+
+TEST_F(Cli, BadShootAndGenmodelInputAreOneLineErrors) {
+  const std::string grm1 = model_path("gymnast-grm1.xml");
+  expect_one_line_error("shoot " + grm1 + " --qd1 nan", "qd1");
+  expect_one_line_error("shoot " + grm1 + " --qd1 7.483 --guess 1", "--guess needs 2 values");
+  expect_one_line_error("shoot " + grm1 + " --qd1 7.483 --guess=1,x", "not a number");
+  const std::string out = (dir_ / "robot.xml").string();
+  expect_one_line_error("genmodel --links '1,0,1' -o " + out, "expected 4 numbers");
+  expect_one_line_error("genmodel --links '1,0,1,0.5' -o " + out, "at least 2 links");
+  expect_one_line_error("genmodel --links '-1,0,1,0.5;1,0,1,0.5' -o " + out, "mass");
+  expect_one_line_error("genmodel --links '1,0,1,2;1,0,1,0.5' -o " + out, "[0, l]");
+  expect_one_line_error("genmodel --links '1,0,1,0.5;1,0,1,0.5' --convention upside -o " + out, "convention");
+  expect_one_line_error("genmodel --links '1,0,1,0.5;1,0,1,0.5' -o /proc/nowhere/robot.xml", "cannot write");
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out + ".partial"));
+  expect_one_line_error("frobnicate", "subcommand");
+}
+
+TEST_F(Cli, GenmodelWritesALoadableChain) {
+  const std::string out = (dir_ / "robot.xml").string();
+  const Result r = gymsim("genmodel --links '2,0.1,1,0.5;1,0.05,0.8,0.4;1,0.05,0.8,0.4' --convention chain -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Result run = gymsim("run " + out + " --duration 0.5 --out " + (dir_ / "r").string());
+  EXPECT_EQ(run.code, 0) << run.err;
+}
+
+}  // namespace
+}  // namespace gymsim

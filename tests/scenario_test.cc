@@ -1,0 +1,55 @@
+// Scenario parameters: custom entries, keyframe, overrides and their checks.
+#include <gtest/gtest.h>
+
+#include "plugins/scenario.h"
+#include "tests/test_support.h"
+
+namespace gymsim {
+namespace {
+
+using testing::model_path;
+
+TEST(Scenario, ReadsKeyframeAndCustomEntries) {
+  const Scenario s = load_scenario(model_path("scenarios/free-grm1-case1.xml"));
+  EXPECT_EQ(s.name, "free-grm1-case1");
+  EXPECT_EQ(s.params.text("controller"), "none");
+  EXPECT_DOUBLE_EQ(s.params.number("run.duration"), 20);
+  EXPECT_DOUBLE_EQ(s.initial_qpos()[0], -M_PI);
+  EXPECT_DOUBLE_EQ(s.initial_qvel()[2], 4.383);
+  EXPECT_EQ(s.chain.n, 3);
+  const Section sec = s.section();
+  EXPECT_EQ(sec.joint, 0);
+  EXPECT_DOUBLE_EQ(sec.level, -M_PI);  // the handstand of a gymnast-convention robot
+  EXPECT_EQ(sec.direction, 1);
+}
+
+TEST(Scenario, OverridesReplaceValuesAndComponents) {
+  const Scenario s = load_scenario(model_path("scenarios/free-grm1-case1.xml"),
+                                   {"initial.qvel.1=0.5", "run.duration=3", "section.level=0"});
+  EXPECT_DOUBLE_EQ(s.initial_qvel()[1], 0.5);
+  EXPECT_DOUBLE_EQ(s.initial_qvel()[0], 7.483);
+  EXPECT_DOUBLE_EQ(s.params.number("run.duration"), 3);
+  EXPECT_DOUBLE_EQ(s.section().level, 0);
+}
+
+TEST(Scenario, BadOverridesThrow) {
+  const std::string path = model_path("scenarios/free-grm1-case1.xml");
+  EXPECT_THROW(load_scenario(path, {"nope=1"}), std::invalid_argument);
+  EXPECT_THROW(load_scenario(path, {"initial.qvel=1,2"}), std::invalid_argument);
+  EXPECT_THROW(load_scenario(path, {"initial.qvel.3=1"}), std::invalid_argument);
+  EXPECT_THROW(load_scenario(path, {"run.duration=inf"}), std::invalid_argument);
+  EXPECT_THROW(load_scenario(path, {"section.joint=3"}), std::invalid_argument);
+  EXPECT_THROW(load_scenario(path, {"controller=magic"}), std::invalid_argument);
+  EXPECT_THROW(load_scenario(path, {"=1"}), std::invalid_argument);
+}
+
+TEST(Scenario, ARobotWithoutKeyframeStartsAtItsReferencePose) {
+  const Scenario s = load_scenario(model_path("acrobot.xml"));
+  EXPECT_EQ(s.initial_qpos().size(), 2);
+  EXPECT_EQ(s.initial_qpos().norm(), 0.0);
+  EXPECT_EQ(s.initial_qvel().norm(), 0.0);
+  EXPECT_EQ(s.chain.convention, Convention::chain);
+}
+
+}  // namespace
+}  // namespace gymsim

@@ -1,0 +1,189 @@
+// The event-exact loop against the physics: energy conservation, the paper's
+// periodic orbits, section location, shooting.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "plugins/periodic_orbit.h"
+#include "plugins/poincare_map.h"
+#include "plugins/scenario.h"
+#include "plugins/simulator.h"
+#include "tests/test_support.h"
+
+namespace gymsim {
+namespace {
+
+using testing::model_path;
+using testing::vec;
+
+// state (q, qd) of a crossing, for distances between section states
+Eigen::VectorXd section_state(const Crossing& x) {
+  Eigen::VectorXd s(x.qpos.size() + x.qvel.size());
+  s << x.qpos, x.qvel;
+  return s;
+}
+
+Eigen::VectorXd section_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  Eigen::VectorXd s(q.size() + qd.size());
+  s << q, qd;
+  return s;
+}
+
+TEST(Simulation, FreeMotionConservesEnergy) {
+  // Table 2, case I initial condition (chaotic), 10 s of free motion
+  const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
+  Simulator sim(robot.model.get(), Section{0, -M_PI, 1});
+  sim.set_state(0, vec({-M_PI, 0.1, 0.2}), vec({6.683, 0.222, 3.183}));
+  const double e0 = sim.energy();
+  double worst = 0;
+  while (sim.time() < 10) {
+    ASSERT_NE(sim.step(10.0), StepStatus::diverged);
+    if (sim.last_crossing().t == sim.time()) continue;
+    worst = std::max(worst, std::abs(sim.energy() - e0) / std::abs(e0));
+  }
+  std::printf("relative energy drift over 10 s: %.3g\n", worst);
+  // RK4 at 1 ms: local error ~ (|lambda| dt)^5 with |lambda| ~ 10 /s, accumulated
+  // over 1e4 steps, is ~1e-9; 1e-5 is the bound with a wide margin
+  EXPECT_LT(worst, 1e-5);
+}
+
+struct OrbitCase {
+  const char* model;
+  Eigen::VectorXd qvel;
+  int revolutions;
+  double tolerance;
+};
+
+TEST(Simulation, PaperOrbitsReturnToTheHandstand) {
+  // paper 1 eq. (38) and sec. 5.2: printed to 3-4 digits, so the return error is
+  // ~1e-3; case II's orbit is hyperbolic, so only one revolution is checked there
+  const std::vector<OrbitCase> cases = {
+      {"gymnast-grm1.xml", vec({7.483, -0.278, 4.383}), 10, 2e-3},
+      {"gymnast-grm1.xml", vec({0.763, 18.886, -17.648}), 1, 5e-3},
+      {"gymnast-grm2.xml", vec({4.525, 8.846, -6.791}), 1, 5e-3},
+  };
+  for (const OrbitCase& c : cases) {
+    const Scenario robot = load_robot(model_path(c.model));
+    Simulator sim(robot.model.get(), Section{0, -M_PI, 1});
+    const Eigen::VectorXd x0 = section_state(vec({-M_PI, 0, 0}), c.qvel);
+    Eigen::VectorXd q = x0.head(3), qd = x0.tail(3);
+    double t = 0;
+    for (int rev = 1; rev <= c.revolutions; ++rev) {
+      auto image = poincare_map(sim, q, qd);
+      ASSERT_TRUE(image) << c.model;
+      t += image->time;
+      q = image->x.qpos;
+      qd = image->x.qvel;
+      const double err = (section_state(image->x) - x0).norm();
+      std::printf("%s qd1=%.3f rev %d: T=%.5f s, |x - x0| = %.3g\n", c.model, c.qvel[0], rev, image->time, err);
+      EXPECT_LT(err, c.tolerance) << c.model << " revolution " << rev;
+      EXPECT_NEAR(image->time, 0.70, 0.01);
+    }
+  }
+}
+
+TEST(Simulation, SectionCrossingIsLocatedToMachinePrecision) {
+  const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
+  ModelPtr fine = copy_model(robot.model.get());
+  fine->opt.timestep = robot.model->opt.timestep / 100;
+  Simulator coarse_sim(robot.model.get(), Section{0, -M_PI, 1});
+  Simulator fine_sim(fine.get(), Section{0, -M_PI, 1});
+  const Eigen::VectorXd q0 = vec({-M_PI, 0.1, 0.2}), qd0 = vec({6.683, 0.222, 3.183});
+  coarse_sim.set_state(0, q0, qd0);
+  fine_sim.set_state(0, q0, qd0);
+  std::vector<double> coarse_t, fine_t;
+  while (coarse_sim.time() < 3) {
+    if (coarse_sim.step() == StepStatus::crossed) {
+      const Crossing& x = coarse_sim.last_crossing();
+      // the located state lies on the section to 1e-12 (the loop aims at 1e-14)
+      EXPECT_LT(x.residual, 1e-12);
+      EXPECT_LT(std::abs(x.qpos[0] + M_PI), 1e-12);
+      coarse_t.push_back(x.t);
+    }
+  }
+  while (fine_sim.time() < 3) {
+    if (fine_sim.step() == StepStatus::crossed) fine_t.push_back(fine_sim.last_crossing().t);
+  }
+  ASSERT_GE(coarse_t.size(), 3u);
+  ASSERT_EQ(coarse_t.size(), fine_t.size());
+  for (size_t i = 0; i < coarse_t.size(); ++i) {
+    std::printf("crossing %zu: t = %.12f (dt = 1 ms), %.12f (dt = 10 us), diff %.3g s\n", i + 1, coarse_t[i],
+                fine_t[i], coarse_t[i] - fine_t[i]);
+    // RK4's global error at 1 ms over a few seconds of this chaotic motion is
+    // ~1e-9 s in the crossing time; the nearest step would be off by ~5e-4 s
+    EXPECT_NEAR(coarse_t[i], fine_t[i], 1e-6);
+  }
+}
+
+TEST(Simulation, DownwardSectionsAreCountedOnce) {
+  // the same orbit run backwards in time crosses q1 = -pi decreasing once a revolution
+  const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
+  Simulator sim(robot.model.get(), Section{0, -M_PI, -1});
+  auto image = poincare_map(sim, vec({-M_PI, 0, 0}), vec({-7.483, 0.278, -4.383}));
+  ASSERT_TRUE(image);
+  EXPECT_NEAR(image->time, 0.700, 2e-3);
+  EXPECT_EQ(sim.revolutions(), -1);
+}
+
+TEST(Shooting, FindsThePaperOrbitCaseI) {
+  const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
+  const PeriodicOrbit orbit = find_symmetric_orbit(robot.model.get(), robot.chain, 7.483);
+  std::printf("x0 = (%.6f, %.6f, %.6f, %.6f, %.6f, %.6f), T = %.6f s, residual %.3g\n", orbit.x0[0], orbit.x0[1],
+              orbit.x0[2], orbit.x0[3], orbit.x0[4], orbit.x0[5], orbit.period, orbit.residual);
+  // paper 1 eq. (38) prints qd2, qd3 to three decimals
+  EXPECT_NEAR(orbit.x0[4], -0.278, 5e-4);
+  EXPECT_NEAR(orbit.x0[5], 4.383, 5e-4);
+  EXPECT_LT(orbit.residual, 1e-6);
+  EXPECT_NEAR(orbit.period, 0.700, 1e-3);
+  // the reported orbit really is periodic: ten revolutions stay on it
+  Simulator sim(robot.model.get(), Section{0, -M_PI, 1});
+  Eigen::VectorXd q = orbit.x0.head(3), qd = orbit.x0.tail(3);
+  for (int i = 0; i < 10; ++i) {
+    auto image = poincare_map(sim, q, qd);
+    ASSERT_TRUE(image);
+    q = image->x.qpos;
+    qd = image->x.qvel;
+  }
+  EXPECT_LT((section_state(q, qd) - orbit.x0).norm(), 1e-5);
+}
+
+TEST(Shooting, FindsCaseIIAndGrm2FromTheirGuesses) {
+  struct Case {
+    const char* model;
+    double qd1, qd2, qd3;
+    double printed_offset;  // how far the printed (qd2, qd3) may lie from the orbit
+  };
+  for (const Case& c : {
+       // eq. (38) case II: printed to 3 decimals
+       Case{"gymnast-grm1.xml", 0.763, 18.886, -17.648, 2e-2},
+       // sec. 5.2: the printed point lies 0.040 (qd2) and 0.017 (qd3) off the symmetric
+       // orbit with the same qd1 and still returns within 4e-3, so the map is nearly
+       // neutral along that offset; the orbit found returns within 1e-7
+       Case{"gymnast-grm2.xml", 4.525, 8.846, -6.791, 5e-2}}) {
+    const Scenario robot = load_robot(model_path(c.model));
+    ShootOptions options;
+    options.guess = vec({c.qd2, c.qd3});
+    const PeriodicOrbit orbit = find_symmetric_orbit(robot.model.get(), robot.chain, c.qd1, options);
+    std::printf("%s qd1=%.3f: qd2=%.5f qd3=%.5f T=%.5f residual %.3g\n", c.model, c.qd1, orbit.x0[4], orbit.x0[5],
+                orbit.period, orbit.residual);
+    EXPECT_NEAR(orbit.x0[4], c.qd2, c.printed_offset);
+    EXPECT_NEAR(orbit.x0[5], c.qd3, c.printed_offset);
+    // case II's orbit is hyperbolic (multiplier ~2), so the residual is larger
+    EXPECT_LT(orbit.residual, 1e-5);
+  }
+}
+
+TEST(Simulation, DivergenceIsReportedNotHidden) {
+  const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
+  Simulator sim(robot.model.get(), Section{0, -M_PI, 1});
+  sim.set_state(0, vec({0, 0, 0}), vec({0, 0, 0}));
+  sim.set_ctrl(vec({1e300, -1e300}));
+  StepStatus s = StepStatus::ok;
+  for (int i = 0; i < 100 && s != StepStatus::diverged; ++i) s = sim.step();
+  EXPECT_EQ(s, StepStatus::diverged);
+  EXPECT_FALSE(sim.divergence().empty());
+  EXPECT_TRUE(sim.qpos().allFinite());
+}
+
+}  // namespace
+}  // namespace gymsim
