@@ -41,7 +41,7 @@ struct ChainSpec {
 };
 
 // MuJoCo needs a positive inertia; a point mass (I = 0) gets this instead [kg m^2].
-// Its effect on the mass matrix is below 1e-12 relative for links of ~1 kg m^2.
+// Its effect on the mass matrix is ~2e-12 relative for the point-mass Acrobot (m = l = 1).
 inline constexpr double kPointMassInertia = 1e-12;
 
 // Parses "m,I,l,a;m,I,l,a;..." (throws std::invalid_argument on a malformed list).

@@ -109,9 +109,9 @@ double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double scale) {
   return (a - b).norm() / scale;
 }
 
-// Records and prints the worst relative error of one comparison.
+// Records and prints the worst error of one comparison (relative unless marked [m]).
 void report(const char* what, double worst) {
-  std::printf("  max relative error %-48s %.3e\n", what, worst);
+  std::printf("  max error %-58s %.3e\n", what, worst);
   char text[32];
   std::snprintf(text, sizeof text, "%.3e", worst);
   ::testing::Test::RecordProperty(what, text);
@@ -148,7 +148,7 @@ void check_com(const char* name, const PlanarChain& chain, unsigned seed) {
       ASSERT_LT(e, 1e-12) << name << " link " << i + 1 << " state " << s;
     }
   }
-  report((std::string(name) + " COM position [m]").c_str(), worst);
+  report((std::string(name) + " COM position, absolute [m]").c_str(), worst);
 }
 
 TEST(Dynamics, ConventionMatchesMjcf) {

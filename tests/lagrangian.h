@@ -208,9 +208,9 @@ inline Paper1Terms paper1_eq1(const std::array<Link, 3>& L, const Eigen::Vector3
   t.M(2, 1) = t.M(1, 2);
 
   // C_i = sum_jk (dM_ij/dq_k - 1/2 dM_jk/dq_i) qd_j qd_k, worked out by hand
-  // from the M above (only dM/dq2 and dM/dq3 are non-zero). All three agree
-  // term by term with the printed C1, C2, C3 as transcribed in the task
-  // (no sign or factor differs); the damage is only in the typesetting.
+  // from the M above (only dM/dq2 and dM/dq3 are non-zero). The result agrees
+  // term by term with C1, C2, C3 as printed (in the transcription we were
+  // given): no printed term disagrees in sign, factor or argument.
   t.C(0) = -(2 * d1 * d2 + d2 * d2) * (s1 + s2) * S2 -
            (2 * d1 * d3 + 2 * d2 * d3 + d3 * d3) * s3 * S3 -
            (d2 * d2 + d3 * d3 + 2 * d1 * d2 + 2 * d2 * d3 + 2 * d1 * d3) * s4 * S23;
