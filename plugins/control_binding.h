@@ -18,7 +18,8 @@
 namespace gymsim {
 
 // (t, qpos[nq], qvel[nv]) => ctrl[nu]
-using ControlLaw = std::function<void(double t, const mjtNum* qpos, const mjtNum* qvel, mjtNum* ctrl)>;
+using ControlLaw =
+    std::function<void(double t, const mjtNum* qpos, const mjtNum* qvel, mjtNum* ctrl)>;
 
 // RAII registration of `law` for `d`; unregisters on destruction. Not copyable.
 class ControlBinding {

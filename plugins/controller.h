@@ -18,9 +18,9 @@
 namespace gymsim {
 
 struct Hold {
-  Eigen::VectorXd u;  // actuator inputs (nu) [N m]
+  Eigen::VectorXd u;                                       // actuator inputs (nu) [N m]
   double until = std::numeric_limits<double>::infinity();  // end of the hold [s]
-  bool active = false;                                       // the law acted at this crossing
+  bool active = false;                                     // the law acted at this crossing
 };
 
 class Controller {

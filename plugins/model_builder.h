@@ -15,7 +15,8 @@ namespace gymsim {
 // One link, in paper 1's notation (Table 1).
 struct LinkParams {
   double m = 1.0;  // mass [kg], > 0
-  double I = 0.0;  // moment of inertia about the centre of mass, about the hinge axis [kg m^2], >= 0
+  double I =
+      0.0;  // moment of inertia about the centre of mass, about the hinge axis [kg m^2], >= 0
   double l = 1.0;  // length, joint i to joint i+1 [m], > 0
   double a = 0.5;  // distance from joint i to the centre of mass [m], in [0, l]
 

@@ -1,7 +1,7 @@
 #include "plugins/parameters.h"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <stdexcept>
 
 #include "plugins/text.h"
@@ -12,15 +12,95 @@ const std::vector<ParameterSpec>& parameter_specs() {
   using K = ParameterSpec::Kind;
   constexpr double inf = std::numeric_limits<double>::infinity();
   static const std::vector<ParameterSpec> specs = {
-      {"controller", K::text, "", "control law run on the robot", {}, "none", 1, -inf, inf, false, {"none"}},
-      {"initial.qpos", K::vector, "rad", "initial joint angles (keyframe 'initial')", {}, "", 0, -inf, inf, false, {}},
-      {"initial.qvel", K::vector, "rad/s", "initial joint velocities (keyframe 'initial')", {}, "", 0, -inf, inf, false, {}},
-      {"section.joint", K::number, "", "joint whose angle defines the Poincare section (0: q1)", {0}, "", 1, 0, inf, true, {}},
-      {"section.level", K::number, "rad", "section angle, mod 2 pi (default: the handstand, -pi gymnast / 0 chain)", {}, "", 1, -inf, inf, false, {}},
-      {"section.direction", K::number, "", "+1: crossed while increasing, -1: while decreasing", {1}, "", 1, -1, 1, true, {}},
+      {"controller",
+       K::text,
+       "",
+       "control law run on the robot",
+       {},
+       "none",
+       1,
+       -inf,
+       inf,
+       false,
+       {"none"}},
+      {"initial.qpos",
+       K::vector,
+       "rad",
+       "initial joint angles (keyframe 'initial')",
+       {},
+       "",
+       0,
+       -inf,
+       inf,
+       false,
+       {}},
+      {"initial.qvel",
+       K::vector,
+       "rad/s",
+       "initial joint velocities (keyframe 'initial')",
+       {},
+       "",
+       0,
+       -inf,
+       inf,
+       false,
+       {}},
+      {"section.joint",
+       K::number,
+       "",
+       "joint whose angle defines the Poincare section (0: q1)",
+       {0},
+       "",
+       1,
+       0,
+       inf,
+       true,
+       {}},
+      {"section.level",
+       K::number,
+       "rad",
+       "section angle, mod 2 pi (default: the handstand, -pi gymnast / 0 chain)",
+       {},
+       "",
+       1,
+       -inf,
+       inf,
+       false,
+       {}},
+      {"section.direction",
+       K::number,
+       "",
+       "+1: crossed while increasing, -1: while decreasing",
+       {1},
+       "",
+       1,
+       -1,
+       1,
+       true,
+       {}},
       {"run.duration", K::number, "s", "simulated time", {10}, "", 1, 0, 1e7, false, {}},
-      {"run.log_dt", K::number, "s", "trajectory.csv sample interval (0: every step)", {0.005}, "", 1, 0, inf, false, {}},
-      {"run.converge_tol", K::number, "", "step_norm below which a run counts as converged", {1e-6}, "", 1, 0, inf, false, {}},
+      {"run.log_dt",
+       K::number,
+       "s",
+       "trajectory.csv sample interval (0: every step)",
+       {0.005},
+       "",
+       1,
+       0,
+       inf,
+       false,
+       {}},
+      {"run.converge_tol",
+       K::number,
+       "",
+       "step_norm below which a run counts as converged",
+       {1e-6},
+       "",
+       1,
+       0,
+       inf,
+       false,
+       {}},
   };
   return specs;
 }
@@ -40,15 +120,19 @@ void Parameters::check(const ParameterSpec& spec, const std::vector<double>& v) 
                    : lengths_.count(spec.name)              ? lengths_.at(spec.name)
                                                             : -1;
   if (want >= 0 && static_cast<int>(v.size()) != want) {
-    throw std::invalid_argument(fmt::format("parameter {} needs {} value(s), got {}", spec.name, want, v.size()));
+    throw std::invalid_argument(
+        fmt::format("parameter {} needs {} value(s), got {}", spec.name, want, v.size()));
   }
   for (double x : v) {
-    if (!std::isfinite(x)) throw std::invalid_argument("parameter " + spec.name + " must be finite");
+    if (!std::isfinite(x))
+      throw std::invalid_argument("parameter " + spec.name + " must be finite");
     if (x < spec.lo || x > spec.hi) {
-      throw std::invalid_argument(fmt::format("parameter {} = {} is outside [{}, {}]", spec.name, x, spec.lo, spec.hi));
+      throw std::invalid_argument(
+          fmt::format("parameter {} = {} is outside [{}, {}]", spec.name, x, spec.lo, spec.hi));
     }
     if (spec.integer && x != std::round(x)) {
-      throw std::invalid_argument(fmt::format("parameter {} = {} must be a whole number", spec.name, x));
+      throw std::invalid_argument(
+          fmt::format("parameter {} = {} must be a whole number", spec.name, x));
     }
   }
 }
@@ -60,11 +144,15 @@ void Parameters::set(const std::string& name, const std::string& value) {
       name.find_first_not_of("0123456789", dot + 1) == std::string::npos) {
     const std::string base = name.substr(0, dot);
     const ParameterSpec& spec = parameter_spec(base);
-    if (spec.kind != ParameterSpec::Kind::vector) throw std::invalid_argument("parameter " + base + " is not a vector");
-    if (!numbers_.count(base)) throw std::invalid_argument("parameter " + base + " has no value to change a component of");
+    if (spec.kind != ParameterSpec::Kind::vector)
+      throw std::invalid_argument("parameter " + base + " is not a vector");
+    if (!numbers_.count(base))
+      throw std::invalid_argument("parameter " + base + " has no value to change a component of");
     std::vector<double> v = numbers_.at(base);
     const size_t i = std::stoul(name.substr(dot + 1));
-    if (i >= v.size()) throw std::invalid_argument(fmt::format("{}: component {} is out of range (size {})", base, i, v.size()));
+    if (i >= v.size())
+      throw std::invalid_argument(
+          fmt::format("{}: component {} is out of range (size {})", base, i, v.size()));
     v[i] = parse_number(value);
     set_vector(base, v);
     return;
@@ -72,7 +160,8 @@ void Parameters::set(const std::string& name, const std::string& value) {
   const ParameterSpec& spec = parameter_spec(name);
   if (spec.kind == ParameterSpec::Kind::text) {
     const std::string t = trim(value);
-    if (!spec.choices.empty() && std::find(spec.choices.begin(), spec.choices.end(), t) == spec.choices.end()) {
+    if (!spec.choices.empty() &&
+        std::find(spec.choices.begin(), spec.choices.end(), t) == spec.choices.end()) {
       std::string list;
       for (const auto& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
       throw std::invalid_argument("parameter " + name + " = '" + t + "' is not one of: " + list);
@@ -91,7 +180,8 @@ void Parameters::set(const std::string& name, const std::string& value) {
 
 void Parameters::set_vector(const std::string& name, const std::vector<double>& value) {
   const ParameterSpec& spec = parameter_spec(name);
-  if (spec.kind == ParameterSpec::Kind::text) throw std::invalid_argument("parameter " + name + " is text");
+  if (spec.kind == ParameterSpec::Kind::text)
+    throw std::invalid_argument("parameter " + name + " is text");
   check(spec, value);
   numbers_[name] = value;
 }
@@ -101,19 +191,24 @@ void Parameters::set_length(const std::string& name, int length) {
   if (numbers_.count(name)) check(parameter_spec(name), numbers_.at(name));
 }
 
-bool Parameters::is_set(const std::string& name) const { return numbers_.count(name) || texts_.count(name); }
+bool Parameters::is_set(const std::string& name) const {
+  return numbers_.count(name) || texts_.count(name);
+}
 
 const std::vector<double>& Parameters::vector(const std::string& name) const {
   const ParameterSpec& spec = parameter_spec(name);
   auto it = numbers_.find(name);
   if (it != numbers_.end()) return it->second;
-  if (spec.default_value.empty()) throw std::invalid_argument("parameter " + name + " has no value");
+  if (spec.default_value.empty())
+    throw std::invalid_argument("parameter " + name + " has no value");
   return spec.default_value;
 }
 
 double Parameters::number(const std::string& name) const { return vector(name).at(0); }
 
-int Parameters::integer(const std::string& name) const { return static_cast<int>(std::lround(number(name))); }
+int Parameters::integer(const std::string& name) const {
+  return static_cast<int>(std::lround(number(name)));
+}
 
 const std::string& Parameters::text(const std::string& name) const {
   auto it = texts_.find(name);

@@ -27,7 +27,7 @@ struct ParameterSpec {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   bool integer = false;
-  std::vector<std::string> choices;   // text: the allowed values
+  std::vector<std::string> choices;  // text: the allowed values
 };
 
 // Every parameter gymsim knows, in one table (plugins/parameters.cc).

@@ -16,7 +16,10 @@ namespace {
 class HalfRevolution {
  public:
   HalfRevolution(const mjModel* m, const ChainInfo& chain, double qd1, double max_time)
-      : n_(chain.n), qd1_(qd1), top_(chain.top_angle), max_time_(max_time),
+      : n_(chain.n),
+        qd1_(qd1),
+        top_(chain.top_angle),
+        max_time_(max_time),
         sim_(m, Section{0, chain.top_angle + M_PI, qd1 > 0 ? 1 : -1}) {}
 
   Eigen::VectorXd start(const Eigen::VectorXd& z) const {
@@ -42,13 +45,16 @@ class HalfRevolution {
   Simulator sim_;
 };
 
-double size_of(const Eigen::VectorXd& f) { return f.allFinite() ? f.cwiseAbs().maxCoeff() : INFINITY; }
+double size_of(const Eigen::VectorXd& f) {
+  return f.allFinite() ? f.cwiseAbs().maxCoeff() : INFINITY;
+}
 
 }  // namespace
 
 PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, double qd1,
                                    const ShootOptions& opt) {
-  if (!std::isfinite(qd1) || qd1 == 0) throw std::invalid_argument("--qd1 must be a finite, non-zero rate");
+  if (!std::isfinite(qd1) || qd1 == 0)
+    throw std::invalid_argument("--qd1 must be a finite, non-zero rate");
   const int n = chain.n;
   const int dim = n - 1;
   HalfRevolution F(m, chain, qd1, opt.max_time);
@@ -57,7 +63,8 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
   std::vector<std::pair<double, Eigen::VectorXd>> seeds;
   if (opt.guess) {
     if (opt.guess->size() != dim) {
-      throw std::invalid_argument(fmt::format("--guess needs {} values (qd2..qd{}), got {}", dim, n, opt.guess->size()));
+      throw std::invalid_argument(
+          fmt::format("--guess needs {} values (qd2..qd{}), got {}", dim, n, opt.guess->size()));
     }
     seeds.emplace_back(0.0, *opt.guess);
   } else {
@@ -68,12 +75,14 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
       Eigen::VectorXd z(dim);
       long r = idx;
       for (int i = 0; i < dim; ++i, r /= per_axis) {
-        z[i] = -opt.search_range + 2 * opt.search_range * static_cast<double>(r % per_axis) / (per_axis - 1);
+        z[i] = -opt.search_range +
+               2 * opt.search_range * static_cast<double>(r % per_axis) / (per_axis - 1);
       }
       const double f = size_of(F(z));
       if (std::isfinite(f)) seeds.emplace_back(f, z);
     }
-    std::sort(seeds.begin(), seeds.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(seeds.begin(), seeds.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
     if (static_cast<int>(seeds.size()) > opt.max_seeds) seeds.resize(opt.max_seeds);
   }
 
@@ -128,7 +137,10 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
     orbit.residual = (x1 - orbit.x0).norm();
     return orbit;
   }
-  throw std::runtime_error(fmt::format("no symmetric periodic orbit found for qd1 = {} (best |q2..qn| at the bottom: {:.3g}); try --guess", qd1, best));
+  throw std::runtime_error(
+      fmt::format("no symmetric periodic orbit found for qd1 = {} (best |q2..qn| at the bottom: "
+                  "{:.3g}); try --guess",
+                  qd1, best));
 }
 
 }  // namespace gymsim

@@ -24,19 +24,19 @@ struct ShootOptions {
   // guess = (qd2..qdn) [rad/s]: Newton's start. Without it, a grid over
   // [-search_range, search_range]^(n-1) chooses seeds.
   std::optional<Eigen::VectorXd> guess;
-  double search_range = 25;   // [rad/s]
-  double tolerance = 1e-12;   // max |q2..qn| at the bottom [rad]
-  int max_iterations = 40;    // Newton iterations per seed
-  int max_seeds = 8;          // grid seeds tried, best first
-  double max_time = 10;       // a half revolution longer than this counts as a miss [s]
+  double search_range = 25;  // [rad/s]
+  double tolerance = 1e-12;  // max |q2..qn| at the bottom [rad]
+  int max_iterations = 40;   // Newton iterations per seed
+  int max_seeds = 8;         // grid seeds tried, best first
+  double max_time = 10;      // a half revolution longer than this counts as a miss [s]
 };
 
 struct PeriodicOrbit {
-  Eigen::VectorXd x0;       // (q, qd) at the handstand, 2n
-  double period = 0;        // one revolution, section to section, simulated [s]
-  double residual = 0;      // |P(x0) - x0| for one full revolution
-  double boundary = 0;      // max |q2..qn| at the bottom (what Newton drove to zero) [rad]
-  int iterations = 0;       // Newton iterations
+  Eigen::VectorXd x0;   // (q, qd) at the handstand, 2n
+  double period = 0;    // one revolution, section to section, simulated [s]
+  double residual = 0;  // |P(x0) - x0| for one full revolution
+  double boundary = 0;  // max |q2..qn| at the bottom (what Newton drove to zero) [rad]
+  int iterations = 0;   // Newton iterations
 };
 
 // Throws std::runtime_error when no seed converges (with the best |F| reached).

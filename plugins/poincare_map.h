@@ -12,14 +12,15 @@
 namespace gymsim {
 
 struct PoincareImage {
-  Crossing x;        // the next crossing (x.t = return time from t0 = 0)
-  double time = 0;   // return time T(x0) [s]
+  Crossing x;       // the next crossing (x.t = return time from t0 = 0)
+  double time = 0;  // return time T(x0) [s]
 };
 
 // Runs on `sim` (its section defines P). Returns nothing if the trajectory does
 // not come back within max_time or diverges. An empty u0 or tau = 0 means no pulse.
 std::optional<PoincareImage> poincare_map(Simulator& sim, const Eigen::VectorXd& qpos,
-                                          const Eigen::VectorXd& qvel, const Eigen::VectorXd& u0 = {},
-                                          double tau = 0, double max_time = 20);
+                                          const Eigen::VectorXd& qvel,
+                                          const Eigen::VectorXd& u0 = {}, double tau = 0,
+                                          double max_time = 20);
 
 }  // namespace gymsim

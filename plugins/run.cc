@@ -55,7 +55,8 @@ RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& 
       rec.qvel = x.qvel;
       Eigen::VectorXd state(x.qpos.size() + x.qvel.size());
       state << x.qpos, x.qvel;
-      rec.step_norm = previous.size() ? (state - previous).norm() : std::numeric_limits<double>::quiet_NaN();
+      rec.step_norm =
+          previous.size() ? (state - previous).norm() : std::numeric_limits<double>::quiet_NaN();
       previous = state;
       Hold hold = controller->on_section(rec.k, x);
       u = hold.u;
@@ -89,7 +90,9 @@ RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& 
 }
 
 nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  auto num = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   nlohmann::json j;
   j["scenario"] = scenario.name;
   j["model"] = scenario.path;
@@ -100,8 +103,10 @@ nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
   j["sections"] = r.sections;
   j["revolutions"] = r.revolutions;
   j["converged"] = r.converged;
-  j["fixed_point"] = r.fixed_point.size() ? nlohmann::json(std::vector<double>(r.fixed_point.data(), r.fixed_point.data() + r.fixed_point.size()))
-                                          : nlohmann::json(nullptr);
+  j["fixed_point"] = r.fixed_point.size()
+                         ? nlohmann::json(std::vector<double>(
+                               r.fixed_point.data(), r.fixed_point.data() + r.fixed_point.size()))
+                         : nlohmann::json(nullptr);
   j["step_norm"] = num(r.step_norm);
   j["max_abs_u"] = r.max_abs_u;
   j["energy_start"] = r.energy_start;

@@ -37,13 +37,13 @@ struct RunResult {
   double t_end = 0;
   long sections = 0;
   long revolutions = 0;
-  bool converged = false;          // step_norm below run.converge_tol at the last crossing
-  Eigen::VectorXd fixed_point;     // last section state (q, qd); empty before any crossing
+  bool converged = false;       // step_norm below run.converge_tol at the last crossing
+  Eigen::VectorXd fixed_point;  // last section state (q, qd); empty before any crossing
   double step_norm = std::numeric_limits<double>::quiet_NaN();
-  double max_abs_u = 0;            // [N m]
+  double max_abs_u = 0;                     // [N m]
   double energy_start = 0, energy_end = 0;  // [J]
   double wall_seconds = 0;
-  nlohmann::json controller;       // the controller's own summary keys
+  nlohmann::json controller;  // the controller's own summary keys
 };
 
 // progress(t, duration, sections) is called every couple of wall-clock seconds.

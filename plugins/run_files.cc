@@ -32,8 +32,8 @@ RunFiles::RunFiles(const std::string& dir, int n, int nu) : dir_(dir) {
   sections_->write(header("k,t", n, nu) + ",step_norm,active\n");
 }
 
-void RunFiles::sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel, const Eigen::VectorXd& u,
-                      long revolutions) {
+void RunFiles::sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
+                      const Eigen::VectorXd& u, long revolutions) {
   line_.clear();
   fmt::format_to(std::back_inserter(line_), "{}", t);
   append(line_, qpos);

@@ -15,8 +15,8 @@ class RunFiles final : public RunSink {
   // Creates DIR if needed; throws std::runtime_error if it cannot write there.
   RunFiles(const std::string& dir, int n, int nu);
 
-  void sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel, const Eigen::VectorXd& u,
-              long revolutions) override;
+  void sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
+              const Eigen::VectorXd& u, long revolutions) override;
   void section(const SectionRecord& record) override;
 
   // Renames the CSVs into place and writes summary.json.

@@ -6,7 +6,9 @@
 namespace gymsim {
 namespace {
 
-std::string model_name(const mjModel* m, const int* adr, int i) { return std::string(m->names + adr[i]); }
+std::string model_name(const mjModel* m, const int* adr, int i) {
+  return std::string(m->names + adr[i]);
+}
 
 void read_keyframe(const mjModel* m, Parameters& p) {
   std::vector<double> qpos(m->qpos0, m->qpos0 + m->nq), qvel(m->nv, 0.0);
@@ -77,7 +79,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   read_custom(s.model.get(), s.params, path);
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
-    if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set expects name=value, got '" + o + "'");
+    if (eq == std::string::npos || eq == 0)
+      throw std::invalid_argument("--set expects name=value, got '" + o + "'");
     s.params.set(o.substr(0, eq), o.substr(eq + 1));
   }
   s.section();  // validates the section parameters against the model

@@ -20,31 +20,38 @@ long section_index(double q, double level, int s) {
 }
 
 int warning_count(const mjData* d) {
-  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number + d->warning[mjWARN_BADCTRL].number +
-         d->warning[mjWARN_BADQACC].number;
+  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number +
+         d->warning[mjWARN_BADCTRL].number + d->warning[mjWARN_BADQACC].number;
 }
 
 }  // namespace
 
 void Section::validate(int n) const {
-  if (joint < 0 || joint >= n) throw std::invalid_argument("section.joint must be in [0, " + std::to_string(n - 1) + "]");
+  if (joint < 0 || joint >= n)
+    throw std::invalid_argument("section.joint must be in [0, " + std::to_string(n - 1) + "]");
   if (!std::isfinite(level)) throw std::invalid_argument("section.level must be finite");
-  if (direction != 1 && direction != -1) throw std::invalid_argument("section.direction must be +1 or -1");
+  if (direction != 1 && direction != -1)
+    throw std::invalid_argument("section.direction must be +1 or -1");
 }
 
 Simulator::Simulator(const mjModel* model, const Section& section)
-    : m_(copy_model(model)), d_(make_data(m_.get())), section_(section), dt_(model->opt.timestep),
+    : m_(copy_model(model)),
+      d_(make_data(m_.get())),
+      section_(section),
+      dt_(model->opt.timestep),
       u_hold_(Eigen::VectorXd::Zero(model->nu)) {
   if (section_.enabled) section_.validate(m_->nq);
-  if (m_->nq != m_->nv) throw std::invalid_argument("Simulator: the model must have nq == nv (hinges only)");
+  if (m_->nq != m_->nv)
+    throw std::invalid_argument("Simulator: the model must have nq == nv (hinges only)");
 }
 
 Simulator::~Simulator() = default;
 
 void Simulator::set_state(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel) {
   if (qpos.size() != m_->nq || qvel.size() != m_->nv) {
-    throw std::invalid_argument("state has " + std::to_string(qpos.size()) + "+" + std::to_string(qvel.size()) +
-                                " entries, the model needs " + std::to_string(m_->nq) + "+" + std::to_string(m_->nv));
+    throw std::invalid_argument("state has " + std::to_string(qpos.size()) + "+" +
+                                std::to_string(qvel.size()) + " entries, the model needs " +
+                                std::to_string(m_->nq) + "+" + std::to_string(m_->nv));
   }
   if (!std::isfinite(t) || !qpos.allFinite() || !qvel.allFinite()) {
     throw std::invalid_argument("state has a non-finite entry");
@@ -100,7 +107,8 @@ bool Simulator::advance(double h) {
 
 StepStatus Simulator::step(double t_limit) {
   const double h = std::min(dt_, t_limit - d_->time);
-  if (!(h > 0)) throw std::invalid_argument("Simulator::step: t_limit is not after the current time");
+  if (!(h > 0))
+    throw std::invalid_argument("Simulator::step: t_limit is not after the current time");
   const bool limited = h < dt_;
   save(pre_);
   if (!advance(h)) {

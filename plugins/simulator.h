@@ -24,9 +24,9 @@
 namespace gymsim {
 
 struct Section {
-  int joint = 0;          // index of the section coordinate (0: q1)
-  double level = -M_PI;   // q_joint = level (mod 2 pi) [rad]
-  int direction = +1;     // +1: crossed while q_joint increases, -1: decreases
+  int joint = 0;         // index of the section coordinate (0: q1)
+  double level = -M_PI;  // q_joint = level (mod 2 pi) [rad]
+  int direction = +1;    // +1: crossed while q_joint increases, -1: decreases
   bool enabled = true;
 
   void validate(int n) const;  // throws std::invalid_argument
@@ -36,8 +36,8 @@ struct Crossing {
   double t = 0;
   Eigen::VectorXd qpos;  // located state; the section joint reduced to `level`
   Eigen::VectorXd qvel;
-  double residual = 0;   // |q_joint - (level + 2 pi k)| of the located state [rad]
-  int iterations = 0;    // fractional re-integrations it took
+  double residual = 0;  // |q_joint - (level + 2 pi k)| of the located state [rad]
+  int iterations = 0;   // fractional re-integrations it took
 };
 
 enum class StepStatus { ok, crossed, diverged };

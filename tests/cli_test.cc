@@ -1,8 +1,8 @@
 // The command line's contract: results as JSON and files, and for bad input one
 // line on stderr, a non-zero exit and no file that looks finished.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -31,8 +31,9 @@ std::string slurp(const fs::path& p) {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("gymsim_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("gymsim_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -40,7 +41,8 @@ class Cli : public ::testing::Test {
 
   Result gymsim(const std::string& args) {
     const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = std::string(GYMSIM_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const std::string cmd =
+        std::string(GYMSIM_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
   }
@@ -65,11 +67,12 @@ class Cli : public ::testing::Test {
 
 TEST_F(Cli, RunWritesTrajectorySectionsAndSummary) {
   const fs::path out = dir_ / "run";
-  const Result r = gymsim("run " + model_path("scenarios/free-grm1-case1.xml") + " --duration 3 --out " + out.string());
+  const Result r = gymsim("run " + model_path("scenarios/free-grm1-case1.xml") +
+                          " --duration 3 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
-  for (const char* key : {"scenario", "controller", "duration", "sections", "converged", "fixed_point", "step_norm",
-                          "max_abs_u", "wall_seconds"}) {
+  for (const char* key : {"scenario", "controller", "duration", "sections", "converged",
+                          "fixed_point", "step_norm", "max_abs_u", "wall_seconds"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["scenario"], "free-grm1-case1");
@@ -96,14 +99,16 @@ TEST_F(Cli, RunWritesTrajectorySectionsAndSummary) {
   int samples = -1;
   while (std::getline(traj, line)) ++samples;
   EXPECT_NEAR(samples, 601 + 4, 5);
-  for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().extension(), ".partial") << e.path();
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_NE(e.path().extension(), ".partial") << e.path();
 }
 
 TEST_F(Cli, SetOverridesTheScenario) {
   const fs::path out = dir_ / "run";
-  const Result r = gymsim("run " + model_path("scenarios/free-grm1-case1.xml") +
-                          " --duration 1 --set initial.qvel.0=7.0 --set=initial.qpos=-3.141592653589793,0.1,0 --out " +
-                          out.string());
+  const Result r = gymsim(
+      "run " + model_path("scenarios/free-grm1-case1.xml") +
+      " --duration 1 --set initial.qvel.0=7.0 --set=initial.qpos=-3.141592653589793,0.1,0 --out " +
+      out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto s = nlohmann::json::parse(r.out)["settings"];
   EXPECT_DOUBLE_EQ(s["initial.qvel"][0].get<double>(), 7.0);
@@ -112,7 +117,8 @@ TEST_F(Cli, SetOverridesTheScenario) {
 }
 
 TEST_F(Cli, ShootPrintsTheOrbit) {
-  const Result r = gymsim("shoot " + model_path("gymnast-grm1.xml") + " --qd1 7.483 --guess=-0.3,4.4");
+  const Result r =
+      gymsim("shoot " + model_path("gymnast-grm1.xml") + " --qd1 7.483 --guess=-0.3,4.4");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["x0"].size(), 6u);
@@ -135,36 +141,43 @@ TEST_F(Cli, DivergedRunSaysSoInTheSummary) {
 TEST_F(Cli, BadFilesAreOneLineErrors) {
   const std::string scenario = model_path("scenarios/free-grm1-case1.xml");
   expect_one_line_error("run " + (dir_ / "missing.xml").string(), "no such file");
-  expect_one_line_error("run " + write("broken.xml", "<mujoco><worldbody><body></mujoco>").string(), "cannot load");
+  expect_one_line_error("run " + write("broken.xml", "<mujoco><worldbody><body></mujoco>").string(),
+                        "cannot load");
   expect_one_line_error("shoot " + (dir_ / "missing.xml").string() + " --qd1 7", "no such file");
   // not a planar chain of hinges with a passive first joint
   expect_one_line_error(
-      "run " + write("slide.xml", "<mujoco><worldbody><body><joint type='slide'/><geom size='.1'/>"
-                                  "<body><joint/><geom size='.1'/></body></body></worldbody>"
-                                  "<actuator><motor joint='unnamed'/></actuator></mujoco>")
+      "run " + write("slide.xml",
+                     "<mujoco><worldbody><body><joint type='slide'/><geom size='.1'/>"
+                     "<body><joint/><geom size='.1'/></body></body></worldbody>"
+                     "<actuator><motor joint='unnamed'/></actuator></mujoco>")
                    .string(),
       "not");
-  expect_one_line_error("run " + write("free.xml", "<mujoco><worldbody><body><freejoint/><geom size='.1'/></body>"
-                                                   "</worldbody></mujoco>")
-                                     .string(),
-                        "not a planar chain");
   expect_one_line_error(
-      "run " + write("actuated.xml", "<mujoco><worldbody><body><joint name='a' axis='0 1 0'/><geom size='.1'/>"
-                                     "<body><joint name='b' axis='0 1 0'/><geom size='.1'/></body></body>"
-                                     "</worldbody><actuator><motor joint='a'/></actuator></mujoco>")
+      "run " + write("free.xml",
+                     "<mujoco><worldbody><body><freejoint/><geom size='.1'/></body>"
+                     "</worldbody></mujoco>")
+                   .string(),
+      "not a planar chain");
+  expect_one_line_error(
+      "run " + write("actuated.xml",
+                     "<mujoco><worldbody><body><joint name='a' axis='0 1 0'/><geom size='.1'/>"
+                     "<body><joint name='b' axis='0 1 0'/><geom size='.1'/></body></body>"
+                     "</worldbody><actuator><motor joint='a'/></actuator></mujoco>")
                    .string(),
       "passive");
   expect_one_line_error(
-      "run " + write("skew.xml", "<mujoco><worldbody><body><joint name='a' axis='0 1 0'/><geom size='.1'/>"
-                                 "<body><joint name='b' axis='1 0 0'/><geom size='.1'/></body></body>"
-                                 "</worldbody><actuator><motor joint='b'/></actuator></mujoco>")
+      "run " + write("skew.xml",
+                     "<mujoco><worldbody><body><joint name='a' axis='0 1 0'/><geom size='.1'/>"
+                     "<body><joint name='b' axis='1 0 0'/><geom size='.1'/></body></body>"
+                     "</worldbody><actuator><motor joint='b'/></actuator></mujoco>")
                    .string(),
       "axis");
   expect_one_line_error("run " + scenario + " --out /proc/gymsim/forbidden", "cannot");
 }
 
 TEST_F(Cli, BadParametersAreOneLineErrors) {
-  const std::string run = "run " + model_path("scenarios/free-grm1-case1.xml") + " --out " + (dir_ / "r").string();
+  const std::string run =
+      "run " + model_path("scenarios/free-grm1-case1.xml") + " --out " + (dir_ / "r").string();
   expect_one_line_error(run + " --set no.such=1", "unknown parameter 'no.such'");
   expect_one_line_error(run + " --set initial.qpos=1,2", "needs 3 value(s)");
   expect_one_line_error(run + " --set initial.qvel.0=nan", "not a finite number");
@@ -177,8 +190,9 @@ TEST_F(Cli, BadParametersAreOneLineErrors) {
   // a scenario with an unknown custom entry
   // (MuJoCo resolves includes relative to the including file)
   const std::string robot = fs::relative(model_path("gymnast-grm1.xml"), dir_).string();
-  const fs::path bad = write("bad-scenario.xml", "<mujoco><include file='" + robot +
-                                                     "'/><custom><numeric name='ddfc.mew' data='1'/></custom></mujoco>");
+  const fs::path bad = write(
+      "bad-scenario.xml", "<mujoco><include file='" + robot +
+                              "'/><custom><numeric name='ddfc.mew' data='1'/></custom></mujoco>");
   expect_one_line_error("run " + bad.string(), "unknown parameter 'ddfc.mew'");
   EXPECT_FALSE(fs::exists(dir_ / "r" / "summary.json"));
 }
@@ -193,8 +207,10 @@ TEST_F(Cli, BadShootAndGenmodelInputAreOneLineErrors) {
   expect_one_line_error("genmodel --links '1,0,1,0.5' -o " + out, "at least 2 links");
   expect_one_line_error("genmodel --links '-1,0,1,0.5;1,0,1,0.5' -o " + out, "mass");
   expect_one_line_error("genmodel --links '1,0,1,2;1,0,1,0.5' -o " + out, "[0, l]");
-  expect_one_line_error("genmodel --links '1,0,1,0.5;1,0,1,0.5' --convention upside -o " + out, "convention");
-  expect_one_line_error("genmodel --links '1,0,1,0.5;1,0,1,0.5' -o /proc/nowhere/robot.xml", "cannot write");
+  expect_one_line_error("genmodel --links '1,0,1,0.5;1,0,1,0.5' --convention upside -o " + out,
+                        "convention");
+  expect_one_line_error("genmodel --links '1,0,1,0.5;1,0,1,0.5' -o /proc/nowhere/robot.xml",
+                        "cannot write");
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(out + ".partial"));
   expect_one_line_error("frobnicate", "subcommand");
@@ -202,7 +218,8 @@ TEST_F(Cli, BadShootAndGenmodelInputAreOneLineErrors) {
 
 TEST_F(Cli, GenmodelWritesALoadableChain) {
   const std::string out = (dir_ / "robot.xml").string();
-  const Result r = gymsim("genmodel --links '2,0.1,1,0.5;1,0.05,0.8,0.4;1,0.05,0.8,0.4' --convention chain -o " + out);
+  const Result r = gymsim(
+      "genmodel --links '2,0.1,1,0.5;1,0.05,0.8,0.4;1,0.05,0.8,0.4' --convention chain -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   const Result run = gymsim("run " + out + " --duration 0.5 --out " + (dir_ / "r").string());
   EXPECT_EQ(run.code, 0) << run.err;

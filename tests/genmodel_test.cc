@@ -46,8 +46,10 @@ TEST(Genmodel, TablesOneAndThreeMatchTheShippedRobots) {
     std::vector<LinkParams> links;
   };
   const std::vector<Case> cases = {
-      {"gymnast-grm1.xml", {{6.06, 0.193, 0.593, 0.299}, {33.4, 1.80, 0.602, 0.245}, {20.7, 1.56, 0.879, 0.377}}},
-      {"gymnast-grm2.xml", {{5.4, 0.15, 0.58, 0.31}, {29.5, 1.93, 0.50, 0.20}, {18.5, 1.03, 0.79, 0.33}}},
+      {"gymnast-grm1.xml",
+       {{6.06, 0.193, 0.593, 0.299}, {33.4, 1.80, 0.602, 0.245}, {20.7, 1.56, 0.879, 0.377}}},
+      {"gymnast-grm2.xml",
+       {{5.4, 0.15, 0.58, 0.31}, {29.5, 1.93, 0.50, 0.20}, {18.5, 1.03, 0.79, 0.33}}},
   };
   for (const Case& c : cases) {
     ChainSpec spec;

@@ -75,7 +75,8 @@ TEST(Simulation, PaperOrbitsReturnToTheHandstand) {
       q = image->x.qpos;
       qd = image->x.qvel;
       const double err = (section_state(image->x) - x0).norm();
-      std::printf("%s qd1=%.3f rev %d: T=%.5f s, |x - x0| = %.3g\n", c.model, c.qvel[0], rev, image->time, err);
+      std::printf("%s qd1=%.3f rev %d: T=%.5f s, |x - x0| = %.3g\n", c.model, c.qvel[0], rev,
+                  image->time, err);
       EXPECT_LT(err, c.tolerance) << c.model << " revolution " << rev;
       EXPECT_NEAR(image->time, 0.70, 0.01);
     }
@@ -107,8 +108,8 @@ TEST(Simulation, SectionCrossingIsLocatedToMachinePrecision) {
   ASSERT_GE(coarse_t.size(), 3u);
   ASSERT_EQ(coarse_t.size(), fine_t.size());
   for (size_t i = 0; i < coarse_t.size(); ++i) {
-    std::printf("crossing %zu: t = %.12f (dt = 1 ms), %.12f (dt = 10 us), diff %.3g s\n", i + 1, coarse_t[i],
-                fine_t[i], coarse_t[i] - fine_t[i]);
+    std::printf("crossing %zu: t = %.12f (dt = 1 ms), %.12f (dt = 10 us), diff %.3g s\n", i + 1,
+                coarse_t[i], fine_t[i], coarse_t[i] - fine_t[i]);
     // RK4's global error at 1 ms over a few seconds of this chaotic motion is
     // ~1e-9 s in the crossing time; the nearest step would be off by ~5e-4 s
     EXPECT_NEAR(coarse_t[i], fine_t[i], 1e-6);
@@ -128,8 +129,9 @@ TEST(Simulation, DownwardSectionsAreCountedOnce) {
 TEST(Shooting, FindsThePaperOrbitCaseI) {
   const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
   const PeriodicOrbit orbit = find_symmetric_orbit(robot.model.get(), robot.chain, 7.483);
-  std::printf("x0 = (%.6f, %.6f, %.6f, %.6f, %.6f, %.6f), T = %.6f s, residual %.3g\n", orbit.x0[0], orbit.x0[1],
-              orbit.x0[2], orbit.x0[3], orbit.x0[4], orbit.x0[5], orbit.period, orbit.residual);
+  std::printf("x0 = (%.6f, %.6f, %.6f, %.6f, %.6f, %.6f), T = %.6f s, residual %.3g\n", orbit.x0[0],
+              orbit.x0[1], orbit.x0[2], orbit.x0[3], orbit.x0[4], orbit.x0[5], orbit.period,
+              orbit.residual);
   // paper 1 eq. (38) prints qd2, qd3 to three decimals
   EXPECT_NEAR(orbit.x0[4], -0.278, 5e-4);
   EXPECT_NEAR(orbit.x0[5], 4.383, 5e-4);
@@ -153,19 +155,20 @@ TEST(Shooting, FindsCaseIIAndGrm2FromTheirGuesses) {
     double qd1, qd2, qd3;
     double printed_offset;  // how far the printed (qd2, qd3) may lie from the orbit
   };
-  for (const Case& c : {
-       // eq. (38) case II: printed to 3 decimals
-       Case{"gymnast-grm1.xml", 0.763, 18.886, -17.648, 2e-2},
-       // sec. 5.2: the printed point lies 0.040 (qd2) and 0.017 (qd3) off the symmetric
-       // orbit with the same qd1 and still returns within 4e-3, so the map is nearly
-       // neutral along that offset; the orbit found returns within 1e-7
-       Case{"gymnast-grm2.xml", 4.525, 8.846, -6.791, 5e-2}}) {
+  for (const Case& c :
+       {// eq. (38) case II: printed to 3 decimals
+        Case{"gymnast-grm1.xml", 0.763, 18.886, -17.648, 2e-2},
+        // sec. 5.2: the printed point lies 0.040 (qd2) and 0.017 (qd3) off the symmetric
+        // orbit with the same qd1 and still returns within 4e-3, so the map is nearly
+        // neutral along that offset; the orbit found returns within 1e-7
+        Case{"gymnast-grm2.xml", 4.525, 8.846, -6.791, 5e-2}}) {
     const Scenario robot = load_robot(model_path(c.model));
     ShootOptions options;
     options.guess = vec({c.qd2, c.qd3});
-    const PeriodicOrbit orbit = find_symmetric_orbit(robot.model.get(), robot.chain, c.qd1, options);
-    std::printf("%s qd1=%.3f: qd2=%.5f qd3=%.5f T=%.5f residual %.3g\n", c.model, c.qd1, orbit.x0[4], orbit.x0[5],
-                orbit.period, orbit.residual);
+    const PeriodicOrbit orbit =
+        find_symmetric_orbit(robot.model.get(), robot.chain, c.qd1, options);
+    std::printf("%s qd1=%.3f: qd2=%.5f qd3=%.5f T=%.5f residual %.3g\n", c.model, c.qd1,
+                orbit.x0[4], orbit.x0[5], orbit.period, orbit.residual);
     EXPECT_NEAR(orbit.x0[4], c.qd2, c.printed_offset);
     EXPECT_NEAR(orbit.x0[5], c.qd3, c.printed_offset);
     // case II's orbit is hyperbolic (multiplier ~2), so the residual is larger

@@ -16,8 +16,11 @@ Command add_genmodel(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand("genmodel", "write a robot MJCF from link parameters");
-  c->add_option("--links", args->links, "m,I,l,a per link (kg, kg m^2, m, m), links separated by ';'")->required();
-  c->add_option("--convention", args->convention, "gymnast (q = 0 hangs down) or chain (q = 0 upright)")
+  c->add_option("--links", args->links,
+                "m,I,l,a per link (kg, kg m^2, m, m), links separated by ';'")
+      ->required();
+  c->add_option("--convention", args->convention,
+                "gymnast (q = 0 hangs down) or chain (q = 0 upright)")
       ->capture_default_str();
   c->add_option("-o,--output", args->out, "output MJCF file")->required();
   c->add_option("--name", args->name, "model name (default: the file's stem)");
@@ -37,8 +40,8 @@ Command add_genmodel(CLI::App& app) {
     AtomicFile f(args->out);
     f.write(xml);
     f.commit();
-    std::fprintf(stderr, "genmodel: wrote %s (%zu links, %s convention)\n", args->out.c_str(), spec.links.size(),
-                 to_string(spec.convention));
+    std::fprintf(stderr, "genmodel: wrote %s (%zu links, %s convention)\n", args->out.c_str(),
+                 spec.links.size(), to_string(spec.convention));
     return 0;
   };
 }

@@ -17,7 +17,8 @@ Command add_run(CLI::App& app) {
     std::optional<double> duration;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* c = app.add_subcommand("run", "simulate a scenario headless: trajectory.csv, sections.csv, summary.json");
+  CLI::App* c = app.add_subcommand(
+      "run", "simulate a scenario headless: trajectory.csv, sections.csv, summary.json");
   c->add_option("scenario", args->scenario, "scenario (or robot) MJCF file")->required();
   c->add_option("--duration", args->duration, "simulated time [s] (run.duration)");
   c->add_option("--set", args->sets, "override a parameter, name=value (repeatable)");
@@ -29,11 +30,13 @@ Command add_run(CLI::App& app) {
     const std::string out = args->out.empty() ? "runs/" + scenario.name : args->out;
     RunFiles files(out, scenario.chain.n, scenario.model->nu);
     std::fprintf(stderr, "run: %s, controller %s, %g s, out %s\n", scenario.path.c_str(),
-                 scenario.params.text("controller").c_str(), scenario.params.number("run.duration"), out.c_str());
-    const RunResult result = run_scenario(scenario, files, [](double t, double duration, long sections) {
-      progress_line(fmt::format("run: t = {:.1f} / {:.1f} s ({:.0f}%), {} sections", t, duration,
-                                100 * t / duration, sections));
-    });
+                 scenario.params.text("controller").c_str(), scenario.params.number("run.duration"),
+                 out.c_str());
+    const RunResult result =
+        run_scenario(scenario, files, [](double t, double duration, long sections) {
+          progress_line(fmt::format("run: t = {:.1f} / {:.1f} s ({:.0f}%), {} sections", t,
+                                    duration, 100 * t / duration, sections));
+        });
     progress_done();
     const nlohmann::json summary = summary_json(scenario, result);
     files.commit(summary);

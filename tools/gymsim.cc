@@ -1,11 +1,11 @@
 // gymsim: simulation and control of underactuated link chains on MuJoCo.
 // Parses the command line, runs one subcommand, turns every error into one line
 // on stderr and a non-zero exit.
+#include <unistd.h>
 #include <cstdio>
 #include <exception>
 #include <map>
 #include <string>
-#include <unistd.h>
 
 #include "tools/commands.h"
 
@@ -27,7 +27,8 @@ void progress_done() {
 
 int main(int argc, char** argv) {
   using namespace gymsim::tools;
-  CLI::App app{"gymsim: simulation and control of underactuated link chains (MuJoCo 2.2)", "gymsim"};
+  CLI::App app{"gymsim: simulation and control of underactuated link chains (MuJoCo 2.2)",
+               "gymsim"};
   app.require_subcommand(1);
   std::map<CLI::App*, Command> commands;
   auto add = [&](Command (*adder)(CLI::App&)) {
