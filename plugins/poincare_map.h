@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 
 #include "plugins/simulator.h"
@@ -16,11 +17,17 @@ struct PoincareImage {
   double time = 0;  // return time T(x0) [s]
 };
 
+struct PoincareMapOptions {
+  double max_time = 20;  // no crossing by then: no image [s]
+  double min_time = 0;   // crossings before this are passed over (a start off the section) [s]
+  std::function<void(const Simulator&)> after_step;  // called after every step (variational route)
+};
+
 // Runs on `sim` (its section defines P). Returns nothing if the trajectory does
 // not come back within max_time or diverges. An empty u0 or tau = 0 means no pulse.
 std::optional<PoincareImage> poincare_map(Simulator& sim, const Eigen::VectorXd& qpos,
                                           const Eigen::VectorXd& qvel,
                                           const Eigen::VectorXd& u0 = {}, double tau = 0,
-                                          double max_time = 20);
+                                          const PoincareMapOptions& options = {});
 
 }  // namespace gymsim

@@ -111,6 +111,7 @@ StepStatus Simulator::step(double t_limit) {
     throw std::invalid_argument("Simulator::step: t_limit is not after the current time");
   const bool limited = h < dt_;
   save(pre_);
+  last_h_ = h;
   if (!advance(h)) {
     restore(pre_);
     return StepStatus::diverged;
@@ -153,6 +154,7 @@ void Simulator::locate(const Saved& pre, double h, double target) {
   double phi_lo = s * (pre.qpos[j] - target);  // < 0
   double phi_hi = phi_now();                   // >= 0, state at hi is in d_
   save(trial_);                                // best state on the far side so far
+  trial_.h = h;
   double x = lo + (hi - lo) * (-phi_lo) / (phi_hi - phi_lo);
   int it = 0;
   for (; it < kMaxLocateIterations && phi_hi > kSectionTolerance; ++it) {
@@ -164,6 +166,7 @@ void Simulator::locate(const Saved& pre, double h, double target) {
       hi = x;
       phi_hi = phi;
       save(trial_);
+      trial_.h = x;
     } else {
       lo = x;
       phi_lo = phi;
@@ -173,6 +176,7 @@ void Simulator::locate(const Saved& pre, double h, double target) {
     x = v > 0 ? x - phi / v : 0.5 * (lo + hi);
   }
   restore(trial_);
+  last_h_ = trial_.h;
   crossing_.iterations = it;
 }
 

@@ -65,6 +65,14 @@ class Simulator {
   StepStatus step(double t_limit = std::numeric_limits<double>::infinity());
 
   const Crossing& last_crossing() const { return crossing_; }
+
+  // The last step taken: its start state and the length actually integrated
+  // (the fractional length for a step ending on a limit or a crossing).
+  struct StepRecord {
+    double t0 = 0, h = 0;
+    Eigen::VectorXd qpos0, qvel0;
+  };
+  StepRecord last_step() const { return {pre_.t, last_h_, pre_.qpos, pre_.qvel}; }
   const std::string& divergence() const { return divergence_; }
 
   double time() const { return d_->time; }
@@ -82,8 +90,9 @@ class Simulator {
 
  private:
   struct Saved {
-    double t;
+    double t = 0;
     Eigen::VectorXd qpos, qvel;
+    double h = 0;  // length of the step that produced this state
   };
   void save(Saved& s) const;
   void restore(const Saved& s);
@@ -100,6 +109,7 @@ class Simulator {
   Crossing crossing_;
   std::string divergence_;
   long revolutions_ = 0;
+  double last_h_ = 0;
 };
 
 }  // namespace gymsim

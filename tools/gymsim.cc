@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   add(add_run);
   add(add_shoot);
   add(add_genmodel);
+  add(add_linearize);
 
   try {
     app.parse(argc, argv);

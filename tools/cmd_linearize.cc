@@ -1,0 +1,74 @@
+// gymsim linearize MODEL.xml --state x1,..,x2n [--tau S] [--full] [--threads N] [--variational]
+#include <Eigen/Eigenvalues>
+#include <iostream>
+
+#include "plugins/linearize.h"
+#include "plugins/scenario.h"
+#include "plugins/text.h"
+#include "tools/commands.h"
+
+namespace gymsim::tools {
+namespace {
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    std::vector<double> row(M.cols());
+    for (Eigen::Index c = 0; c < M.cols(); ++c) row[c] = M(r, c);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+nlohmann::json eigenvalues_json(const Eigen::MatrixXd& M) {
+  Eigen::EigenSolver<Eigen::MatrixXd> es(M, false);
+  std::vector<std::complex<double>> ev(es.eigenvalues().data(), es.eigenvalues().data() + M.rows());
+  std::sort(ev.begin(), ev.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
+  nlohmann::json out = nlohmann::json::array();
+  for (auto e : ev) out.push_back({e.real(), e.imag()});
+  return out;
+}
+
+Command add_linearize(CLI::App& app) {
+  struct Args {
+    std::string model, state;
+    LinearizeOptions options;
+    bool variational = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* c = app.add_subcommand("linearize", "finite-difference Jacobians A, B of the Poincare map");
+  c->add_option("model", args->model, "robot (or scenario) MJCF file")->required();
+  c->add_option("--state", args->state, "section state q1..qn,qd1..qdn (use --state=-3.14,...)")->required();
+  c->add_option("--tau", args->options.tau, "pulse length [s]")->capture_default_str();
+  c->add_flag("--full", args->options.full, "keep q1 (the paper's 2n coordinates) instead of 2n-1");
+  c->add_option("--threads", args->options.threads, "rollout threads (0: one per core)")->capture_default_str();
+  c->add_flag("--variational", args->variational, "also the variational A (mjd_transitionFD) and its difference");
+  return [args] {
+    const Scenario robot = load_scenario(args->model);
+    const std::vector<double> s = parse_numbers(args->state);
+    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
+    const Section section = robot.section();
+    const PoincareLinearization lin = linearize_poincare_map(robot.model.get(), section, x, args->options);
+    std::fprintf(stderr, "linearize: %s at section q%d = %g, tau = %g s, %s coordinates, T = %.6f s\n",
+                 robot.path.c_str(), section.joint + 1, section.level, args->options.tau,
+                 args->options.full ? "full" : "section", lin.return_time);
+    nlohmann::json j;
+    j["coordinates"] = lin.coords.names();
+    j["A"] = matrix_json(lin.A);
+    j["B"] = matrix_json(lin.B);
+    j["eigenvalues"] = eigenvalues_json(lin.A);
+    j["return_time"] = lin.return_time;
+    j["tau"] = args->options.tau;
+    if (args->variational) {
+      const Eigen::MatrixXd Av = variational_poincare_jacobian(robot.model.get(), section, x, args->options);
+      j["A_variational"] = matrix_json(Av);
+      j["relative_difference"] = (Av - lin.A).norm() / lin.A.norm();
+    }
+    std::cout << j.dump(2) << std::endl;
+    return 0;
+  };
+}
+
+}  // namespace gymsim::tools
