@@ -5,6 +5,7 @@ add_library(gymsim_plugins
   chain.cc
   control_binding.cc
   controller.cc
+  ddfc_controller.cc
   linearize.cc
   model_builder.cc
   mujoco_handles.cc

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "plugins/ddfc_controller.h"
+
 namespace gymsim {
 namespace {
 
@@ -21,6 +23,7 @@ class FreeMotion final : public Controller {
 std::unique_ptr<Controller> make_controller(const Scenario& scenario) {
   const std::string& name = scenario.params.text("controller");
   if (name == "none") return std::make_unique<FreeMotion>(scenario.model->nu);
+  if (name == "ddfc") return make_ddfc_controller(scenario);
   throw std::invalid_argument("controller '" + name + "' is not available");
 }
 

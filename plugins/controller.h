@@ -11,6 +11,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "plugins/scenario.h"
 #include "plugins/simulator.h"
@@ -21,6 +22,7 @@ struct Hold {
   Eigen::VectorXd u;                                       // actuator inputs (nu) [N m]
   double until = std::numeric_limits<double>::infinity();  // end of the hold [s]
   bool active = false;                                     // the law acted at this crossing
+  Eigen::VectorXd log;  // the controller's own sections.csv columns (log_names())
 };
 
 class Controller {
@@ -28,6 +30,8 @@ class Controller {
   virtual ~Controller() = default;
   virtual std::string name() const = 0;
   virtual Hold on_section(long k, const Crossing& x) = 0;
+  // names of the extra sections.csv columns each Hold fills (y1.., say)
+  virtual std::vector<std::string> log_names() const { return {}; }
   // extra summary keys (design, spectrum, ...)
   virtual nlohmann::json summary() const { return nlohmann::json::object(); }
 };

@@ -40,13 +40,15 @@ namespace {
 
 void check_on_section(const Section& section, const Eigen::VectorXd& x, int n) {
   if (x.size() != 2 * n) {
-    throw std::invalid_argument(fmt::format("the state needs {} values (q, qd), got {}", 2 * n, x.size()));
+    throw std::invalid_argument(
+        fmt::format("the state needs {} values (q, qd), got {}", 2 * n, x.size()));
   }
   if (!x.allFinite()) throw std::invalid_argument("the state has a non-finite entry");
   const double off = std::remainder(x[section.joint] - section.level, 2 * M_PI);
   if (std::abs(off) > 1e-9) {
-    throw std::invalid_argument(fmt::format("the state is not on the section (q{} = {}, level {} mod 2 pi)",
-                                            section.joint + 1, x[section.joint], section.level));
+    throw std::invalid_argument(
+        fmt::format("the state is not on the section (q{} = {}, level {} mod 2 pi)",
+                    section.joint + 1, x[section.joint], section.level));
   }
 }
 
@@ -67,7 +69,8 @@ Eigen::MatrixXd step_transition_jacobian(mjModel* m, mjData* d, const Eigen::Vec
       (c < n ? d->qpos[c] : d->qvel[c - n]) += sign * eps;
       mj_step(m, d);
       Eigen::VectorXd& out = sign > 0 ? plus : minus;
-      out << Eigen::Map<const Eigen::VectorXd>(d->qpos, n), Eigen::Map<const Eigen::VectorXd>(d->qvel, n);
+      out << Eigen::Map<const Eigen::VectorXd>(d->qpos, n),
+          Eigen::Map<const Eigen::VectorXd>(d->qvel, n);
     }
     J.col(c) = (plus - minus) / (2 * eps);
   }
@@ -76,7 +79,8 @@ Eigen::MatrixXd step_transition_jacobian(mjModel* m, mjData* d, const Eigen::Vec
 }
 
 PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& section,
-                                             const Eigen::VectorXd& x, const LinearizeOptions& opt) {
+                                             const Eigen::VectorXd& x,
+                                             const LinearizeOptions& opt) {
   const int n = m->nq, nu = m->nu;
   check_on_section(section, x, n);
   if (!(opt.tau >= 0) || !(opt.state_step > 0) || !(opt.input_step > 0)) {
@@ -118,7 +122,9 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
         PoincareMapOptions o = map_options;
         o.min_time = 0.01;  // the first crossing is at least this far away for any real swing
         auto image = poincare_map(*sim, start.head(n), start.tail(n), u, opt.tau, o);
-        if (!image) throw std::runtime_error(fmt::format("linearize: rollout {} did not return to the section", r));
+        if (!image)
+          throw std::runtime_error(
+              fmt::format("linearize: rollout {} did not return to the section", r));
         Eigen::VectorXd xi(2 * n);
         xi << image->x.qpos, image->x.qvel;
         images[r] = xi;
@@ -142,7 +148,8 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
 }
 
 Eigen::MatrixXd variational_poincare_jacobian(const mjModel* m, const Section& section,
-                                              const Eigen::VectorXd& x, const LinearizeOptions& opt) {
+                                              const Eigen::VectorXd& x,
+                                              const LinearizeOptions& opt) {
   const int n = m->nq;
   check_on_section(section, x, n);
   // the per-step Jacobians need a model whose timestep can be set to each step's length
@@ -156,11 +163,13 @@ Eigen::MatrixXd variational_poincare_jacobian(const mjModel* m, const Section& s
   o.min_time = 0.01;
   o.after_step = [&](const Simulator& s) {
     const Simulator::StepRecord step = s.last_step();
-    phi = step_transition_jacobian(fd_model.get(), fd_data.get(), step.qpos0, step.qvel0, step.h) * phi;
+    phi = step_transition_jacobian(fd_model.get(), fd_data.get(), step.qpos0, step.qvel0, step.h) *
+          phi;
   };
   const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(m->nu);
   auto image = poincare_map(sim, x.head(n), x.tail(n), u0, opt.tau, o);
-  if (!image) throw std::runtime_error("variational Jacobian: the orbit did not return to the section");
+  if (!image)
+    throw std::runtime_error("variational Jacobian: the orbit did not return to the section");
 
   // f = xdot at the image; correct for the return time (the image stays on g = q_j - level = 0)
   fd_model->opt.timestep = m->opt.timestep;

@@ -51,13 +51,13 @@ struct SectionCoordinates {
   int size() const { return full ? 2 * n : 2 * n - 1; }
   Eigen::VectorXd to_z(const Eigen::VectorXd& x) const;
   Eigen::VectorXd to_x(const Eigen::VectorXd& z) const;  // section joint set to the level
-  std::vector<std::string> names() const;                 // "q2", ..., "qd1", ...
+  std::vector<std::string> names() const;                // "q2", ..., "qd1", ...
 };
 
 struct PoincareLinearization {
   SectionCoordinates coords;
-  Eigen::VectorXd x;     // the state linearized at, (q, qd)
-  Eigen::VectorXd image; // P(x, 0) as a full state
+  Eigen::VectorXd x;      // the state linearized at, (q, qd)
+  Eigen::VectorXd image;  // P(x, 0) as a full state
   double return_time = 0;
   Eigen::MatrixXd A, B;  // in section coordinates
 };

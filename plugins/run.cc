@@ -18,6 +18,7 @@ RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& 
   sim.set_state(0.0, scenario.initial_qpos(), scenario.initial_qvel());
   std::unique_ptr<Controller> controller = make_controller(scenario);
   const int nu = scenario.model->nu;
+  sink.begin(controller->log_names());
 
   RunResult r;
   r.energy_start = sim.energy();
@@ -64,6 +65,7 @@ RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& 
       hold_until = hold.until;
       rec.u = u;
       rec.active = hold.active;
+      rec.log = hold.log;
       r.max_abs_u = std::max(r.max_abs_u, u.size() ? u.cwiseAbs().maxCoeff() : 0.0);
       r.step_norm = rec.step_norm;
       r.fixed_point = state;

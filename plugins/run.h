@@ -20,11 +20,14 @@ struct SectionRecord {
   Eigen::VectorXd u;           // input held from this crossing on [N m]
   double step_norm = 0;        // |x(k) - x(k-1)| over (q, qd); NaN for k = 1
   bool active = false;         // the control law acted
+  Eigen::VectorXd log;         // the controller's extra columns (Controller::log_names())
 };
 
 class RunSink {
  public:
   virtual ~RunSink() = default;
+  // before the first sample: the names of the controller's extra section columns
+  virtual void begin(const std::vector<std::string>& section_log_names) { (void)section_log_names; }
   // a trajectory sample: time, state (section joint as simulated, see revolutions), input
   virtual void sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
                       const Eigen::VectorXd& u, long revolutions) = 0;

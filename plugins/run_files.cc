@@ -22,14 +22,19 @@ void append(std::string& line, const Eigen::VectorXd& v) {
 
 }  // namespace
 
-RunFiles::RunFiles(const std::string& dir, int n, int nu) : dir_(dir) {
+RunFiles::RunFiles(const std::string& dir, int n, int nu) : dir_(dir), n_(n), nu_(nu) {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("cannot create " + dir_ + ": " + ec.message());
   trajectory_ = std::make_unique<AtomicFile>(dir_ + "/trajectory.csv");
   sections_ = std::make_unique<AtomicFile>(dir_ + "/sections.csv");
-  trajectory_->write(header("t", n, nu) + ",revolutions\n");
-  sections_->write(header("k,t", n, nu) + ",step_norm,active\n");
+}
+
+void RunFiles::begin(const std::vector<std::string>& section_log_names) {
+  trajectory_->write(header("t", n_, nu_) + ",revolutions\n");
+  std::string extra;
+  for (const std::string& name : section_log_names) extra += "," + name;
+  sections_->write(header("k,t", n_, nu_) + ",step_norm,active" + extra + "\n");
 }
 
 void RunFiles::sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
@@ -50,10 +55,18 @@ void RunFiles::section(const SectionRecord& r) {
   append(line_, r.qvel);
   append(line_, r.u);
   if (std::isfinite(r.step_norm)) {
-    fmt::format_to(std::back_inserter(line_), ",{},{}\n", r.step_norm, r.active ? 1 : 0);
+    fmt::format_to(std::back_inserter(line_), ",{},{}", r.step_norm, r.active ? 1 : 0);
   } else {
-    fmt::format_to(std::back_inserter(line_), ",,{}\n", r.active ? 1 : 0);
+    fmt::format_to(std::back_inserter(line_), ",,{}", r.active ? 1 : 0);
   }
+  for (Eigen::Index i = 0; i < r.log.size(); ++i) {
+    if (std::isfinite(r.log[i])) {
+      fmt::format_to(std::back_inserter(line_), ",{}", r.log[i]);
+    } else {
+      line_ += ",";
+    }
+  }
+  line_ += "\n";
   sections_->write(line_);
 }
 

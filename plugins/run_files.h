@@ -15,6 +15,7 @@ class RunFiles final : public RunSink {
   // Creates DIR if needed; throws std::runtime_error if it cannot write there.
   RunFiles(const std::string& dir, int n, int nu);
 
+  void begin(const std::vector<std::string>& section_log_names) override;
   void sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
               const Eigen::VectorXd& u, long revolutions) override;
   void section(const SectionRecord& record) override;
@@ -24,6 +25,7 @@ class RunFiles final : public RunSink {
 
  private:
   std::string dir_;
+  int n_, nu_;
   std::unique_ptr<AtomicFile> trajectory_, sections_;
   std::string line_;
 };

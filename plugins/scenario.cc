@@ -71,6 +71,7 @@ Scenario load_robot(const std::string& path) {
     throw std::invalid_argument(path + ": " + e.what());
   }
   read_keyframe(s.model.get(), s.params);
+  s.params.set_length("ddfc.orbit_guess", s.chain.n - 1);
   return s;
 }
 

@@ -29,21 +29,27 @@ Orbit orbit(const char* model, double qd1, double qd2, double qd3) {
   return o;
 }
 
-double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
+double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).norm() / b.norm();
+}
 
 const Section kHandstand{0, -M_PI, 1};
 
 TEST(Linearize, FiniteDifferencesAgreeWithTheVariationalRoute) {
   // both routes carry ~1e-9..1e-8 relative error for case I and GRM-II (FD
   // rounding over the crossing location, per-step differences compounded over
-  // ~700 steps); for case II (multiplier ~2, joint rates ~19 rad/s) the
+  // ~700 steps); for case II (joint rates ~19 rad/s) the
   // variational product has a floor of 1e-6 that does not move when the FD step
   // goes from 1e-5 to 1e-6. Both bounds are well inside the 1e-4.
-  const std::vector<std::pair<Orbit, double>> cases = {
-      {orbit("gymnast-grm1.xml", 7.483, -0.278, 4.383), 1e-6},
-      {orbit("gymnast-grm1.xml", 0.763, 18.886, -17.648), 1e-5},
-      {orbit("gymnast-grm2.xml", 4.525, 8.8, -6.8), 1e-6}};
-  for (const auto& [o, tolerance] : cases) {
+  struct Case {
+    const char* model;
+    double qd1, qd2, qd3, tolerance;
+  };
+  for (const Case& c : {Case{"gymnast-grm1.xml", 7.483, -0.278, 4.383, 1e-6},
+                        Case{"gymnast-grm1.xml", 0.763, 18.886, -17.648, 1e-5},
+                        Case{"gymnast-grm2.xml", 4.525, 8.8, -6.8, 1e-6}}) {
+    const Orbit o = orbit(c.model, c.qd1, c.qd2, c.qd3);
+    const double tolerance = c.tolerance;
     const mjModel* m = o.robot.model.get();
     const PoincareLinearization lin = linearize_poincare_map(m, kHandstand, o.orbit.x0);
     const Eigen::MatrixXd Av = variational_poincare_jacobian(m, kHandstand, o.orbit.x0);
@@ -56,11 +62,14 @@ TEST(Linearize, FiniteDifferencesAgreeWithTheVariationalRoute) {
 TEST(Linearize, HalvingTheStepsChangesLittle) {
   const Orbit o = orbit("gymnast-grm1.xml", 7.483, -0.278, 4.383);
   LinearizeOptions options;
-  const PoincareLinearization a = linearize_poincare_map(o.robot.model.get(), kHandstand, o.orbit.x0, options);
+  const PoincareLinearization a =
+      linearize_poincare_map(o.robot.model.get(), kHandstand, o.orbit.x0, options);
   options.state_step /= 2;
   options.input_step /= 2;
-  const PoincareLinearization b = linearize_poincare_map(o.robot.model.get(), kHandstand, o.orbit.x0, options);
-  std::printf("step halving: A changes %.3g, B changes %.3g (relative)\n", relative(b.A, a.A), relative(b.B, a.B));
+  const PoincareLinearization b =
+      linearize_poincare_map(o.robot.model.get(), kHandstand, o.orbit.x0, options);
+  std::printf("step halving: A changes %.3g, B changes %.3g (relative)\n", relative(b.A, a.A),
+              relative(b.B, a.B));
   EXPECT_LT(relative(b.A, a.A), 1e-5);
   EXPECT_LT(relative(b.B, a.B), 1e-5);
 }
@@ -129,7 +138,8 @@ TEST(Linearize, MjdTransitionFdIsOffUnderRk4InMujoco222) {
 
 TEST(Linearize, RejectsAStateOffTheSection) {
   const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
-  EXPECT_THROW(linearize_poincare_map(robot.model.get(), kHandstand, vec({-3.0, 0, 0, 7.483, -0.278, 4.383})),
+  EXPECT_THROW(linearize_poincare_map(robot.model.get(), kHandstand,
+                                      vec({-3.0, 0, 0, 7.483, -0.278, 4.383})),
                std::invalid_argument);
   EXPECT_THROW(linearize_poincare_map(robot.model.get(), kHandstand, vec({-M_PI, 0, 0, 7.483})),
                std::invalid_argument);

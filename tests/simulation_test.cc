@@ -56,7 +56,8 @@ struct OrbitCase {
 
 TEST(Simulation, PaperOrbitsReturnToTheHandstand) {
   // paper 1 eq. (38) and sec. 5.2: printed to 3-4 digits, so the return error is
-  // ~1e-3; case II's orbit is hyperbolic, so only one revolution is checked there
+  // ~1e-3, and the free motion near them is chaotic, so for case II and GRM-II
+  // (printed values further off) only one revolution is checked
   const std::vector<OrbitCase> cases = {
       {"gymnast-grm1.xml", vec({7.483, -0.278, 4.383}), 10, 2e-3},
       {"gymnast-grm1.xml", vec({0.763, 18.886, -17.648}), 1, 5e-3},
@@ -171,7 +172,7 @@ TEST(Shooting, FindsCaseIIAndGrm2FromTheirGuesses) {
                 orbit.x0[4], orbit.x0[5], orbit.period, orbit.residual);
     EXPECT_NEAR(orbit.x0[4], c.qd2, c.printed_offset);
     EXPECT_NEAR(orbit.x0[5], c.qd3, c.printed_offset);
-    // case II's orbit is hyperbolic (multiplier ~2), so the residual is larger
+    // case II runs with joint rates of ~19 rad/s, so its residual is larger
     EXPECT_LT(orbit.residual, 1e-5);
   }
 }

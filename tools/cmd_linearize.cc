@@ -38,20 +38,27 @@ Command add_linearize(CLI::App& app) {
     bool variational = false;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* c = app.add_subcommand("linearize", "finite-difference Jacobians A, B of the Poincare map");
+  CLI::App* c =
+      app.add_subcommand("linearize", "finite-difference Jacobians A, B of the Poincare map");
   c->add_option("model", args->model, "robot (or scenario) MJCF file")->required();
-  c->add_option("--state", args->state, "section state q1..qn,qd1..qdn (use --state=-3.14,...)")->required();
+  c->add_option("--state", args->state, "section state q1..qn,qd1..qdn (use --state=-3.14,...)")
+      ->required();
   c->add_option("--tau", args->options.tau, "pulse length [s]")->capture_default_str();
   c->add_flag("--full", args->options.full, "keep q1 (the paper's 2n coordinates) instead of 2n-1");
-  c->add_option("--threads", args->options.threads, "rollout threads (0: one per core)")->capture_default_str();
-  c->add_flag("--variational", args->variational, "also the variational A (mjd_transitionFD) and its difference");
+  c->add_option("--threads", args->options.threads, "rollout threads (0: one per core)")
+      ->capture_default_str();
+  c->add_flag("--variational", args->variational,
+              "also the variational A (mjd_transitionFD) and its difference");
   return [args] {
     const Scenario robot = load_scenario(args->model);
     const std::vector<double> s = parse_numbers(args->state);
-    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
+    const Eigen::VectorXd x =
+        Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
     const Section section = robot.section();
-    const PoincareLinearization lin = linearize_poincare_map(robot.model.get(), section, x, args->options);
-    std::fprintf(stderr, "linearize: %s at section q%d = %g, tau = %g s, %s coordinates, T = %.6f s\n",
+    const PoincareLinearization lin =
+        linearize_poincare_map(robot.model.get(), section, x, args->options);
+    std::fprintf(stderr,
+                 "linearize: %s at section q%d = %g, tau = %g s, %s coordinates, T = %.6f s\n",
                  robot.path.c_str(), section.joint + 1, section.level, args->options.tau,
                  args->options.full ? "full" : "section", lin.return_time);
     nlohmann::json j;
@@ -62,7 +69,8 @@ Command add_linearize(CLI::App& app) {
     j["return_time"] = lin.return_time;
     j["tau"] = args->options.tau;
     if (args->variational) {
-      const Eigen::MatrixXd Av = variational_poincare_jacobian(robot.model.get(), section, x, args->options);
+      const Eigen::MatrixXd Av =
+          variational_poincare_jacobian(robot.model.get(), section, x, args->options);
       j["A_variational"] = matrix_json(Av);
       j["relative_difference"] = (Av - lin.A).norm() / lin.A.norm();
     }
