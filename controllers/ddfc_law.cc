@@ -38,8 +38,9 @@ DdfcLawOutput DdfcLaw::step(const Eigen::VectorXd& x, DdfcLawState& state) const
     return out;
   }
   out.y = c_.mu * projection_ * (x - state.previous);  // eq. (24)
+  out.difference = (x - state.previous).norm();
   state.previous = x;
-  if (!(out.y.norm() < epsilon_)) {  // outside the capture region: off, and reset
+  if (!(out.difference < epsilon_)) {  // outside the capture region: off, and reset
     state.xhat.setZero();
     return out;
   }

@@ -2,7 +2,9 @@
 //
 //   y(k)     = mu * P (x(k) - x(k-1))          (P: projection onto the design
 //                                              coordinates; identity in the paper)
-//   if |y(k)| < epsilon:
+//   if |x(k) - x(k-1)| < epsilon:               (the paper's |y|: the capture test
+//                                              uses the whole difference, so epsilon
+//                                              means the same with or without P)
 //     u(k)     = Chat xhat(k) + Dhat y(k)
 //     xhat(k+1) = Ahat xhat(k) + Bhat y(k)
 //   else: u(k) = 0 and xhat(k+1) = 0
@@ -24,8 +26,9 @@ struct DdfcLawState {
 };
 
 struct DdfcLawOutput {
-  Eigen::VectorXd u;  // input to hold [N m]
-  Eigen::VectorXd y;  // the law's y(k); empty at the first crossing
+  Eigen::VectorXd u;      // input to hold [N m]
+  Eigen::VectorXd y;      // the law's y(k); empty at the first crossing
+  double difference = 0;  // |x(k) - x(k-1)|, what epsilon is compared with
   bool active = false;
   bool saturated = false;
 };

@@ -11,7 +11,7 @@ namespace {
 
 struct Registry {
   std::shared_mutex mutex;
-  std::unordered_map<const mjData*, std::shared_ptr<const ControlLaw>> laws;
+  std::unordered_map<const mjData*, ControlLaw> laws;
 };
 
 Registry& registry() {
@@ -21,15 +21,12 @@ Registry& registry() {
 
 // the trampoline: dispatch to the law registered for d; leave ctrl alone otherwise
 void control_trampoline(const mjModel* /*m*/, mjData* d) {
-  std::shared_ptr<const ControlLaw> law;
-  {
-    Registry& r = registry();
-    std::shared_lock lock(r.mutex);
-    auto it = r.laws.find(d);
-    if (it == r.laws.end()) return;
-    law = it->second;
-  }
-  (*law)(d->time, d->qpos, d->qvel, d->ctrl);
+  // the law runs under the shared lock, so unregistering waits for calls in flight
+  Registry& r = registry();
+  std::shared_lock lock(r.mutex);
+  auto it = r.laws.find(d);
+  if (it == r.laws.end()) return;
+  it->second(d->time, d->qpos, d->qvel, d->ctrl);
 }
 
 }  // namespace
@@ -40,7 +37,7 @@ ControlBinding::ControlBinding(const mjData* d, ControlLaw law) : d_(d) {
   std::call_once(once, [] { mjcb_control = control_trampoline; });
   Registry& r = registry();
   std::unique_lock lock(r.mutex);
-  if (!r.laws.emplace(d, std::make_shared<const ControlLaw>(std::move(law))).second) {
+  if (!r.laws.emplace(d, std::move(law)).second) {
     throw std::logic_error("ControlBinding: this mjData already has a control law");
   }
 }

@@ -58,7 +58,18 @@ void design_paper(DdfcDesign& d) {
   PolePlacementOptions o;
   o.allow_uncontrollable = true;
   PolePlacementReport report;
-  const Eigen::MatrixXd Khat = place_poles(d.A, d.B, s.poles, o, &report);
+  Eigen::MatrixXd Khat;
+  try {
+    Khat = place_poles(d.A, d.B, s.poles, o, &report);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format(
+        "ddfc.design=paper cannot place these poles: in the paper's {} coordinates the q1 mode "
+        "(eigenvalue 0, a zero row of A) is uncontrollable, so only {} modes can move, and "
+        "conjugate "
+        "pairs alone cannot fill an odd number; list a real pole too, or use ddfc.design=projected "
+        "({})",
+        d.A.rows(), d.A.rows() - 1, e.what()));
+  }
   if (report.num_uncontrollable > 0) {
     d.notes.push_back(
         fmt::format("{} mode(s) uncontrollable and left in place (the q1 row of A is zero); "
@@ -74,18 +85,24 @@ void design_paper(DdfcDesign& d) {
                       (I - d.A).jacobiSvd().singularValues().tail(1)(0)));
 }
 
-void design_projected(DdfcDesign& d) {
+// gains and controller on the split system already in d.A, d.B (ddfc.gains)
+void design_gains(DdfcDesign& d) {
   const DdfcSettings& s = d.settings;
-  const FamilySplit split = split_family_mode(d.lin.A, d.lin.B, 1.0);
-  d.family_eigenvalue = split.eigenvalue;
-  d.A = split.Ar;
-  d.B = split.Br;
-  d.projection = split.Wt;
   const Eigen::Index dim = d.A.rows();
-  d.notes.push_back(
-      fmt::format("family eigenvalue {:.9f} split off (condition {:.3g}); design on {} coordinates",
-                  split.eigenvalue, split.condition, dim));
-  if (s.gains == "lqr") {
+  if (s.gains == "radial") {
+    // the open-loop multipliers moved radially to |z| = radius: the requested decay
+    // rate with the least change of the spectrum, hence small gains
+    const Eigen::VectorXcd open = Eigen::EigenSolver<Eigen::MatrixXd>(d.A, false).eigenvalues();
+    Eigen::VectorXcd poles = open;
+    for (Eigen::Index i = 0; i < open.size(); ++i) {
+      if (std::abs(open[i]) > s.radius) poles[i] = open[i] * (s.radius / std::abs(open[i]));
+    }
+    d.K = place_poles(d.A, d.B, poles);
+    d.notes.push_back(
+        fmt::format("gains by pole placement (SLICOT SB01BD), the open-loop multipliers "
+                    "moved radially to modulus {}",
+                    s.radius));
+  } else if (s.gains == "lqr") {
     const LqrResult lqr = discrete_lqr(d.A, d.B, s.lqr_q * Eigen::MatrixXd::Identity(dim, dim),
                                        s.lqr_r * Eigen::MatrixXd::Identity(d.B.cols(), d.B.cols()));
     d.K = lqr.K;
@@ -114,6 +131,18 @@ void design_projected(DdfcDesign& d) {
   d.controller = ddfc_general(d.A, d.B, d.K, s.mu);
 }
 
+void design_projected(DdfcDesign& d) {
+  const FamilySplit split = split_family_mode(d.lin.A, d.lin.B, 1.0);
+  d.family_eigenvalue = split.eigenvalue;
+  d.A = split.Ar;
+  d.B = split.Br;
+  d.projection = split.Wt;
+  d.notes.push_back(
+      fmt::format("family eigenvalue {:.9f} split off (condition {:.3g}); design on {} coordinates",
+                  split.eigenvalue, split.condition, d.A.rows()));
+  design_gains(d);
+}
+
 }  // namespace
 
 DdfcSettings DdfcSettings::from(const Scenario& sc) {
@@ -127,6 +156,7 @@ DdfcSettings DdfcSettings::from(const Scenario& sc) {
   s.u_max = p.number("ddfc.u_max");
   s.lqr_q = p.number("ddfc.lqr_q");
   s.lqr_r = p.number("ddfc.lqr_r");
+  s.radius = p.number("ddfc.radius");
   s.force = p.integer("ddfc.force") != 0;
   if (p.is_set("ddfc.poles")) {
     const std::vector<double>& v = p.vector("ddfc.poles");
@@ -207,7 +237,7 @@ class DdfcRuntime final : public Controller {
     std::vector<std::string> names;
     for (Eigen::Index i = 0; i < design_.projection.rows(); ++i)
       names.push_back(fmt::format("y{}", i + 1));
-    names.push_back("y_norm");
+    names.push_back("difference");
     return names;
   }
 
@@ -223,7 +253,7 @@ class DdfcRuntime final : public Controller {
                                       std::numeric_limits<double>::quiet_NaN());
     if (out.y.size()) {
       h.log.head(out.y.size()) = out.y;
-      h.log[out.y.size()] = out.y.norm();
+      h.log[out.y.size()] = out.difference;
     }
     if (out.active) {
       if (!(first_active_ >= 0)) first_active_ = x.t;
@@ -263,8 +293,104 @@ std::unique_ptr<Controller> make_ddfc_controller(const Scenario& scenario, DdfcD
   return std::make_unique<DdfcRuntime>(std::move(design));
 }
 
+namespace {
+
+// ddfc.design = auto: candidate gains, each checked by the nonlinear closed loop
+DdfcDesign auto_design(const Scenario& scenario, const DdfcSettings& user) {
+  const mjModel* m = scenario.model.get();
+  const Section section = scenario.section();
+  const int n = scenario.chain.n;
+  struct Candidate {
+    std::string gains;
+    double value;  // radius or R
+    double epsilon;
+  };
+  std::vector<Candidate> candidates;
+  for (double eps : {0.5, 1.0, 2.0}) {
+    for (double r : {0.8, 0.9}) candidates.push_back({"radial", r, eps});
+    for (double R : {1e-4, 1e-6}) candidates.push_back({"lqr", R, eps});
+  }
+  ClosedLoopSettings check;
+  check.duration = scenario.params.number("run.duration");
+  check.log_dt = 0;
+  check.converge_tol = 1e-8;
+  check.stop_when_converged = true;
+
+  std::optional<DdfcDesign> best;
+  double best_time = INFINITY, best_u = INFINITY;
+  std::vector<std::string> tried;
+  // the orbit and A, B do not depend on the candidate: design once, then swap gains
+  DdfcSettings base = user;
+  base.design = "projected";
+  base.gains = "radial";
+  const DdfcDesign first = design_ddfc(m, scenario.chain, section, base);
+  for (const Candidate& c : candidates) {
+    DdfcSettings s = base;
+    s.gains = c.gains;
+    s.epsilon = c.epsilon;
+    (c.gains == "radial" ? s.radius : s.lqr_r) = c.value;
+    DdfcDesign d = first;
+    d.settings = s;
+    d.notes = {first.notes.front()};
+    try {
+      design_gains(d);
+      finish_spectrum(d);
+    } catch (const std::exception& e) {
+      tried.push_back(
+          fmt::format("{} {} eps {}: design failed ({})", c.gains, c.value, c.epsilon, e.what()));
+      continue;
+    }
+    // starts: 0.01 off the orbit in every component but q1, and the scenario's own
+    Eigen::VectorXd off = d.orbit.x0;
+    off.tail(2 * n - 1).array() += 0.01;
+    double t_total = 0, u_max = 0;
+    bool ok = d.schur;
+    for (int start = 0; start < 2 && ok; ++start) {
+      const Eigen::VectorXd q0 =
+          start == 0 ? Eigen::VectorXd(off.head(n)) : scenario.initial_qpos();
+      const Eigen::VectorXd qd0 =
+          start == 0 ? Eigen::VectorXd(off.tail(n)) : scenario.initial_qvel();
+      auto controller = make_ddfc_controller(scenario, d);
+      NullSink sink;
+      const RunResult r = run_closed_loop(m, section, q0, qd0, *controller, check, sink);
+      ok = r.status == "ok" && r.t_converged >= 0;
+      t_total = std::max(t_total, r.t_converged);
+      u_max = std::max(u_max, r.max_abs_u);
+    }
+    tried.push_back(
+        ok ? fmt::format("{} {} eps {}: converges by {:.1f} s, max |u| {:.0f} N m", c.gains,
+                         c.value, c.epsilon, t_total, u_max)
+           : fmt::format("{} {} eps {}: does not converge", c.gains, c.value, c.epsilon));
+    std::fprintf(stderr, "ddfc auto: %s\n", tried.back().c_str());
+    if (ok && (t_total < best_time - 1e-9 || (t_total < best_time + 1e-9 && u_max < best_u))) {
+      best = d;
+      best_time = t_total;
+      best_u = u_max;
+    }
+  }
+  if (!best) {
+    std::string all;
+    for (const auto& t : tried) all += (all.empty() ? "" : "; ") + t;
+    throw std::runtime_error("ddfc auto: no candidate design converges (" + all + ")");
+  }
+  best->settings.design = "auto";
+  best->notes.push_back(
+      fmt::format("auto: chose {} (epsilon {}) as the fastest of the candidates that converge both "
+                  "from 0.01 off the "
+                  "orbit and from the scenario's initial state",
+                  best->settings.gains == "radial"
+                      ? fmt::format("radial gains, radius {}", best->settings.radius)
+                      : fmt::format("LQR gains, R = {} I", best->settings.lqr_r),
+                  best->settings.epsilon));
+  for (const auto& t : tried) best->notes.push_back("auto tried: " + t);
+  return *best;
+}
+
+}  // namespace
+
 std::unique_ptr<Controller> make_ddfc_controller(const Scenario& scenario) {
   const DdfcSettings s = DdfcSettings::from(scenario);
+  if (s.design == "auto") return make_ddfc_controller(scenario, auto_design(scenario, s));
   return make_ddfc_controller(
       scenario, design_ddfc(scenario.model.get(), scenario.chain, scenario.section(), s));
 }

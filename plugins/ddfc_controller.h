@@ -11,8 +11,9 @@
 //              A_c keeps an eigenvalue 1, so the design is refused unless forced.
 //   projected  2n-1 section coordinates (q1 dropped), the family direction split
 //              off (controllers/ddfc.h, split_family_mode), gains on the 2n-2
-//              dimensional rest by pole placement (the first 2n-2 of ddfc.poles)
-//              or discrete LQR, and the corrected controller ddfc_general, whose
+//              dimensional rest by pole placement (the first 2n-2 of ddfc.poles),
+//              by moving the open-loop multipliers radially to ddfc.radius, or by
+//              discrete LQR, and the corrected controller ddfc_general, whose
 //              eig(A_c) = eig(Ar + Br K) U {0}. The run settles on a nearby member
 //              of the family.
 //   auto       projected with LQR gains, for robots the paper never saw: tries a
@@ -38,12 +39,13 @@ namespace gymsim {
 
 struct DdfcSettings {
   std::string design = "projected";            // paper | projected | auto
-  std::string gains = "poles";                 // poles | lqr (projected only)
+  std::string gains = "poles";                 // poles | radial | lqr (projected only)
   double mu = 1;                               // sign of the delayed difference, +1 or -1
   double epsilon = 1;                          // capture radius on |y|
   double tau = 0.005;                          // pulse length [s]
   double u_max = 0;                            // input limit [N m] (0: none)
   double lqr_q = 1, lqr_r = 1e-6;              // LQR weights Q = q I, R = r I
+  double radius = 0.8;                         // radial: modulus the multipliers move to
   Eigen::VectorXcd poles;                      // requested poles (may be empty for lqr/auto)
   double orbit_qd1 = 0;                        // qd1 of the design orbit at the handstand [rad/s]
   std::optional<Eigen::VectorXd> orbit_guess;  // qd2..qdn for the shooting

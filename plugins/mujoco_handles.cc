@@ -27,11 +27,15 @@ void on_mujoco_error(const char* msg) {
   std::exit(2);
 }
 
-void on_mujoco_warning(const char* msg) {
-  std::fprintf(stderr, "gymsim: mujoco warning: %s\n", one_line(msg).c_str());
-}
+thread_local std::string last_warning;
+
+// warnings (an unstable simulation, say) are kept, not printed: the Simulator
+// turns the condition into its own one-line message and status
+void on_mujoco_warning(const char* msg) { last_warning = one_line(msg); }
 
 }  // namespace
+
+std::string last_mujoco_warning() { return last_warning; }
 
 void install_mujoco_handlers() {
   static std::once_flag once;

@@ -32,9 +32,12 @@ ModelPtr copy_model(const mjModel* m);
 
 DataPtr make_data(const mjModel* m);
 
-// Installs MuJoCo error/warning handlers that print one line on stderr (and,
-// for errors, exit with status 2: MuJoCo's error handler must not return).
-// Idempotent and thread-safe.
+// Installs MuJoCo's handlers: an error prints one line on stderr and exits with
+// status 2 (MuJoCo's error handler must not return); a warning is kept, per
+// thread, for last_mujoco_warning(). Idempotent and thread-safe.
 void install_mujoco_handlers();
+
+// The last MuJoCo warning raised on this thread ("" if none).
+std::string last_mujoco_warning();
 
 }  // namespace gymsim

@@ -6,19 +6,35 @@
 namespace gymsim {
 
 RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& progress) {
+  std::unique_ptr<Controller> controller = make_controller(scenario);
+  return run_scenario(scenario, *controller, sink, progress);
+}
+
+RunResult run_scenario(const Scenario& scenario, Controller& controller, RunSink& sink,
+                       const Progress& progress) {
+  ClosedLoopSettings settings;
+  settings.duration = scenario.params.number("run.duration");
+  settings.log_dt = scenario.params.number("run.log_dt");
+  settings.converge_tol = scenario.params.number("run.converge_tol");
+  return run_closed_loop(scenario.model.get(), scenario.section(), scenario.initial_qpos(),
+                         scenario.initial_qvel(), controller, settings, sink, progress);
+}
+
+RunResult run_closed_loop(const mjModel* model, const Section& section,
+                          const Eigen::VectorXd& qpos0, const Eigen::VectorXd& qvel0,
+                          Controller& controller, const ClosedLoopSettings& settings, RunSink& sink,
+                          const Progress& progress) {
   using Clock = std::chrono::steady_clock;
   const auto wall_start = Clock::now();
   auto last_report = wall_start;
+  const double duration = settings.duration;
+  const double log_dt = settings.log_dt;
+  const double tol = settings.converge_tol;
 
-  const double duration = scenario.params.number("run.duration");
-  const double log_dt = scenario.params.number("run.log_dt");
-  const double tol = scenario.params.number("run.converge_tol");
-
-  Simulator sim(scenario.model.get(), scenario.section());
-  sim.set_state(0.0, scenario.initial_qpos(), scenario.initial_qvel());
-  std::unique_ptr<Controller> controller = make_controller(scenario);
-  const int nu = scenario.model->nu;
-  sink.begin(controller->log_names());
+  Simulator sim(model, section);
+  sim.set_state(0.0, qpos0, qvel0);
+  const int nu = model->nu;
+  sink.begin(controller.log_names());
 
   RunResult r;
   r.energy_start = sim.energy();
@@ -59,7 +75,7 @@ RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& 
       rec.step_norm =
           previous.size() ? (state - previous).norm() : std::numeric_limits<double>::quiet_NaN();
       previous = state;
-      Hold hold = controller->on_section(rec.k, x);
+      Hold hold = controller.on_section(rec.k, x);
       u = hold.u;
       sim.set_ctrl(u);
       hold_until = hold.until;
@@ -68,9 +84,15 @@ RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& 
       rec.log = hold.log;
       r.max_abs_u = std::max(r.max_abs_u, u.size() ? u.cwiseAbs().maxCoeff() : 0.0);
       r.step_norm = rec.step_norm;
+      if (rec.step_norm < tol) {
+        if (!(r.t_converged >= 0)) r.t_converged = rec.t;
+      } else {
+        r.t_converged = -1;
+      }
       r.fixed_point = state;
       sink.section(rec);
       log_sample(true);
+      if (settings.stop_when_converged && r.t_converged >= 0) break;
     } else {
       log_sample(false);
     }
@@ -86,7 +108,7 @@ RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& 
   r.revolutions = sim.revolutions();
   r.energy_end = sim.energy();
   r.converged = r.status == "ok" && std::isfinite(r.step_norm) && r.step_norm < tol;
-  r.controller = controller->summary();
+  r.controller = controller.summary();
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   return r;
 }
@@ -110,6 +132,8 @@ nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
                                r.fixed_point.data(), r.fixed_point.data() + r.fixed_point.size()))
                          : nlohmann::json(nullptr);
   j["step_norm"] = num(r.step_norm);
+  j["time_to_converge"] =
+      r.t_converged >= 0 ? nlohmann::json(r.t_converged) : nlohmann::json(nullptr);
   j["max_abs_u"] = r.max_abs_u;
   j["energy_start"] = r.energy_start;
   j["energy_end"] = r.energy_end;

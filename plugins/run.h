@@ -43,7 +43,8 @@ struct RunResult {
   bool converged = false;       // step_norm below run.converge_tol at the last crossing
   Eigen::VectorXd fixed_point;  // last section state (q, qd); empty before any crossing
   double step_norm = std::numeric_limits<double>::quiet_NaN();
-  double max_abs_u = 0;                     // [N m]
+  double t_converged = -1;  // first crossing of the final run of step_norm < tol (-1: none)
+  double max_abs_u = 0;     // [N m]
   double energy_start = 0, energy_end = 0;  // [J]
   double wall_seconds = 0;
   nlohmann::json controller;  // the controller's own summary keys
@@ -53,6 +54,30 @@ struct RunResult {
 using Progress = std::function<void(double t, double duration, long sections)>;
 
 RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& progress = {});
+// The same with a controller made beforehand (make_controller(scenario)).
+RunResult run_scenario(const Scenario& scenario, Controller& controller, RunSink& sink,
+                       const Progress& progress = {});
+
+struct ClosedLoopSettings {
+  double duration = 10;              // simulated time [s]
+  double log_dt = 0.005;             // trajectory sample interval (0: every step) [s]
+  double converge_tol = 1e-6;        // step_norm below which the run counts as converged
+  bool stop_when_converged = false;  // end at the first crossing below converge_tol
+};
+
+// The loop behind run_scenario, for any controller and start (design checks, sweeps).
+RunResult run_closed_loop(const mjModel* model, const Section& section,
+                          const Eigen::VectorXd& qpos0, const Eigen::VectorXd& qvel0,
+                          Controller& controller, const ClosedLoopSettings& settings, RunSink& sink,
+                          const Progress& progress = {});
+
+// A sink that keeps nothing.
+class NullSink final : public RunSink {
+ public:
+  void sample(double, const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&,
+              long) override {}
+  void section(const SectionRecord&) override {}
+};
 
 // The summary.json object the contract names (scenario, controller, duration, ...).
 nlohmann::json summary_json(const Scenario& scenario, const RunResult& result);

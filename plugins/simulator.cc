@@ -40,9 +40,11 @@ Simulator::Simulator(const mjModel* model, const Section& section)
       section_(section),
       dt_(model->opt.timestep),
       u_hold_(Eigen::VectorXd::Zero(model->nu)) {
+  install_mujoco_handlers();
   if (section_.enabled) section_.validate(m_->nq);
   if (m_->nq != m_->nv)
     throw std::invalid_argument("Simulator: the model must have nq == nv (hinges only)");
+  bind_control_law(nullptr);
 }
 
 Simulator::~Simulator() = default;
@@ -72,7 +74,13 @@ void Simulator::set_ctrl(const Eigen::VectorXd& u) {
 
 void Simulator::bind_control_law(ControlLaw law) {
   binding_.reset();
-  if (law) binding_ = std::make_unique<ControlBinding>(d_.get(), std::move(law));
+  if (!law) {
+    // the default law: the committed held input (zero-order hold)
+    law = [this](double, const mjtNum*, const mjtNum*, mjtNum* ctrl) {
+      Eigen::Map<Eigen::VectorXd>(ctrl, m_->nu) = u_hold_;
+    };
+  }
+  binding_ = std::make_unique<ControlBinding>(d_.get(), std::move(law));
 }
 
 void Simulator::save(Saved& s) const {
@@ -88,14 +96,14 @@ void Simulator::restore(const Saved& s) {
 }
 
 bool Simulator::advance(double h) {
-  Eigen::Map<Eigen::VectorXd>(d_->ctrl, m_->nu) = u_hold_;
   const int warnings = warning_count(d_.get());
   m_->opt.timestep = h;
   mj_step(m_.get(), d_.get());
   m_->opt.timestep = dt_;
   // MuJoCo resets the data (and warns) when the state or acceleration goes bad
   if (warning_count(d_.get()) != warnings) {
-    divergence_ = "the state became non-finite or too large at t = " + std::to_string(d_->time);
+    divergence_ = "the state became non-finite or too large at t = " + std::to_string(d_->time) +
+                  " (MuJoCo: " + last_mujoco_warning() + ")";
     return false;
   }
   if (!qpos().allFinite() || !qvel().allFinite()) {

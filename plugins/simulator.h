@@ -52,10 +52,12 @@ class Simulator {
   // Sets the state; throws std::invalid_argument on a wrong size or a non-finite value.
   void set_state(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel);
 
-  // The held input (zero-order hold), used when no control law is bound.
+  // The held input (zero-order hold) that the default law applies. Inputs reach
+  // MuJoCo only through the mjcb_control trampoline (plugins/control_binding.h).
   void set_ctrl(const Eigen::VectorXd& u);
 
-  // Binds a law called at every RK4 stage through mjcb_control (nullptr unbinds).
+  // Binds a law called at every RK4 stage through mjcb_control; nullptr binds
+  // the default law, which applies the held input of set_ctrl().
   void bind_control_law(ControlLaw law);
 
   // One step of min(timestep, t_limit - t); if the trajectory crosses the

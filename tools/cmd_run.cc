@@ -28,12 +28,14 @@ Command add_run(CLI::App& app) {
     if (args->duration) sets.push_back(fmt::format("run.duration={}", *args->duration));
     const Scenario scenario = load_scenario(args->scenario, sets);
     const std::string out = args->out.empty() ? "runs/" + scenario.name : args->out;
+    // the controller's design (which may refuse) comes before any output
+    std::unique_ptr<Controller> controller = make_controller(scenario);
     RunFiles files(out, scenario.chain.n, scenario.model->nu);
     std::fprintf(stderr, "run: %s, controller %s, %g s, out %s\n", scenario.path.c_str(),
                  scenario.params.text("controller").c_str(), scenario.params.number("run.duration"),
                  out.c_str());
     const RunResult result =
-        run_scenario(scenario, files, [](double t, double duration, long sections) {
+        run_scenario(scenario, *controller, files, [](double t, double duration, long sections) {
           progress_line(fmt::format("run: t = {:.1f} / {:.1f} s ({:.0f}%), {} sections", t,
                                     duration, 100 * t / duration, sections));
         });

@@ -1,0 +1,196 @@
+// DDFC on the closed loop it promises: every shipped scenario's linear closed
+// loop is Schur, and the nonlinear runs converge.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <filesystem>
+#include <fstream>
+
+#include "controllers/pole_placement.h"
+#include "plugins/ddfc_controller.h"
+#include "plugins/model_builder.h"
+#include "plugins/periodic_orbit.h"
+#include "plugins/run.h"
+#include "tests/test_support.h"
+
+namespace gymsim {
+namespace {
+
+using testing::model_path;
+
+const char* kScenarios[] = {"scenarios/ddfc-grm1-case1.xml", "scenarios/ddfc-grm1-case2.xml",
+                            "scenarios/ddfc-grm2.xml"};
+
+// records the input seen at every step, to check where pulses start and end
+class InputLog final : public RunSink {
+ public:
+  void sample(double t, const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd& u,
+              long) override {
+    samples.emplace_back(t, u.cwiseAbs().maxCoeff());
+  }
+  void section(const SectionRecord& r) override { sections.push_back(r); }
+  std::vector<std::pair<double, double>> samples;
+  std::vector<SectionRecord> sections;
+};
+
+TEST(DdfcRun, EveryShippedScenarioIsSchur) {
+  for (const char* file : kScenarios) {
+    const Scenario sc = load_scenario(model_path(file));
+    const DdfcDesign d =
+        design_ddfc(sc.model.get(), sc.chain, sc.section(), DdfcSettings::from(sc));
+    std::printf("%s: spectral radius of A_c %.6f\n", file, d.spectral_radius);
+    EXPECT_TRUE(d.schur) << file;
+    EXPECT_LT(d.spectral_radius, 1.0) << file;
+    // eig(A_c) = eig(Ar + Br K) U {0 (2 dim times)}: nothing else crept in
+    const Eigen::VectorXcd placed =
+        Eigen::EigenSolver<Eigen::MatrixXd>(d.A + d.B * d.K, false).eigenvalues();
+    Eigen::VectorXcd expected = Eigen::VectorXcd::Zero(d.spectrum.size());
+    expected.head(placed.size()) = placed;
+    // the zero eigenvalue is defective (Jordan blocks of size 2), so its computed
+    // copies scatter by ~sqrt(eps |A_c|) ~ 1e-6
+    EXPECT_LT(spectrum_distance(d.spectrum, expected), 1e-5) << file;
+    // on all section coordinates the family eigenvalue 1 stays: the run settles on a
+    // nearby member of the family (DESIGN.md fact 2)
+    EXPECT_NEAR(d.spectrum_section.cwiseAbs().maxCoeff(), 1.0, 1e-6) << file;
+  }
+}
+
+TEST(DdfcRun, Grm2ConvergesWithinTwoMinutes) {
+  // paper 1, Table 4 with the paper's poles, mu, epsilon and tau
+  const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=120"});
+  NullSink sink;
+  const RunResult r = run_scenario(sc, sink);
+  std::printf(
+      "GRM-II: step_norm %.3g at t = %.1f s, first below 1e-6 at %.1f s, fixed point qd = (%.4f, "
+      "%.4f, %.4f), "
+      "max |u| %.0f N m\n",
+      r.step_norm, r.t_end, r.t_converged, r.fixed_point[3], r.fixed_point[4], r.fixed_point[5],
+      r.max_abs_u);
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.step_norm, 1e-6);
+  // it settles on a member of the design orbit's family, near the paper's (4.530, 8.811, -6.827)
+  EXPECT_NEAR(r.fixed_point[3], 4.53, 0.05);
+  EXPECT_NEAR(r.fixed_point[4], 8.81, 0.1);
+  EXPECT_NEAR(r.fixed_point[5], -6.83, 0.1);
+}
+
+TEST(DdfcRun, CaseIFromNearTheOrbitConverges) {
+  const Scenario plain = load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"));
+  ShootOptions shoot;
+  shoot.guess = testing::vec({-0.278, 4.383});
+  const PeriodicOrbit orbit = find_symmetric_orbit(plain.model.get(), plain.chain, 7.483, shoot);
+  Eigen::VectorXd x = orbit.x0;
+  x.tail(5).array() += 0.01;  // 0.01 off in every component but q1
+  const Scenario sc =
+      load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"),
+                    {fmt::format("initial.qpos={},{},{}", x[0], x[1], x[2]),
+                     fmt::format("initial.qvel={},{},{}", x[3], x[4], x[5]), "run.duration=100"});
+  InputLog log;
+  const RunResult r = run_scenario(sc, log);
+  std::printf("case I from 0.01 off: step_norm %.3g, below 1e-6 from %.1f s, max |u| %.1f N m\n",
+              r.step_norm, r.t_converged, r.max_abs_u);
+  EXPECT_TRUE(r.converged);
+  // the law acted at every crossing after the first (the start is inside epsilon)
+  ASSERT_GT(log.sections.size(), 10u);
+  EXPECT_FALSE(log.sections[0].active);
+  for (size_t k = 1; k < log.sections.size(); ++k) EXPECT_TRUE(log.sections[k].active) << k;
+}
+
+TEST(DdfcRun, PaperCasesFromTheirOwnInitialConditionsConverge) {
+  // the open goal of issue 3; the scenarios document what differs from Table 2
+  for (const char* file : {"scenarios/ddfc-grm1-case1.xml", "scenarios/ddfc-grm1-case2.xml"}) {
+    const Scenario sc = load_scenario(model_path(file));
+    NullSink sink;
+    const RunResult r = run_scenario(sc, sink);
+    std::printf(
+        "%s: step_norm %.3g, below 1e-6 from %.1f s, fixed point qd = (%.4f, %.4f, %.4f), max |u| "
+        "%.0f N m\n",
+        file, r.step_norm, r.t_converged, r.fixed_point[3], r.fixed_point[4], r.fixed_point[5],
+        r.max_abs_u);
+    EXPECT_TRUE(r.converged) << file;
+  }
+}
+
+TEST(DdfcRun, PulsesLastExactlyTau) {
+  const Scenario sc =
+      load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=20", "run.log_dt=0"});
+  InputLog log;
+  run_scenario(sc, log);
+  const double tau = sc.params.number("ddfc.tau");
+  int pulses = 0;
+  for (const SectionRecord& s : log.sections) {
+    if (!s.active || s.u.cwiseAbs().maxCoeff() == 0) continue;
+    ++pulses;
+    // a sample lands exactly on t_k + tau (the pulse ends on a fractional step) ...
+    bool end_found = false;
+    for (const auto& [t, u] : log.samples) {
+      if (t > s.t && t < s.t + tau - 1e-12) EXPECT_GT(u, 0) << "pulse off early at " << t;
+      if (std::abs(t - (s.t + tau)) < 1e-12) end_found = true;
+      // ... and after it the input is zero until the next crossing
+      if (t > s.t + tau + 1e-12 && t < s.t + 0.5) EXPECT_EQ(u, 0) << "pulse still on at " << t;
+    }
+    EXPECT_TRUE(end_found) << "no step ends at t_k + tau for the crossing at " << s.t;
+  }
+  EXPECT_GT(pulses, 5);
+}
+
+TEST(DdfcRun, ThePapersDesignIsRefusedWithAReason) {
+  const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"ddfc.design=paper"});
+  try {
+    make_controller(sc);
+    FAIL() << "the literal paper design should not be accepted";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    std::printf("paper design: %s\n", what.c_str());
+    EXPECT_NE(what.find("uncontrollable"), std::string::npos) << what;
+  }
+}
+
+TEST(DdfcRun, MuDoesNotChangeTheCorrectedLaw) {
+  // controllers/ddfc.h: in ddfc_general mu*Dhat and mu*Bhat do not depend on mu
+  const Scenario a =
+      load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=10", "ddfc.mu=1"});
+  const Scenario b =
+      load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=10", "ddfc.mu=-1"});
+  InputLog la, lb;
+  run_scenario(a, la);
+  run_scenario(b, lb);
+  ASSERT_EQ(la.sections.size(), lb.sections.size());
+  for (size_t k = 0; k < la.sections.size(); ++k) {
+    EXPECT_LT((la.sections[k].u - lb.sections[k].u).norm(), 1e-9 * (1 + la.sections[k].u.norm()));
+  }
+}
+
+TEST(DdfcRun, AutoDesignsForARobotThePaperNeverSaw) {
+  // a heavier, longer gymnast made by genmodel, and nothing else given (its
+  // symmetric giant swings exist at qd1 = 6 and 9 rad/s but not at 7.5 or 8)
+  ChainSpec spec;
+  spec.name = "other-gymnast";
+  spec.links = {{7.0, 0.25, 0.65, 0.32}, {38.0, 2.2, 0.65, 0.27}, {24.0, 1.9, 0.95, 0.41}};
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("gymsim_auto_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string robot = (dir / "robot.xml").string();
+  std::ofstream(robot) << chain_mjcf(spec);
+  const Scenario bare = load_robot(robot);
+  const PeriodicOrbit orbit = find_symmetric_orbit(bare.model.get(), bare.chain, 6.0);
+  Eigen::VectorXd x = orbit.x0;
+  x.tail(5).array() += 0.02;
+  const Scenario sc = load_scenario(
+      robot, {"controller=ddfc", "ddfc.design=auto", "ddfc.orbit_qd1=6", "run.duration=150",
+              fmt::format("initial.qpos={},{},{}", x[0], x[1], x[2]),
+              fmt::format("initial.qvel={},{},{}", x[3], x[4], x[5])});
+  NullSink sink;
+  const RunResult r = run_scenario(sc, sink);
+  std::filesystem::remove_all(dir);
+  std::printf("auto design: %s\n", r.controller["notes"].dump().c_str());
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.controller["design"], "auto");
+  EXPECT_TRUE(r.controller["schur"].get<bool>());
+}
+
+}  // namespace
+}  // namespace gymsim
