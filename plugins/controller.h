@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,26 @@ class Controller {
   virtual ~Controller() = default;
   virtual std::string name() const = 0;
   virtual Hold on_section(long k, const Crossing& x) = 0;
+
+  // Laws that act continuously (composite control) are sampled once per step:
+  // the loop calls on_step with the state at the start of each step and holds
+  // the input it returns over that step (zero-order hold at the model's timestep).
+  virtual bool samples_every_step() const { return false; }
+  virtual Eigen::VectorXd on_step(double t, const Eigen::VectorXd& qpos,
+                                  const Eigen::VectorXd& qvel) {
+    (void)t, (void)qpos, (void)qvel;
+    return {};
+  }
+  // Set when the law asks the loop to stop (a singular point, say): the reason.
+  virtual std::string stop_reason() const { return {}; }
+  // The law's own success criterion at the final state, if it has one (else the
+  // loop's: step_norm below run.converge_tol at the last crossing).
+  virtual std::optional<bool> converged(const Eigen::VectorXd& qpos,
+                                        const Eigen::VectorXd& qvel) const {
+    (void)qpos, (void)qvel;
+    return std::nullopt;
+  }
+
   // names of the extra sections.csv columns each Hold fills (y1.., say)
   virtual std::vector<std::string> log_names() const { return {}; }
   // extra summary keys (design, spectrum, ...)

@@ -51,6 +51,17 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
   log_sample(true);
 
   while (sim.time() < duration) {
+    if (controller.samples_every_step()) {  // committed between steps, held over the step
+      u = controller.on_step(sim.time(), sim.qpos(), sim.qvel());
+      const std::string stop = controller.stop_reason();
+      if (!stop.empty()) {
+        r.status = "stopped";
+        r.message = stop;
+        break;
+      }
+      sim.set_ctrl(u);
+      r.max_abs_u = std::max(r.max_abs_u, u.size() ? u.cwiseAbs().maxCoeff() : 0.0);
+    }
     const double limit = std::min(duration, hold_until);
     const StepStatus status = sim.step(limit);
     if (status == StepStatus::diverged) {
@@ -108,6 +119,11 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
   r.revolutions = sim.revolutions();
   r.energy_end = sim.energy();
   r.converged = r.status == "ok" && std::isfinite(r.step_norm) && r.step_norm < tol;
+  if (const std::optional<bool> own = controller.converged(sim.qpos(), sim.qvel())) {
+    r.converged = r.status == "ok" && *own;
+  }
+  r.final_state.resize(2 * model->nq);
+  r.final_state << sim.qpos(), sim.qvel();
   r.controller = controller.summary();
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   return r;
@@ -131,6 +147,8 @@ nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
                          ? nlohmann::json(std::vector<double>(
                                r.fixed_point.data(), r.fixed_point.data() + r.fixed_point.size()))
                          : nlohmann::json(nullptr);
+  j["final_state"] =
+      std::vector<double>(r.final_state.data(), r.final_state.data() + r.final_state.size());
   j["step_norm"] = num(r.step_norm);
   j["time_to_converge"] =
       r.t_converged >= 0 ? nlohmann::json(r.t_converged) : nlohmann::json(nullptr);

@@ -35,13 +35,14 @@ class RunSink {
 };
 
 struct RunResult {
-  std::string status = "ok";  // "ok" or "diverged"
+  std::string status = "ok";  // "ok", "diverged" or "stopped" (the law asked; see message)
   std::string message;        // why it stopped early
   double t_end = 0;
   long sections = 0;
   long revolutions = 0;
   bool converged = false;       // step_norm below run.converge_tol at the last crossing
   Eigen::VectorXd fixed_point;  // last section state (q, qd); empty before any crossing
+  Eigen::VectorXd final_state;  // (q, qd) at the end of the run
   double step_norm = std::numeric_limits<double>::quiet_NaN();
   double t_converged = -1;  // first crossing of the final run of step_norm < tol (-1: none)
   double max_abs_u = 0;     // [N m]
