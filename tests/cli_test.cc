@@ -127,6 +127,25 @@ TEST_F(Cli, ShootPrintsTheOrbit) {
   EXPECT_NEAR(j["period"].get<double>(), 0.700, 1e-3);
 }
 
+TEST_F(Cli, LinearizePrintsJacobiansAndEigenvalues) {
+  const std::string x =
+      "--state=-3.141592653589793,0,0,7.483,-0.2782233231022236,4.383192015319024";
+  const Result r =
+      gymsim("linearize " + model_path("gymnast-grm1.xml") + " " + x + " --variational");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["A"].size(), 5u);
+  EXPECT_EQ(j["A"][0].size(), 5u);
+  EXPECT_EQ(j["B"].size(), 5u);
+  EXPECT_EQ(j["B"][0].size(), 2u);
+  EXPECT_EQ(j["eigenvalues"].size(), 5u);
+  EXPECT_LT(j["relative_difference"].get<double>(), 1e-6);
+  const Result full =
+      gymsim("linearize " + model_path("gymnast-grm1.xml") + " " + x + " --full --tau 0.01");
+  ASSERT_EQ(full.code, 0) << full.err;
+  EXPECT_EQ(nlohmann::json::parse(full.out)["A"].size(), 6u);
+}
+
 TEST_F(Cli, DivergedRunSaysSoInTheSummary) {
   const fs::path out = dir_ / "run";
   const Result r = gymsim("run " + model_path("scenarios/free-grm1-case1.xml") +
@@ -202,6 +221,13 @@ TEST_F(Cli, BadShootAndGenmodelInputAreOneLineErrors) {
   expect_one_line_error("shoot " + grm1 + " --qd1 nan", "qd1");
   expect_one_line_error("shoot " + grm1 + " --qd1 7.483 --guess 1", "--guess needs 2 values");
   expect_one_line_error("shoot " + grm1 + " --qd1 7.483 --guess=1,x", "not a number");
+  expect_one_line_error("linearize " + grm1 + " --state=-3.14159,0,0,7.483", "needs 6 values");
+  expect_one_line_error("linearize " + grm1 + " --state=-3.0,0,0,7.483,-0.278,4.383",
+                        "not on the section");
+  expect_one_line_error("linearize " + grm1 + " --state=-3.141592653589793,0,0,nan,-0.278,4.383",
+                        "not a finite number");
+  expect_one_line_error(
+      "linearize " + grm1 + " --state=-3.141592653589793,0,0,7.483,-0.278,4.383 --tau -1", "tau");
   const std::string out = (dir_ / "robot.xml").string();
   expect_one_line_error("genmodel --links '1,0,1' -o " + out, "expected 4 numbers");
   expect_one_line_error("genmodel --links '1,0,1,0.5' -o " + out, "at least 2 links");
