@@ -6,6 +6,7 @@ add_library(gymsim_plugins
   control_binding.cc
   controller.cc
   ddfc_controller.cc
+  json_output.cc
   linearize.cc
   model_builder.cc
   mujoco_handles.cc

@@ -9,28 +9,11 @@
 #include "controllers/ddfc_law.h"
 #include "controllers/lqr.h"
 #include "controllers/pole_placement.h"
+#include "plugins/json_output.h"
 #include "plugins/run.h"
 
 namespace gymsim {
 namespace {
-
-nlohmann::json complex_json(const Eigen::VectorXcd& v) {
-  std::vector<std::complex<double>> e(v.data(), v.data() + v.size());
-  std::sort(e.begin(), e.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
-  nlohmann::json out = nlohmann::json::array();
-  for (auto z : e) out.push_back({z.real(), z.imag()});
-  return out;
-}
-
-nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < M.rows(); ++r) {
-    std::vector<double> row(M.cols());
-    for (Eigen::Index c = 0; c < M.cols(); ++c) row[c] = M(r, c);
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 // the controller acting on all section coordinates z: y = mu P (z - z_prev)
 DdfcController lifted(const DdfcController& c, const Eigen::MatrixXd& P) {
@@ -185,11 +168,10 @@ nlohmann::json DdfcDesign::to_json() const {
                 {"period", orbit.period},
                 {"residual", orbit.residual}};
   j["coordinates"] = lin.coords.names();
-  Eigen::EigenSolver<Eigen::MatrixXd> es(lin.A, false);
-  j["open_loop_eigenvalues"] = complex_json(es.eigenvalues());
+  j["open_loop_eigenvalues"] = eigenvalues_json(lin.A);
   j["K"] = matrix_json(K);
-  j["closed_loop_spectrum"] = complex_json(spectrum);
-  j["closed_loop_spectrum_section"] = complex_json(spectrum_section);
+  j["closed_loop_spectrum"] = spectrum_json(spectrum);
+  j["closed_loop_spectrum_section"] = spectrum_json(spectrum_section);
   j["spectral_radius"] = spectral_radius;
   j["schur"] = schur;
   j["notes"] = notes;

@@ -1,36 +1,14 @@
 // gymsim linearize MODEL.xml --state x1,..,x2n [--tau S] [--full] [--threads N] [--variational]
-#include <Eigen/Eigenvalues>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
+#include "plugins/json_output.h"
 #include "plugins/linearize.h"
 #include "plugins/scenario.h"
 #include "plugins/text.h"
 #include "tools/commands.h"
 
 namespace gymsim::tools {
-namespace {
-
-nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < M.rows(); ++r) {
-    std::vector<double> row(M.cols());
-    for (Eigen::Index c = 0; c < M.cols(); ++c) row[c] = M(r, c);
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-}  // namespace
-
-nlohmann::json eigenvalues_json(const Eigen::MatrixXd& M) {
-  Eigen::EigenSolver<Eigen::MatrixXd> es(M, false);
-  std::vector<std::complex<double>> ev(es.eigenvalues().data(), es.eigenvalues().data() + M.rows());
-  std::sort(ev.begin(), ev.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
-  nlohmann::json out = nlohmann::json::array();
-  for (auto e : ev) out.push_back({e.real(), e.imag()});
-  return out;
-}
-
 Command add_linearize(CLI::App& app) {
   struct Args {
     std::string model, state;

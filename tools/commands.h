@@ -3,9 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <Eigen/Core>
 #include <functional>
-#include <nlohmann/json.hpp>
 
 namespace gymsim::tools {
 
@@ -15,9 +13,6 @@ Command add_run(CLI::App& app);
 Command add_shoot(CLI::App& app);
 Command add_genmodel(CLI::App& app);
 Command add_linearize(CLI::App& app);
-
-// [[re, im], ...] sorted by modulus, largest first
-nlohmann::json eigenvalues_json(const Eigen::MatrixXd& M);
 
 // one-line progress on stderr, overwritten in place when stderr is a terminal
 void progress_line(const std::string& text);
