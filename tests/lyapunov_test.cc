@@ -1,0 +1,66 @@
+// Lyapunov spectrum: the QR core on a map with known exponents, and the free
+// gymnast's structure (a conservative flow: the exponents sum to zero in pairs).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "plugins/lyapunov.h"
+#include "plugins/scenario.h"
+#include "tests/test_support.h"
+
+namespace gymsim {
+namespace {
+
+TEST(Lyapunov, KnownLinearMap) {
+  // x(k+1) = M x(k) with M upper triangular: exponents are log|M_ii| / dt, here
+  // 0.5, 0 and -0.2 per second; the off-diagonal terms make M non-normal
+  const double dt = 0.01;
+  Eigen::Matrix3d M;
+  M << std::exp(0.5 * dt), 1.0, 0.3, 0, 1.0, 0.5, 0, 0, std::exp(-0.2 * dt);
+  LyapunovAccumulator acc(3);
+  for (int k = 0; k < 200000; ++k) acc.add(M, dt);
+  Eigen::VectorXd s = acc.spectrum();
+  std::sort(s.data(), s.data() + 3, std::greater<>());
+  std::printf("known map: %.6f %.6f %.6f (exact 0.5, 0, -0.2)\n", s[0], s[1], s[2]);
+  // the finite-time error is ~ log(transient growth) / T with T = 2000 s: ~1e-3 at most
+  EXPECT_NEAR(s[0], 0.5, 1e-3);
+  EXPECT_NEAR(s[1], 0.0, 1e-3);
+  EXPECT_NEAR(s[2], -0.2, 1e-3);
+  EXPECT_NEAR(acc.elapsed(), 2000, 1e-6);
+}
+
+TEST(Lyapunov, RotationHasZeroExponents) {
+  // an orthogonal map: every exponent is exactly zero
+  const double a = 0.3;
+  Eigen::Matrix2d R;
+  R << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  LyapunovAccumulator acc(2);
+  for (int k = 0; k < 1000; ++k) acc.add(R, 0.1);
+  EXPECT_LT(acc.spectrum().cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Lyapunov, FreeGymnastIsConservative) {
+  const Scenario robot = load_robot(testing::model_path("gymnast-grm1.xml"));
+  LyapunovOptions o;
+  o.duration = 60;
+  const LyapunovResult r = lyapunov_spectrum(robot.model.get(), testing::vec({-M_PI, 0.1, 0.2}),
+                                             testing::vec({6.683, 0.222, 3.183}), o);
+  ASSERT_EQ(r.status, "ok");
+  Eigen::VectorXd s = r.spectrum;
+  std::sort(s.data(), s.data() + s.size(), std::greater<>());
+  std::printf("free GRM-I (Table 2 case I start), 60 s: %.4f %.4f %.4f %.4f %.4f %.4f, sum %.2e\n",
+              s[0], s[1], s[2], s[3], s[4], s[5], s.sum());
+  // volume is conserved: the sum is log det of the flow over time; RK4's per-step
+  // volume error (~(omega h)^5) and the centred differences leave < 1e-3 per second
+  EXPECT_LT(std::abs(s.sum()), 1e-3);
+  // +/- pairs: lambda_i + lambda_(7-i) -> 0 like 1/T; at T = 60 s the estimates
+  // still carry ~0.03 of transient
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(s[i] + s[5 - i], 0.0, 0.05) << i;
+  // chaotic: a positive exponent, clearly above the pair-symmetry noise
+  EXPECT_GT(s[0], 0.02);
+  ASSERT_FALSE(r.history.empty());
+  EXPECT_NEAR(r.history_t.back(), 60, 1e-6);
+}
+
+}  // namespace
+}  // namespace gymsim

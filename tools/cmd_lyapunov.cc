@@ -1,0 +1,74 @@
+// gymsim lyapunov MODEL.xml --state x1,..,x2n [--duration S] [--transient S] [--history FILE.csv]
+#include <fmt/format.h>
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "plugins/atomic_file.h"
+#include "plugins/lyapunov.h"
+#include "plugins/scenario.h"
+#include "plugins/text.h"
+#include "tools/commands.h"
+
+namespace gymsim::tools {
+
+Command add_lyapunov(CLI::App& app) {
+  struct Args {
+    std::string model, state, history;
+    LyapunovOptions options;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* c = app.add_subcommand("lyapunov",
+                                   "Lyapunov spectrum of the free motion (QR method), per second");
+  c->add_option("model", args->model, "robot (or scenario) MJCF file")->required();
+  c->add_option("--state", args->state, "initial state q1..qn,qd1..qdn (use --state=-3.14,...)")
+      ->required();
+  c->add_option("--duration", args->options.duration, "simulated time accumulated [s]")
+      ->capture_default_str();
+  c->add_option("--transient", args->options.transient, "time run first without accumulating [s]")
+      ->capture_default_str();
+  c->add_option("--history", args->history,
+                "write the convergence history (t, lambda_1..) to this CSV");
+  return [args] {
+    const Scenario robot = load_robot(args->model);
+    const std::vector<double> s = parse_numbers(args->state);
+    const int n = robot.chain.n;
+    if (static_cast<int>(s.size()) != 2 * n) {
+      throw std::invalid_argument(
+          fmt::format("--state needs {} values (q, qd), got {}", 2 * n, s.size()));
+    }
+    args->options.validate();
+    std::unique_ptr<AtomicFile> history;
+    if (!args->history.empty()) history = std::make_unique<AtomicFile>(args->history);
+    std::fprintf(stderr, "lyapunov: %s, %g s (after %g s transient), QR every 1 ms step\n",
+                 robot.path.c_str(), args->options.duration, args->options.transient);
+    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(s.data(), 2 * n);
+    const LyapunovResult r =
+        lyapunov_spectrum(robot.model.get(), x.head(n), x.tail(n), args->options);
+    nlohmann::json j;
+    j["spectrum"] = std::vector<double>(r.spectrum.data(), r.spectrum.data() + r.spectrum.size());
+    j["per"] = "second";
+    j["sum"] = r.spectrum.sum();
+    j["elapsed"] = r.elapsed;
+    j["status"] = r.status;
+    j["method"] = "QR (Benettin 1980) on per-step transition Jacobians";
+    if (history) {
+      std::string text = "t";
+      for (int i = 1; i <= 2 * n; ++i) text += fmt::format(",lambda{}", i);
+      text += "\n";
+      for (size_t k = 0; k < r.history.size(); ++k) {
+        text += fmt::format("{}", r.history_t[k]);
+        for (Eigen::Index i = 0; i < r.history[k].size(); ++i)
+          text += fmt::format(",{}", r.history[k][i]);
+        text += "\n";
+      }
+      history->write(text);
+      history->commit();
+      j["history"] = args->history;
+    }
+    std::cout << j.dump(2) << std::endl;
+    return r.status == "ok" ? 0 : 3;
+  };
+}
+
+}  // namespace gymsim::tools
