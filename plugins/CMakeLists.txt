@@ -8,6 +8,7 @@ add_library(gymsim_plugins
   ddfc_controller.cc
   json_output.cc
   linearize.cc
+  lyapunov.cc
   model_builder.cc
   mujoco_handles.cc
   parameters.cc
