@@ -18,6 +18,7 @@ add_library(gymsim_plugins
   run_files.cc
   scenario.cc
   simulator.cc
+  sweep.cc
   text.cc
 )
 target_include_directories(gymsim_plugins PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 #include "plugins/control_binding.h"
 
-#include <memory>
+#include <atomic>
+#include <cstdint>
 #include <mutex>
 #include <shared_mutex>
 #include <stdexcept>
@@ -9,9 +10,15 @@
 namespace gymsim {
 namespace {
 
+// The registry: mjData -> law. Only the owner of an mjData registers and
+// unregisters its law, and a law is only called with its own mjData, from the
+// thread stepping it. A map element's address survives inserts and erases of
+// other elements, so a law found once may be called without the lock until the
+// registry changes; `generation` counts the changes.
 struct Registry {
   std::shared_mutex mutex;
   std::unordered_map<const mjData*, ControlLaw> laws;
+  std::atomic<std::uint64_t> generation{0};
 };
 
 Registry& registry() {
@@ -19,14 +26,26 @@ Registry& registry() {
   return r;
 }
 
+// per-thread cache of the last lookup: under RK4 the trampoline runs four times
+// a step, and a shared lock on every call makes threads contend for its cache line
+struct Cache {
+  const mjData* d = nullptr;
+  const ControlLaw* law = nullptr;
+  std::uint64_t generation = ~std::uint64_t{0};
+};
+thread_local Cache cache;
+
 // the trampoline: dispatch to the law registered for d; leave ctrl alone otherwise
 void control_trampoline(const mjModel* /*m*/, mjData* d) {
-  // the law runs under the shared lock, so unregistering waits for calls in flight
   Registry& r = registry();
-  std::shared_lock lock(r.mutex);
-  auto it = r.laws.find(d);
-  if (it == r.laws.end()) return;
-  it->second(d->time, d->qpos, d->qvel, d->ctrl);
+  const std::uint64_t generation = r.generation.load(std::memory_order_acquire);
+  if (cache.d != d || cache.generation != generation) {
+    std::shared_lock lock(r.mutex);
+    auto it = r.laws.find(d);
+    cache = {d, it == r.laws.end() ? nullptr : &it->second,
+             r.generation.load(std::memory_order_relaxed)};
+  }
+  if (cache.law) (*cache.law)(d->time, d->qpos, d->qvel, d->ctrl);
 }
 
 }  // namespace
@@ -40,12 +59,14 @@ ControlBinding::ControlBinding(const mjData* d, ControlLaw law) : d_(d) {
   if (!r.laws.emplace(d, std::move(law)).second) {
     throw std::logic_error("ControlBinding: this mjData already has a control law");
   }
+  r.generation.fetch_add(1, std::memory_order_release);
 }
 
 ControlBinding::~ControlBinding() {
   Registry& r = registry();
   std::unique_lock lock(r.mutex);
   r.laws.erase(d_);
+  r.generation.fetch_add(1, std::memory_order_release);
 }
 
 }  // namespace gymsim

@@ -1,0 +1,128 @@
+#include "plugins/sweep.h"
+
+#include <fmt/format.h>
+
+#include <mutex>
+#include <stdexcept>
+
+#include "plugins/parallel.h"
+#include "plugins/run.h"
+#include "plugins/scenario.h"
+#include "plugins/text.h"
+
+namespace gymsim {
+
+SweepAxis parse_axis(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument("--vary expects NAME=LO:HI:N, got '" + text + "'");
+  const std::vector<std::string> parts = split(text.substr(eq + 1), ':');
+  if (parts.size() != 3)
+    throw std::invalid_argument("--vary expects NAME=LO:HI:N, got '" + text + "'");
+  SweepAxis a;
+  a.name = trim(text.substr(0, eq));
+  a.lo = parse_number(parts[0]);
+  a.hi = parse_number(parts[1]);
+  const double n = parse_number(parts[2]);
+  if (n < 1 || n != static_cast<int>(n) || n > 1e6) {
+    throw std::invalid_argument("--vary " + a.name + ": N must be a whole number from 1 to 1e6");
+  }
+  a.n = static_cast<int>(n);
+  return a;
+}
+
+void SweepOptions::validate() const {
+  if (axes.empty()) throw std::invalid_argument("sweep: give at least one --vary NAME=LO:HI:N");
+  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {
+    throw std::invalid_argument(
+        fmt::format("--shard {}/{}: need 0 <= I < N", shard_index, shard_count));
+  }
+  if (threads < 0) throw std::invalid_argument("--threads must be >= 0");
+  if (grid_size(axes) > 100'000'000)
+    throw std::invalid_argument("sweep: the grid has more than 1e8 points");
+}
+
+long grid_size(const std::vector<SweepAxis>& axes) {
+  long size = 1;
+  for (const SweepAxis& a : axes) size *= a.n;
+  return size;
+}
+
+std::pair<long, long> shard_range(long size, int index, int count) {
+  return {size * index / count, size * (index + 1) / count};
+}
+
+std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOptions& options,
+                                const std::function<void(long, long)>& progress) {
+  options.validate();
+  // check the scenario and every axis name once, before any work
+  {
+    std::vector<std::string> sets = options.overrides;
+    for (const SweepAxis& a : options.axes) sets.push_back(fmt::format("{}={}", a.name, a.lo));
+    load_scenario(scenario_path, sets);
+  }
+  const auto [first, last] =
+      shard_range(grid_size(options.axes), options.shard_index, options.shard_count);
+  std::vector<SweepRow> rows(static_cast<size_t>(last - first));
+  std::mutex progress_mutex;
+  long done = 0;
+  parallel_for(
+      last - first, options.threads, [] { return 0; },
+      [&](long i, int&) {
+        SweepRow& row = rows[static_cast<size_t>(i)];
+        row.index = first + i;
+        std::vector<std::string> sets = options.overrides;
+        long rest = row.index;
+        row.values.resize(options.axes.size());
+        for (size_t a = options.axes.size(); a-- > 0;) {  // the last axis varies fastest
+          const SweepAxis& axis = options.axes[a];
+          row.values[a] = axis.value(static_cast<int>(rest % axis.n));
+          rest /= axis.n;
+        }
+        for (size_t a = 0; a < options.axes.size(); ++a) {
+          sets.push_back(fmt::format("{}={}", options.axes[a].name, row.values[a]));
+        }
+        try {
+          const Scenario scenario = load_scenario(scenario_path, sets);
+          NullSink sink;
+          const RunResult r = run_scenario(scenario, sink);
+          row.status = r.status;
+          row.converged = r.converged;
+          row.time_to_converge = r.t_converged;
+          row.max_abs_u = r.max_abs_u;
+          row.singular = r.controller.contains("singular") &&
+                         r.controller["singular"].is_boolean() &&
+                         r.controller["singular"].get<bool>();
+          row.message = r.message;
+        } catch (const std::exception& e) {
+          row.status = "error";
+          row.message = e.what();
+        }
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(++done, last - first);
+        }
+      });
+  return rows;
+}
+
+std::string sweep_csv_header(const std::vector<SweepAxis>& axes) {
+  std::string h = "index";
+  for (const SweepAxis& a : axes) h += "," + a.name;
+  return h + ",status,converged,time_to_converge,max_abs_u,singular,message\n";
+}
+
+std::string sweep_csv_row(const SweepRow& r) {
+  std::string line = fmt::format("{}", r.index);
+  for (double v : r.values) line += fmt::format(",{}", v);
+  std::string message = r.message;
+  for (char& c : message) {
+    if (c == '"' || c == '\n') c = '\'';
+  }
+  line += fmt::format(",{},{},{},{},{},\"{}\"\n", r.status, r.converged ? 1 : 0,
+                      r.time_to_converge >= 0 ? fmt::format("{}", r.time_to_converge) : "",
+                      r.max_abs_u, r.singular ? 1 : 0, message);
+  return line;
+}
+
+}  // namespace gymsim

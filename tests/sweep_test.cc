@@ -1,0 +1,69 @@
+// Sweeps: the rows do not depend on the thread count, and shards add up to the whole.
+#include <gtest/gtest.h>
+
+#include "plugins/sweep.h"
+#include "tests/test_support.h"
+
+namespace gymsim {
+namespace {
+
+std::string csv(const std::vector<SweepAxis>& axes, const std::vector<SweepRow>& rows,
+                bool header = true) {
+  std::string text = header ? sweep_csv_header(axes) : "";
+  for (const SweepRow& r : rows) text += sweep_csv_row(r);
+  return text;
+}
+
+SweepOptions options() {
+  SweepOptions o;
+  o.axes = {parse_axis("initial.qvel.1=-0.4:-0.2:3"), parse_axis("initial.qvel.2=4.3:4.5:2")};
+  o.overrides = {"run.duration=15", "initial.qpos=-3.141592653589793,0,0", "initial.qvel.0=7.483"};
+  return o;
+}
+
+const std::string kScenario = testing::model_path("scenarios/ddfc-grm1-case1.xml");
+
+TEST(Sweep, SameRowsWithOneAndTwoThreads) {
+  SweepOptions one = options(), two = options();
+  one.threads = 1;
+  two.threads = 2;
+  const auto a = run_sweep(kScenario, one);
+  const auto b = run_sweep(kScenario, two);
+  ASSERT_EQ(a.size(), 6u);
+  EXPECT_EQ(csv(one.axes, a), csv(two.axes, b));
+  // grid order: the last axis varies fastest
+  EXPECT_DOUBLE_EQ(a[1].values[0], -0.4);
+  EXPECT_DOUBLE_EQ(a[1].values[1], 4.5);
+  EXPECT_DOUBLE_EQ(a[2].values[0], -0.3);
+  for (const SweepRow& r : a) EXPECT_EQ(r.status, "ok") << r.message;
+}
+
+TEST(Sweep, ShardsConcatenateToTheWholeSweep) {
+  SweepOptions whole = options();
+  const std::string all = csv(whole.axes, run_sweep(kScenario, whole));
+  std::string parts = sweep_csv_header(whole.axes);
+  for (int i = 0; i < 4; ++i) {  // 6 runs in 4 shards: blocks of 1 or 2
+    SweepOptions shard = options();
+    shard.shard_index = i;
+    shard.shard_count = 4;
+    parts += csv(shard.axes, run_sweep(kScenario, shard), false);
+  }
+  EXPECT_EQ(parts, all);
+}
+
+TEST(Sweep, BadAxesAndNamesAreRefusedBeforeAnyRun) {
+  EXPECT_THROW(parse_axis("initial.qvel.1=1:2"), std::invalid_argument);
+  EXPECT_THROW(parse_axis("=1:2:3"), std::invalid_argument);
+  EXPECT_THROW(parse_axis("x=1:2:0"), std::invalid_argument);
+  EXPECT_THROW(parse_axis("x=1:nan:3"), std::invalid_argument);
+  SweepOptions o = options();
+  o.axes.push_back(parse_axis("no.such=0:1:2"));
+  EXPECT_THROW(run_sweep(kScenario, o), std::invalid_argument);
+  o = options();
+  o.shard_index = 2;
+  o.shard_count = 2;
+  EXPECT_THROW(run_sweep(kScenario, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gymsim

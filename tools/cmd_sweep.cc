@@ -1,0 +1,84 @@
+// gymsim sweep SCENARIO.xml --vary NAME=LO:HI:N [--vary ...] [--duration S] [--set K=V]...
+//              [--threads N] [--shard I/N] -o FILE.csv
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <optional>
+
+#include "plugins/atomic_file.h"
+#include "plugins/parallel.h"
+#include "plugins/sweep.h"
+#include "plugins/text.h"
+#include "tools/commands.h"
+
+namespace gymsim::tools {
+
+Command add_sweep(CLI::App& app) {
+  struct Args {
+    std::string scenario, out, shard;
+    std::vector<std::string> vary, sets;
+    std::optional<double> duration;
+    int threads = 0;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* c =
+      app.add_subcommand("sweep", "run a scenario over a grid of parameters; one CSV row per run");
+  c->add_option("scenario", args->scenario, "scenario MJCF file")->required();
+  c->add_option("--vary", args->vary, "NAME=LO:HI:N, N values from LO to HI (repeatable)")
+      ->required();
+  c->add_option("--duration", args->duration, "simulated time of each run [s] (run.duration)");
+  c->add_option("--set", args->sets, "override a parameter for every run, name=value (repeatable)");
+  c->add_option("--threads", args->threads, "worker threads (0: one per core)")
+      ->capture_default_str();
+  c->add_option("--shard", args->shard, "run only block I of N of the grid, as I/N");
+  c->add_option("-o,--output", args->out, "output CSV")->required();
+  return [args] {
+    SweepOptions options;
+    for (const std::string& v : args->vary) options.axes.push_back(parse_axis(v));
+    options.overrides = args->sets;
+    if (args->duration)
+      options.overrides.push_back(fmt::format("run.duration={}", *args->duration));
+    options.threads = args->threads;
+    if (!args->shard.empty()) {
+      const std::vector<std::string> p = split(args->shard, '/');
+      if (p.size() != 2)
+        throw std::invalid_argument("--shard expects I/N, got '" + args->shard + "'");
+      options.shard_index = static_cast<int>(parse_number(p[0]));
+      options.shard_count = static_cast<int>(parse_number(p[1]));
+    }
+    options.validate();
+    AtomicFile out(args->out);
+    const auto [first, last] =
+        shard_range(grid_size(options.axes), options.shard_index, options.shard_count);
+    std::fprintf(stderr, "sweep: %s, %ld runs (grid %ld, shard %d/%d), %d thread(s), out %s\n",
+                 args->scenario.c_str(), last - first, grid_size(options.axes), options.shard_index,
+                 options.shard_count, resolve_threads(options.threads), args->out.c_str());
+    const auto start = std::chrono::steady_clock::now();
+    auto last_report = start;
+    const std::vector<SweepRow> rows =
+        run_sweep(args->scenario, options, [&](long done, long total) {
+          const auto now = std::chrono::steady_clock::now();
+          if (done < total && now - last_report < std::chrono::seconds(2)) return;
+          last_report = now;
+          const double elapsed = std::chrono::duration<double>(now - start).count();
+          progress_line(fmt::format(
+              "sweep: {}/{} runs, {:.0f} s elapsed, ~{:.0f} s left", done, total, elapsed,
+              elapsed / static_cast<double>(done) * static_cast<double>(total - done)));
+        });
+    progress_done();
+    std::string text = sweep_csv_header(options.axes);
+    long converged = 0;
+    for (const SweepRow& r : rows) {
+      text += sweep_csv_row(r);
+      converged += r.converged ? 1 : 0;
+    }
+    out.write(text);
+    out.commit();
+    std::printf("{\"runs\": %zu, \"converged\": %ld, \"output\": \"%s\"}\n", rows.size(), converged,
+                args->out.c_str());
+    return 0;
+  };
+}
+
+}  // namespace gymsim::tools
