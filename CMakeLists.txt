@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(gymsim VERSION 0.1.0 DESCRIPTION "Simulation and control of underactuated link chains on MuJoCo"
-        LANGUAGES CXX)
+        LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -11,6 +11,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GYMSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GYMSIM_MPI "Sweeps across processes with MPI (OpenMPI), when it is installed" ON)
 
 add_library(gymsim_warnings INTERFACE)
 target_compile_options(gymsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -25,6 +26,9 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+if(GYMSIM_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
 
 # Where the shipped models live, for tests and the command line's defaults.
 set(GYMSIM_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")

@@ -10,6 +10,7 @@ add_library(gymsim_plugins
   linearize.cc
   lyapunov.cc
   model_builder.cc
+  mpi_sweep.cc
   mujoco_handles.cc
   parameters.cc
   periodic_orbit.cc
@@ -25,3 +26,8 @@ target_include_directories(gymsim_plugins PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gymsim_plugins
   PUBLIC gymsim_controllers mujoco::mujoco Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
   PRIVATE gymsim_warnings)
+# MPI for sweeps beyond one machine (plugins/mpi_sweep.h), when found
+if(MPI_C_FOUND)
+  target_compile_definitions(gymsim_plugins PRIVATE GYMSIM_WITH_MPI)
+  target_link_libraries(gymsim_plugins PRIVATE MPI::MPI_C)
+endif()

@@ -7,6 +7,7 @@ packages=(
   libmujoco-dev libqhull-dev libeigen3-dev
   libosmesa6-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libslicot-dev
+  libopenmpi-dev openmpi-bin
   libgtest-dev libbenchmark-dev
   python3-matplotlib
 )

@@ -14,3 +14,11 @@ foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
   gymsim_test(${name})
 endforeach()
+
+# sweeps across 2 MPI ranks against one process (needs OpenMPI's mpiexec)
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME Sweep.MpiTwoRanksMatchOneProcess
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_test.sh $<TARGET_FILE:gymsim> ${MPIEXEC_EXECUTABLE}
+                   ${GYMSIM_MODELS_DIR})
+  set_tests_properties(Sweep.MpiTwoRanksMatchOneProcess PROPERTIES TIMEOUT 300)
+endif()

@@ -2,11 +2,14 @@
 //              [--threads N] [--shard I/N] -o FILE.csv
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <optional>
 
 #include "plugins/atomic_file.h"
+#include "plugins/mpi_sweep.h"
 #include "plugins/parallel.h"
 #include "plugins/sweep.h"
 #include "plugins/text.h"
@@ -47,11 +50,21 @@ Command add_sweep(CLI::App& app) {
       options.shard_index = static_cast<int>(parse_number(p[0]));
       options.shard_count = static_cast<int>(parse_number(p[1]));
     }
+    // under mpirun each rank runs its block of the grid; rank 0 writes the CSV
+    const MpiSession mpi;
+    if (mpi.active()) {
+      if (!args->shard.empty())
+        throw std::invalid_argument("--shard and mpirun do not go together");
+      options.shard_index = mpi.rank();
+      options.shard_count = mpi.size();
+    }
     options.validate();
-    AtomicFile out(args->out);
+    std::unique_ptr<AtomicFile> out;
+    if (mpi.rank() == 0) out = std::make_unique<AtomicFile>(args->out);
     const auto [first, last] =
         shard_range(grid_size(options.axes), options.shard_index, options.shard_count);
-    std::fprintf(stderr, "sweep: %s, %ld runs (grid %ld, shard %d/%d), %d thread(s), out %s\n",
+    std::fprintf(stderr, "sweep%s: %s, %ld runs (grid %ld, shard %d/%d), %d thread(s), out %s\n",
+                 mpi.active() ? fmt::format(" [rank {}/{}]", mpi.rank(), mpi.size()).c_str() : "",
                  args->scenario.c_str(), last - first, grid_size(options.axes), options.shard_index,
                  options.shard_count, resolve_threads(options.threads), args->out.c_str());
     const auto start = std::chrono::steady_clock::now();
@@ -67,15 +80,14 @@ Command add_sweep(CLI::App& app) {
               elapsed / static_cast<double>(done) * static_cast<double>(total - done)));
         });
     progress_done();
-    std::string text = sweep_csv_header(options.axes);
-    long converged = 0;
-    for (const SweepRow& r : rows) {
-      text += sweep_csv_row(r);
-      converged += r.converged ? 1 : 0;
-    }
-    out.write(text);
-    out.commit();
-    std::printf("{\"runs\": %zu, \"converged\": %ld, \"output\": \"%s\"}\n", rows.size(), converged,
+    std::string text;
+    for (const SweepRow& r : rows) text += sweep_csv_row(r);
+    text = mpi.gather(text);
+    if (mpi.rank() != 0) return 0;
+    out->write(sweep_csv_header(options.axes) + text);
+    out->commit();
+    const long runs = std::count(text.begin(), text.end(), '\n');
+    std::printf("{\"runs\": %ld, \"ranks\": %d, \"output\": \"%s\"}\n", runs, mpi.size(),
                 args->out.c_str());
     return 0;
   };

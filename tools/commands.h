@@ -13,6 +13,8 @@ Command add_run(CLI::App& app);
 Command add_shoot(CLI::App& app);
 Command add_genmodel(CLI::App& app);
 Command add_linearize(CLI::App& app);
+Command add_lyapunov(CLI::App& app);
+Command add_sweep(CLI::App& app);
 
 // one-line progress on stderr, overwritten in place when stderr is a terminal
 void progress_line(const std::string& text);

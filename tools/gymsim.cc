@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
   add(add_shoot);
   add(add_genmodel);
   add(add_linearize);
+  add(add_lyapunov);
+  add(add_sweep);
 
   try {
     app.parse(argc, argv);
