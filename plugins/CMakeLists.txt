@@ -11,21 +11,29 @@ add_library(gymsim_plugins
   lyapunov.cc
   model_builder.cc
   mpi_sweep.cc
+  offscreen_renderer.cc
   mujoco_handles.cc
   parameters.cc
   periodic_orbit.cc
+  png_file.cc
   poincare_map.cc
+  recorder.cc
   run.cc
   run_files.cc
   scenario.cc
   simulator.cc
   sweep.cc
   text.cc
+  video_encoder.cc
+  video_reader.cc
 )
 target_include_directories(gymsim_plugins PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gymsim_plugins
   PUBLIC gymsim_controllers mujoco::mujoco Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
   PRIVATE gymsim_warnings)
+# The recorder: OSMesa off-screen rendering, FFmpeg's libraries, libpng.
+find_package(PNG REQUIRED)
+target_link_libraries(gymsim_plugins PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG)
 # MPI for sweeps beyond one machine (plugins/mpi_sweep.h), when found
 if(MPI_C_FOUND)
   target_compile_definitions(gymsim_plugins PRIVATE GYMSIM_WITH_MPI)

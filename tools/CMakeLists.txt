@@ -1,3 +1,20 @@
 # The `gymsim` command line: parse, call the library, print.
-add_executable(gymsim gymsim.cc cmd_run.cc cmd_shoot.cc cmd_genmodel.cc cmd_linearize.cc cmd_lyapunov.cc cmd_sweep.cc)
+add_executable(gymsim gymsim.cc cmd_run.cc cmd_shoot.cc cmd_genmodel.cc cmd_linearize.cc cmd_lyapunov.cc cmd_sweep.cc cmd_bench.cc)
+target_sources(gymsim PRIVATE cmd_render.cc cmd_plot.cc)
 target_link_libraries(gymsim PRIVATE gymsim_plugins CLI11::CLI11 gymsim_warnings)
+target_compile_definitions(gymsim PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}")
+
+# gymsim plot runs tools/plot.py with a python3 that has matplotlib: Debian's
+# /usr/bin/python3 (python3-matplotlib) first, else python3 on PATH; $GYMSIM_PYTHON overrides.
+find_program(GYMSIM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(GYMSIM_PYTHON3 python3)
+if(NOT GYMSIM_PYTHON3)
+  set(GYMSIM_PYTHON3 python3)
+endif()
+target_compile_definitions(gymsim PRIVATE GYMSIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot.py"
+                                          GYMSIM_PYTHON="${GYMSIM_PYTHON3}")
+
+# Render speed: the shipped recorder against a naive one-thread loop (not a test).
+add_executable(bench_render bench_render.cc)
+target_link_libraries(bench_render PRIVATE gymsim_plugins gymsim_warnings)
+target_compile_definitions(bench_render PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}")

@@ -15,6 +15,10 @@ Command add_genmodel(CLI::App& app);
 Command add_linearize(CLI::App& app);
 Command add_lyapunov(CLI::App& app);
 Command add_sweep(CLI::App& app);
+Command add_bench(CLI::App& app);
+Command add_render(CLI::App& app);  // render and stick: tools/cmd_render.cc
+Command add_stick(CLI::App& app);
+Command add_plot(CLI::App& app);
 
 // one-line progress on stderr, overwritten in place when stderr is a terminal
 void progress_line(const std::string& text);

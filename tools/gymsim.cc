@@ -42,6 +42,10 @@ int main(int argc, char** argv) {
   add(add_linearize);
   add(add_lyapunov);
   add(add_sweep);
+  add(add_bench);
+  add(add_render);
+  add(add_stick);
+  add(add_plot);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,330 @@
+// Pictures: the MP4 read back with libavformat, frames that show the swinging
+// robot, PNG stills and stick diagrams, the figure script, frame-exact states,
+// and bad input as one-line errors that leave no file behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "plugins/png_file.h"
+#include "plugins/recorder.h"
+#include "plugins/run.h"
+#include "plugins/video_reader.h"
+#include "tests/test_support.h"
+
+namespace gymsim {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::model_path;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Pixels of the links: saturated colours (the links are orange, blue and green;
+// the background is white, the overlay, bar and joints grey). Their count and
+// centroid in a picture of rows from the top.
+struct Robot {
+  long pixels = 0;
+  double x = 0, y = 0;
+};
+
+Robot robot_pixels(const std::vector<unsigned char>& rgb, int width, int height) {
+  Robot r;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const unsigned char* p = &rgb[3 * (static_cast<size_t>(y) * width + x)];
+      const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+      if (hi - lo > 60) {
+        ++r.pixels;
+        r.x += x;
+        r.y += y;
+      }
+    }
+  }
+  if (r.pixels) {
+    r.x /= static_cast<double>(r.pixels);
+    r.y /= static_cast<double>(r.pixels);
+  }
+  return r;
+}
+
+// pixels that are not (near) white
+long non_background(const std::vector<unsigned char>& rgb) {
+  long n = 0;
+  for (size_t i = 0; i + 2 < rgb.size(); i += 3)
+    if (rgb[i] < 235 || rgb[i + 1] < 235 || rgb[i + 2] < 235) ++n;
+  return n;
+}
+
+class Render : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("gymsim_render_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result gymsim(const std::string& args) {
+    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
+    const std::string cmd =
+        std::string(GYMSIM_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  }
+
+  // bad input: non-zero exit, one line on stderr saying what is wrong, and
+  // neither `file` nor file.partial left behind
+  void expect_one_line_error(const std::string& args, const std::string& says,
+                             const fs::path& file) {
+    const Result r = gymsim(args);
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\nstderr: " << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << "\nstderr: " << r.err;
+    EXPECT_EQ(r.err.rfind("gymsim: ", 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(file)) << args;
+    EXPECT_FALSE(fs::exists(file.string() + ".partial")) << args;
+  }
+
+  fs::path dir_;
+};
+
+const std::string kFree = "scenarios/free-grm1-case1.xml";
+
+TEST_F(Render, VideoReadsBackAsH264WithTheRequestedSizeAndFrames) {
+  const fs::path video = dir_ / "swing.mp4";
+  const Result r = gymsim("render " + model_path(kFree) + " -o " + video.string() +
+                          " --duration 2 --fps 30 --size 320x240");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"], 60);
+  EXPECT_EQ(j["encoder"], "libx264");
+
+  const VideoInfo info = read_video(video.string(), true);
+  EXPECT_EQ(info.codec, "h264");
+  EXPECT_EQ(info.pix_fmt, "yuv420p");
+  EXPECT_EQ(info.width, 320);
+  EXPECT_EQ(info.height, 240);
+  EXPECT_NEAR(static_cast<double>(info.frames), 60, 1);
+  EXPECT_NEAR(info.fps, 30, 1e-9);
+  EXPECT_NEAR(info.duration, 2.0, 1.0 / 30 + 1e-9);  // 60 frames of 1/30 s
+  ASSERT_EQ(info.rgb.size(), static_cast<size_t>(info.frames));
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_NE(e.path().extension(), ".partial") << e.path();
+
+  // every frame shows the links; their centroid moves as the robot swings
+  // (7.5 rad/s: a third of a revolution in 10 frames)
+  std::vector<Robot> robots;
+  for (const auto& rgb : info.rgb) {
+    const Robot robot = robot_pixels(rgb, info.width, info.height);
+    // three links, ~100 px long and ~4 px wide at this size (less the joints
+    // and the edges that chroma subsampling desaturates): a blank frame has none
+    EXPECT_GT(robot.pixels, 120);
+    EXPECT_GT(non_background(rgb), 1000);
+    robots.push_back(robot);
+  }
+  for (size_t i = 10; i < robots.size(); i += 10) {
+    const double moved = std::hypot(robots[i].x - robots[i - 10].x, robots[i].y - robots[i - 10].y);
+    EXPECT_GT(moved, 10) << "frames " << i - 10 << " and " << i;
+  }
+}
+
+TEST_F(Render, SnapshotAndStickWritePngsOfTheRequestedSize) {
+  const fs::path snap = dir_ / "snap.png", stick = dir_ / "stick.png";
+  Result r = gymsim("render " + model_path(kFree) + " --snapshot " + snap.string() +
+                    " --snapshot-time 0.35 --size 640x360");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const RgbImage a = read_png(snap.string());
+  EXPECT_EQ(a.width, 640);
+  EXPECT_EQ(a.height, 360);
+  const Robot one = robot_pixels(a.rgb, a.width, a.height);
+  EXPECT_GT(one.pixels, 500);
+
+  r = gymsim("stick " + model_path(kFree) + " -o " + stick.string() +
+             " --duration 3 --size 480x480 --instants 12");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["period"].get<double>(), 0.70003, 1e-4);  // T of case I
+  EXPECT_EQ(j["instants"], 12);
+  const RgbImage b = read_png(stick.string());
+  EXPECT_EQ(b.width, 480);
+  EXPECT_EQ(b.height, 480);
+  // twelve poses around the bar: many more link pixels than one pose, spread
+  // evenly around the pivot (the centroid near the picture's centre)
+  const Robot many = robot_pixels(b.rgb, b.width, b.height);
+  EXPECT_GT(many.pixels, 6 * 1200);
+  EXPECT_NEAR(many.x, 240, 40);
+  EXPECT_NEAR(many.y, 240, 40);
+}
+
+TEST_F(Render, PlotWritesEveryFigureItPromises) {
+  const fs::path run = dir_ / "run";
+  Result r = gymsim("run " + model_path(kFree) + " --duration 3 --out " + run.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = gymsim("plot " + run.string() + " --from 0.5 --to 2.5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  std::vector<std::string> names;
+  for (const auto& f : j["figures"]) names.push_back(fs::path(f.get<std::string>()).filename());
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"phase.png", "inputs.png", "period.png", "poincare.png"}));
+  EXPECT_TRUE(j["skipped"].empty()) << j.dump();
+  for (const auto& f : j["figures"]) {
+    const RgbImage png = read_png(f.get<std::string>());
+    EXPECT_GT(png.width, 300);
+    EXPECT_GT(non_background(png.rgb), 1000) << f;
+  }
+
+  // a composite-control run also gets states and torques against time
+  nlohmann::json summary = nlohmann::json::parse(slurp(run / "summary.json"));
+  summary["controller"] = "composite";
+  std::ofstream(run / "summary.json") << summary.dump();
+  r = gymsim("plot " + run.string() + " --out " + (dir_ / "figs").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["figures"].size(), 5u);
+  EXPECT_TRUE(fs::exists(dir_ / "figs" / "composite.png"));
+
+  expect_one_line_error("plot " + (dir_ / "missing").string(), "no such run directory",
+                        dir_ / "missing" / "figures");
+  expect_one_line_error("plot " + run.string() + " --from 2 --to 1", "before", dir_ / "none");
+}
+
+TEST_F(Render, BadInputIsAOneLineErrorAndLeavesNoFile) {
+  const std::string render = "render " + model_path(kFree) + " --duration 0.5 ";
+  const fs::path video = dir_ / "v.mp4";
+  const std::string out = " -o " + video.string();
+  std::ofstream(dir_ / "plain-file") << "x";
+  const fs::path under_file = dir_ / "plain-file" / "v.mp4";  // not a directory, even for root
+
+  expect_one_line_error(render + "-o " + under_file.string(), "cannot write", under_file);
+  expect_one_line_error(render + "-o /proc/gymsim/v.mp4", "cannot write", "/proc/gymsim/v.mp4");
+  expect_one_line_error(render + out + " --size 0x240", "positive", video);
+  expect_one_line_error(render + out + " --size=-320x240", "positive", video);
+  expect_one_line_error(render + out + " --size 320", "WxH", video);
+  expect_one_line_error(render + out + " --size 321x240", "even", video);
+  expect_one_line_error(render + out + " --size 3840x2160", "off-screen buffer", video);
+  expect_one_line_error(render + out + " --fps 0", "fps", video);
+  expect_one_line_error(render + out + " --fps=-30", "fps", video);
+  expect_one_line_error(render + out + " --from 1", "--from", video);
+  expect_one_line_error(render + out + " --duration=-1", "duration", video);
+  expect_one_line_error(render + "-o " + (dir_ / "v.avi7").string(), "container", dir_ / "v.avi7");
+  expect_one_line_error(render + "--snapshot " + under_file.string(), "cannot write", under_file);
+  expect_one_line_error(render, "nothing to write", video);
+
+  const fs::path stick = dir_ / "s.png";
+  const std::string stick_cmd = "stick " + model_path(kFree);
+  expect_one_line_error(stick_cmd + " -o " + under_file.string(), "cannot write", under_file);
+  expect_one_line_error(stick_cmd + " -o " + stick.string() + " --size 0x0", "positive", stick);
+  // a run too short for a revolution fails after the settings line, in one line
+  const Result r = gymsim(stick_cmd + " -o " + stick.string() + " --duration 0.5");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("\ngymsim: no full revolution"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.back(), '\n');
+  EXPECT_EQ(r.err.find('\n', r.err.find("\ngymsim: ") + 1), r.err.size() - 1) << r.err;
+  EXPECT_FALSE(fs::exists(stick));
+  EXPECT_FALSE(fs::exists(stick.string() + ".partial"));
+}
+
+// The end of the frame loop against run_closed_loop with every step logged.
+struct LastSample final : RunSink {
+  Eigen::VectorXd qpos, qvel;
+  double t = 0;
+  void sample(double time, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+              const Eigen::VectorXd&, long) override {
+    t = time, qpos = q, qvel = qd;
+  }
+  void section(const SectionRecord&) override {}
+};
+
+// Frame k is the state at exactly k / fps, and the frame times do not perturb
+// the trajectory: the loop ends bit for bit where run_closed_loop ends, holds
+// and section crossings included.
+void expect_frames_exact_and_run_unperturbed(const std::string& scenario_file, double duration,
+                                             int fps, size_t frames) {
+  SCOPED_TRACE(scenario_file);
+  const Scenario scenario = load_scenario(model_path(scenario_file));
+  std::vector<double> times = frame_times(0, duration, fps);
+  ASSERT_EQ(times.size(), frames);
+  times.push_back(duration);  // and the end, to compare with run_closed_loop
+  std::vector<MotionState> states;
+  std::unique_ptr<Controller> controller = make_controller(scenario);
+  const MotionResult m =
+      simulate_at(scenario, *controller, duration, times, [&](size_t i, const MotionState& s) {
+        EXPECT_EQ(s.t, times[i]);
+        if (i < frames) {
+          EXPECT_EQ(s.t, static_cast<double>(i) / fps);
+        }
+        states.push_back(s);
+      });
+  ASSERT_EQ(states.size(), times.size());
+
+  LastSample last;
+  ClosedLoopSettings settings;
+  settings.duration = duration;
+  settings.log_dt = 0;
+  std::unique_ptr<Controller> c2 = make_controller(scenario);
+  const RunResult run =
+      run_closed_loop(scenario.model.get(), scenario.section(), scenario.initial_qpos(),
+                      scenario.initial_qvel(), *c2, settings, last);
+  EXPECT_EQ(m.status, run.status);
+  EXPECT_EQ(m.sections, run.sections);
+  EXPECT_EQ(m.revolutions, run.revolutions);
+  EXPECT_EQ(m.t_end, last.t);
+  EXPECT_EQ(states.back().qpos, last.qpos);  // bit for bit: the same steps
+  EXPECT_EQ(states.back().qvel, last.qvel);
+}
+
+TEST(FrameLoop, FreeMotionFramesAreExactAndTheRunUnperturbed) {
+  expect_frames_exact_and_run_unperturbed(kFree, 1.5, 24, 36);  // 1/24 s: no multiple of 1 ms
+}
+
+TEST(FrameLoop, DdfcFramesAreExactAndTheRunUnperturbed) {
+  // GRM-II under DDFC: the law acts at 14 crossings before 15 s, 5 ms pulses each
+  expect_frames_exact_and_run_unperturbed("scenarios/ddfc-grm2.xml", 15, 30, 450);
+}
+
+// A frame inside a step against a Simulator that steps onto each frame time:
+// two RK4 step grids agree to their truncation error (~1e-12 over 1.5 s here).
+TEST(FrameLoop, FrameStatesAgreeWithSteppingOntoTheFrameTimes) {
+  const Scenario scenario = load_scenario(model_path(kFree));
+  const std::vector<double> times = frame_times(0, 1.5, 24);
+  std::vector<MotionState> states;
+  std::unique_ptr<Controller> controller = make_controller(scenario);
+  simulate_at(scenario, *controller, 1.5, times,
+              [&](size_t, const MotionState& s) { states.push_back(s); });
+  ASSERT_EQ(states.size(), times.size());
+  Section s = scenario.section();
+  s.enabled = false;
+  Simulator direct(scenario.model.get(), s);
+  direct.set_state(0, scenario.initial_qpos(), scenario.initial_qvel());
+  for (size_t i = 1; i < times.size(); ++i) {
+    while (direct.time() < times[i]) direct.step(times[i]);
+    ASSERT_EQ(direct.time(), times[i]);
+    // the loop reduces q1 at each crossing; the direct run does not
+    const double q1 = states[i].qpos[0] + 2 * M_PI * static_cast<double>(states[i].revolutions);
+    EXPECT_NEAR(q1, direct.qpos()[0], 1e-9) << "t = " << times[i];
+    EXPECT_NEAR((states[i].qpos.tail(2) - direct.qpos().tail(2)).norm(), 0, 1e-9);
+    EXPECT_NEAR((states[i].qvel - direct.qvel()).norm(), 0, 1e-8);
+  }
+}
+
+}  // namespace
+}  // namespace gymsim

@@ -1,0 +1,209 @@
+// bench_render [SCENARIO.xml] [--duration S] [--fps N] [--size WxH] [--out DIR] [--variants]
+//
+// Renders the same motion (default: 10 s of models/scenarios/free-grm1-case1.xml
+// at 1280x720, 60 fps) twice in one process and prints the wall times as JSON:
+//   naive    one thread: update scene, render, read pixels, encode, in turn, with
+//            MuJoCo's default picture (4x multisampling, 28 facets) and libx264's
+//            default preset (medium)
+//   shipped  gymsim's recorder (plugins/recorder.h): encoding on its own thread
+//            behind a queue of frames, 2x multisampling, 16 facets, libx264
+//            veryfast/animation
+// --variants adds the two halves (threading alone, settings alone) to say
+// where the gain comes from. Not a test: the numbers depend on the machine.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "plugins/recorder.h"
+#include "plugins/scenario.h"
+
+namespace {
+
+using namespace gymsim;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// CPU time of the whole process, all threads (llvmpipe's and x264's included) [s]
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+long long file_bytes(const std::string& path) {
+  std::error_code ec;
+  return static_cast<long long>(std::filesystem::file_size(path, ec));
+}
+
+// the naive loop, written out: every stage in turn on one thread
+nlohmann::json naive(const Scenario& scenario, double duration, int fps, int width, int height,
+                     const std::string& path) {
+  const auto start = Clock::now();
+  const double cpu0 = cpu_seconds();
+  RenderSettings rs;  // MuJoCo's defaults
+  rs.width = width;
+  rs.height = height;
+  EncoderSettings es;  // libx264's defaults
+  es.width = width;
+  es.height = height;
+  es.fps = fps;
+  std::unique_ptr<Controller> controller = make_controller(scenario);
+  VideoEncoder encoder(path, es);
+  OffscreenRenderer renderer(scenario.model.get(), scenario.chain, rs);
+  std::vector<unsigned char> rgb(renderer.frame_bytes());
+  const std::string name = scenario.params.text("controller");
+  double draw = 0, read = 0, encode = 0;
+  simulate_at(scenario, *controller, duration, frame_times(0, duration, fps),
+              [&](size_t, const MotionState& s) {
+                auto t = Clock::now();
+                renderer.draw(s.qpos, overlay_text(scenario.model.get(), name, s));
+                draw += since(t);
+                t = Clock::now();
+                renderer.read(rgb.data());
+                read += since(t);
+                t = Clock::now();
+                encoder.add_frame(rgb.data());
+                encode += since(t);
+              });
+  auto t = Clock::now();
+  encoder.finish();
+  encode += since(t);
+  const double wall = since(start);
+  const double frames = static_cast<double>(encoder.frames());
+  return {{"wall_seconds", wall},
+          {"cpu_seconds", cpu_seconds() - cpu0},
+          {"frames", encoder.frames()},
+          {"ms_per_frame", 1e3 * wall / frames},
+          {"ms_draw", 1e3 * draw / frames},
+          {"ms_read", 1e3 * read / frames},
+          {"ms_encode", 1e3 * encode / frames},
+          {"bytes", file_bytes(path)}};
+}
+
+nlohmann::json shipped(const Scenario& scenario, const RecordSettings& s) {
+  const double cpu0 = cpu_seconds();
+  std::unique_ptr<Controller> controller = make_controller(scenario);
+  const RecordResult r = record(scenario, *controller, s);
+  return {{"wall_seconds", r.wall_seconds},
+          {"cpu_seconds", cpu_seconds() - cpu0},
+          {"frames", r.frames},
+          {"ms_per_frame", r.ms_per_frame},
+          {"bytes", r.bytes}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    std::string scenario_path = std::string(GYMSIM_MODELS_DIR) + "/scenarios/free-grm1-case1.xml";
+    std::string out = std::filesystem::temp_directory_path() / "gymsim_bench_render";
+    double duration = 10;
+    int fps = 60, width = 1280, height = 720;
+    bool variants = false, run_naive = true;
+    int samples = -1, slices = -1, x264_threads = -1, queue = -1;
+    std::string preset, tune = "-";
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--duration") {
+        duration = std::stod(value());
+      } else if (a == "--fps") {
+        fps = std::stoi(value());
+      } else if (a == "--size") {
+        const std::string v = value();
+        if (std::sscanf(v.c_str(), "%dx%d", &width, &height) != 2)
+          throw std::invalid_argument("--size WxH");
+      } else if (a == "--out") {
+        out = value();
+      } else if (a == "--samples") {  // knobs for exploring the shipped settings
+        samples = std::stoi(value());
+      } else if (a == "--slices") {
+        slices = std::stoi(value());
+      } else if (a == "--preset") {
+        preset = value();
+      } else if (a == "--tune") {
+        tune = value();
+      } else if (a == "--x264-threads") {
+        x264_threads = std::stoi(value());
+      } else if (a == "--queue") {
+        queue = std::stoi(value());
+      } else if (a == "--no-naive") {
+        run_naive = false;
+      } else if (a == "--variants") {
+        variants = true;
+      } else if (a == "--help" || a == "-h") {
+        std::puts(
+            "bench_render [SCENARIO.xml] [--duration S] [--fps N] [--size WxH] [--out DIR] "
+            "[--variants]");
+        return 0;
+      } else {
+        scenario_path = a;
+      }
+    }
+    std::filesystem::create_directories(out);
+    const Scenario scenario = load_scenario(scenario_path);
+    std::fprintf(stderr, "bench_render: %s, %g s at %d fps, %dx%d, files in %s\n",
+                 scenario_path.c_str(), duration, fps, width, height, out.c_str());
+
+    RecordSettings s;
+    s.duration = duration;
+    s.fps = fps;
+    s.render.width = width;
+    s.render.height = height;
+    s.video = out + "/shipped.mp4";
+    if (samples >= 0) s.render.samples = samples;
+    if (slices >= 0) s.render.slices = slices;
+    if (!preset.empty()) s.encoder.preset = preset;
+    if (tune != "-") s.encoder.tune = tune;
+    if (x264_threads >= 0) s.encoder.threads = x264_threads;
+    if (queue >= 0) s.queue = queue;
+
+    nlohmann::json j;
+    j["scenario"] = scenario.name;
+    j["duration"] = duration;
+    j["fps"] = fps;
+    j["size"] = {width, height};
+    j["threads"] = std::thread::hardware_concurrency();
+    j["shipped_settings"] = {{"samples", s.render.samples},       {"slices", s.render.slices},
+                             {"preset", s.encoder.preset},        {"tune", s.encoder.tune},
+                             {"x264_threads", s.encoder.threads}, {"queue", s.queue}};
+    if (run_naive) {
+      std::fprintf(stderr, "bench_render: naive loop...\n");
+      j["naive"] = naive(scenario, duration, fps, width, height, out + "/naive.mp4");
+    }
+    std::fprintf(stderr, "bench_render: shipped recorder...\n");
+    j["shipped"] = shipped(scenario, s);
+    if (variants) {
+      RecordSettings threaded = s;  // MuJoCo's and libx264's defaults, encoder thread
+      threaded.render = RenderSettings{};
+      threaded.render.width = width;
+      threaded.render.height = height;
+      threaded.encoder = EncoderSettings{};
+      threaded.video = out + "/threaded-defaults.mp4";
+      std::fprintf(stderr, "bench_render: default settings with the encoder thread...\n");
+      j["threaded_default_settings"] = shipped(scenario, threaded);
+      RecordSettings one = s;  // the shipped settings, no encoder thread
+      one.queue = 0;
+      one.video = out + "/one-thread-fast.mp4";
+      std::fprintf(stderr, "bench_render: fast settings on one thread...\n");
+      j["one_thread_fast_settings"] = shipped(scenario, one);
+    }
+    if (run_naive)
+      j["ratio"] =
+          j["naive"]["wall_seconds"].get<double>() / j["shipped"]["wall_seconds"].get<double>();
+    std::cout << j.dump(2) << std::endl;
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_render: %s\n", e.what());
+    return 1;
+  }
+}

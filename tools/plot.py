@@ -1,0 +1,274 @@
+#!/usr/bin/env python3
+"""Figures of a gymsim run directory, in the style of the papers' figures.
+
+    plot.py RUNDIR [--from S] [--to S] [--out DIR]
+
+Reads RUNDIR/trajectory.csv (t, q1..qn, qd1..qdn, u.., revolutions),
+RUNDIR/sections.csv (k, t, q.., qd.., u.., step_norm, active[, controller
+columns]) and RUNDIR/summary.json, and writes PNGs into DIR (default
+RUNDIR/figures):
+
+    phase.png     phase portraits q_i against qd_i, q1 wrapped into [-pi, pi),
+                  over the window --from..--to (paper 1, Fig. 3a/b)
+    inputs.png    control inputs u_i against time over the window (Fig. 3c/d)
+    period.png    angles and angular velocities over one period: the last full
+                  revolution between two section crossings (Fig. 5a/b)
+    poincare.png  the Poincare iterates x(k) and step_norm on a log axis
+    composite.png states and torques against time, for a run whose summary
+                  says controller "composite" (paper 2, Fig. 6-7)
+
+Prints {"figures": [...], "skipped": {...}, "window": [from, to]} as JSON.
+Bad input: one line on stderr, exit status 1 (2 if matplotlib is missing).
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+
+def fail(message, status=1):
+    print(f"gymsim: plot: {message}", file=sys.stderr)
+    sys.exit(status)
+
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError as e:
+    fail(f"needs python3 with matplotlib and numpy (apt-get install python3-matplotlib): {e}", 2)
+
+
+def read_csv(path):
+    """columns by name; empty cells are NaN"""
+    if not os.path.isfile(path):
+        fail(f"{path}: no such file")
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        rows = [line.rstrip("\n").split(",") for line in f if line.strip()]
+    if not header or header == [""]:
+        fail(f"{path}: empty file")
+    data = np.full((len(rows), len(header)), np.nan)
+    for i, row in enumerate(rows):
+        if len(row) != len(header):
+            fail(f"{path}: row {i + 2} has {len(row)} cells, the header {len(header)}")
+        for j, cell in enumerate(row):
+            if cell:
+                try:
+                    data[i, j] = float(cell)
+                except ValueError:
+                    fail(f"{path}: row {i + 2}: '{cell}' is not a number")
+    return {name: data[:, j] for j, name in enumerate(header)}
+
+
+def names(columns, prefix):
+    """q1, q2, ... in order (qd1.. for prefix qd; u2.. for u)"""
+    found = [c for c in columns if c.startswith(prefix) and c[len(prefix):].isdigit()]
+    return sorted(found, key=lambda c: int(c[len(prefix):]))
+
+
+def wrap(q):
+    """into [-pi, pi)"""
+    return (q + math.pi) % (2 * math.pi) - math.pi
+
+
+def broken(x, y):
+    """NaN where the wrapped angle jumps, so lines do not cross the plot"""
+    jump = np.abs(np.diff(x)) > math.pi
+    x, y = x.astype(float).copy(), y.astype(float).copy()
+    idx = np.nonzero(jump)[0] + 1
+    return np.insert(x, idx, np.nan), np.insert(y, idx, np.nan)
+
+
+def label(name):
+    """q2 -> $q_2$, qd2 -> $\\dot q_2$, u2 -> $u_2$"""
+    if name.startswith("qd"):
+        return rf"$\dot q_{{{name[2:]}}}$"
+    return rf"${name[0]}_{{{name[1:]}}}$"
+
+
+def save(fig, out, name, written):
+    path = os.path.join(out, name)
+    partial = path + ".partial"
+    fig.savefig(partial, format="png", dpi=110)
+    plt.close(fig)
+    os.replace(partial, path)
+    written.append(path)
+
+
+def main():
+    p = argparse.ArgumentParser(description="figures of a gymsim run directory")
+    p.add_argument("rundir")
+    p.add_argument("--from", dest="t_from", type=float, default=None, help="window start [s]")
+    p.add_argument("--to", dest="t_to", type=float, default=None, help="window end [s]")
+    p.add_argument("--out", default=None, help="output directory (default RUNDIR/figures)")
+    a = p.parse_args()
+
+    if not os.path.isdir(a.rundir):
+        fail(f"{a.rundir}: no such run directory")
+    traj = read_csv(os.path.join(a.rundir, "trajectory.csv"))
+    sections = read_csv(os.path.join(a.rundir, "sections.csv"))
+    summary_path = os.path.join(a.rundir, "summary.json")
+    summary = {}
+    if os.path.isfile(summary_path):
+        with open(summary_path) as f:
+            summary = json.load(f)
+    q, qd, u = names(traj, "q"), names(traj, "qd"), names(traj, "u")
+    if "t" not in traj or not q or len(q) != len(qd):
+        fail("trajectory.csv lacks t, q1..qn, qd1..qdn")
+    t = traj["t"]
+    if len(t) < 2:
+        fail("trajectory.csv has fewer than two samples")
+
+    t_from = t[0] if a.t_from is None else a.t_from
+    t_to = t[-1] if a.t_to is None else a.t_to
+    if not (t_from < t_to):
+        fail(f"--from {t_from} must be before --to {t_to}")
+    window = (t >= t_from) & (t <= t_to)
+    if window.sum() < 2:
+        fail(f"the window {t_from}..{t_to} s holds fewer than two samples (run: {t[0]}..{t[-1]} s)")
+
+    out = a.out or os.path.join(a.rundir, "figures")
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        fail(f"cannot create {out}: {e.strerror}")
+    if not os.access(out, os.W_OK):
+        fail(f"cannot write {out}: permission denied")
+    title = summary.get("scenario", os.path.basename(os.path.normpath(a.rundir)))
+    controller = summary.get("controller", "none")
+    written, skipped = [], {}
+    n = len(q)
+
+    # phase portraits (paper 1, Fig. 3a/b)
+    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 4), squeeze=False)
+    for i in range(n):
+        ax = axes[0, i]
+        x = traj[q[i]][window]
+        y = traj[qd[i]][window]
+        if i == 0:
+            x, y = broken(wrap(x), y)
+            ax.set_xlim(-math.pi, math.pi)
+        ax.plot(x, y, lw=0.6)
+        ax.set_xlabel(label(q[i]) + " [rad]")
+        ax.set_ylabel(label(qd[i]) + " [rad/s]")
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"{title}: phase portraits, t = {t_from:g}..{t_to:g} s")
+    fig.tight_layout()
+    save(fig, out, "phase.png", written)
+
+    # control inputs (Fig. 3c/d)
+    if u:
+        fig, axes = plt.subplots(len(u), 1, figsize=(8, 2.2 * len(u) + 0.6), squeeze=False,
+                                 sharex=True)
+        for i, name in enumerate(u):
+            ax = axes[i, 0]
+            ax.plot(t[window], traj[name][window], lw=0.7)
+            ax.set_ylabel(label(name) + " [N m]")
+            ax.grid(alpha=0.3)
+        axes[-1, 0].set_xlabel("t [s]")
+        fig.suptitle(f"{title}: control inputs ({controller})")
+        fig.tight_layout()
+        save(fig, out, "inputs.png", written)
+    else:
+        skipped["inputs.png"] = "the robot has no actuators"
+
+    # one period: the last revolution between two crossings (Fig. 5a/b)
+    tk = sections.get("t", np.array([]))
+    tk = tk[np.isfinite(tk)] if len(tk) else tk
+    if len(tk) >= 2:
+        ta, tb = tk[-2], tk[-1]
+        period = (t >= ta) & (t <= tb)
+        if period.sum() >= 2:
+            fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+            for name in q:
+                # unwrapped: the log holds q1 reduced to the section level at tb
+                axes[0].plot(t[period] - ta, np.unwrap(traj[name][period]), label=label(name))
+            for name in qd:
+                axes[1].plot(t[period] - ta, traj[name][period], label=label(name))
+            axes[0].set_ylabel("angle [rad]")
+            axes[1].set_ylabel("angular velocity [rad/s]")
+            axes[1].set_xlabel(f"t - {ta:.3f} s")
+            for ax in axes:
+                ax.legend(loc="best", fontsize=8)
+                ax.grid(alpha=0.3)
+            fig.suptitle(f"{title}: one period, T = {tb - ta:.4f} s (crossings {len(tk) - 1}, {len(tk)})")
+            fig.tight_layout()
+            save(fig, out, "period.png", written)
+        else:
+            skipped["period.png"] = "the trajectory log is too sparse for the last revolution"
+    else:
+        skipped["period.png"] = f"fewer than two section crossings ({len(tk)})"
+
+    # Poincare iterates (one panel per section coordinate) and step_norm
+    k = sections.get("k", np.array([]))
+    if len(k) >= 1:
+        # all but the section angle, constant up to rounding
+        sq = [c for c in names(sections, "q")
+              if np.nanmax(sections[c]) - np.nanmin(sections[c]) > 1e-9]
+        sqd = names(sections, "qd")
+        rows = max(len(sq), len(sqd))
+        fig = plt.figure(figsize=(9, 1.7 * rows + 2.6))
+        grid = fig.add_gridspec(rows + 1, 2, height_ratios=[1] * rows + [1.4])
+        for col, group in enumerate((sq, sqd)):
+            for row, name in enumerate(group):
+                ax = fig.add_subplot(grid[row, col])
+                ax.plot(k, sections[name], ".-", ms=3, lw=0.6)
+                ax.set_ylabel(label(name))
+                ax.grid(alpha=0.3)
+                ax.ticklabel_format(axis="y", useOffset=False)
+        ax = fig.add_subplot(grid[rows, :])
+        norm = sections.get("step_norm", np.full(len(k), np.nan))
+        ok = np.isfinite(norm) & (norm > 0)
+        if ok.any():
+            ax.semilogy(k[ok], norm[ok], ".-", ms=3, lw=0.6)
+        active = sections.get("active")
+        if active is not None and ok.any() and np.nanmax(active) > 0:
+            on = ok & (active > 0)
+            ax.semilogy(k[on], norm[on], "o", ms=4, mfc="none", label="control active")
+            ax.legend(loc="best", fontsize=8)
+        ax.set_ylabel(r"$\|x(k) - x(k-1)\|$")
+        ax.set_xlabel("section crossing k")
+        ax.grid(alpha=0.3, which="both")
+        fig.suptitle(f"{title}: Poincare iterates x(k), per crossing")
+        fig.tight_layout()
+        save(fig, out, "poincare.png", written)
+    else:
+        skipped["poincare.png"] = "no section crossings"
+
+    # composite control: states and torques against time (paper 2, Fig. 6-7)
+    if controller == "composite":
+        rows = 3 if u else 2
+        fig, axes = plt.subplots(rows, 1, figsize=(8, 2.4 * rows + 0.6), sharex=True)
+        for name in q:
+            axes[0].plot(t[window], traj[name][window], lw=0.8, label=label(name))
+        for name in qd:
+            axes[1].plot(t[window], traj[name][window], lw=0.8, label=label(name))
+        axes[0].set_ylabel("angle [rad]")
+        axes[1].set_ylabel("angular velocity [rad/s]")
+        if u:
+            for name in u:
+                axes[2].plot(t[window], traj[name][window], lw=0.8, label=label(name))
+            axes[2].set_ylabel("torque [N m]")
+        for ax in axes:
+            ax.legend(loc="best", fontsize=8)
+            ax.grid(alpha=0.3)
+        axes[-1].set_xlabel("t [s]")
+        fig.suptitle(f"{title}: composite control")
+        fig.tight_layout()
+        save(fig, out, "composite.png", written)
+
+    print(json.dumps({"figures": written, "skipped": skipped, "window": [float(t_from), float(t_to)]},
+                     indent=2))
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except SystemExit:
+        raise
+    except Exception as e:  # one line, whatever went wrong
+        fail(f"{type(e).__name__}: {e}")
