@@ -146,6 +146,31 @@ TEST_F(Cli, LinearizePrintsJacobiansAndEigenvalues) {
   EXPECT_EQ(nlohmann::json::parse(full.out)["A"].size(), 6u);
 }
 
+TEST_F(Cli, SweepAndLyapunovDrawTheirFigures) {
+  auto is_png = [](const fs::path& p) { return slurp(p).rfind("\x89PNG\r\n\x1a\n", 0) == 0; };
+  const Result sweep =
+      gymsim("sweep " + model_path("scenarios/free-grm1-case1.xml") +
+             " --vary initial.qvel.0=7:8:2 --vary initial.qvel.2=4.3:4.4:2 --duration 2 -o " +
+             (dir_ / "s.csv").string() + " --png " + (dir_ / "basin.png").string());
+  ASSERT_EQ(sweep.code, 0) << sweep.err;
+  EXPECT_EQ(nlohmann::json::parse(sweep.out)["runs"], 4);
+  EXPECT_TRUE(is_png(dir_ / "basin.png"));
+  const Result lyap =
+      gymsim("lyapunov " + model_path("gymnast-grm1.xml") +
+             " --state=-3.141592653589793,0.1,0.2,6.683,0.222,3.183 --duration 2 --history " +
+             (dir_ / "h.csv").string() + " --png " + (dir_ / "lyap.png").string());
+  ASSERT_EQ(lyap.code, 0) << lyap.err;
+  const auto j = nlohmann::json::parse(lyap.out);
+  EXPECT_EQ(j["per"], "second");
+  EXPECT_EQ(j["spectrum"].size(), 6u);
+  EXPECT_TRUE(is_png(dir_ / "lyap.png"));
+  expect_one_line_error("sweep " + model_path("scenarios/free-grm1-case1.xml") +
+                            " --vary x=1:2 -o " + (dir_ / "t.csv").string(),
+                        "NAME=LO:HI:N");
+  expect_one_line_error("lyapunov " + model_path("gymnast-grm1.xml") + " --state=1,2 --duration 1",
+                        "needs 6 values");
+}
+
 TEST_F(Cli, DivergedRunSaysSoInTheSummary) {
   const fs::path out = dir_ / "run";
   const Result r = gymsim("run " + model_path("scenarios/free-grm1-case1.xml") +

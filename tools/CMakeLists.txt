@@ -12,6 +12,7 @@ if(NOT GYMSIM_PYTHON3)
   set(GYMSIM_PYTHON3 python3)
 endif()
 target_compile_definitions(gymsim PRIVATE GYMSIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot.py"
+                                          GYMSIM_ANALYSIS_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_analysis.py"
                                           GYMSIM_PYTHON="${GYMSIM_PYTHON3}")
 
 # Render speed: the shipped recorder against a naive one-thread loop (not a test).

@@ -1,4 +1,5 @@
 // gymsim lyapunov MODEL.xml --state x1,..,x2n [--duration S] [--transient S] [--history FILE.csv]
+// [--png FILE.png]
 #include <fmt/format.h>
 
 #include <iostream>
@@ -14,7 +15,7 @@ namespace gymsim::tools {
 
 Command add_lyapunov(CLI::App& app) {
   struct Args {
-    std::string model, state, history;
+    std::string model, state, history, png;
     LyapunovOptions options;
   };
   auto args = std::make_shared<Args>();
@@ -29,6 +30,7 @@ Command add_lyapunov(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--history", args->history,
                 "write the convergence history (t, lambda_1..) to this CSV");
+  c->add_option("--png", args->png, "draw the convergence history to this PNG (needs --history)");
   return [args] {
     const Scenario robot = load_robot(args->model);
     const std::vector<double> s = parse_numbers(args->state);
@@ -38,6 +40,8 @@ Command add_lyapunov(CLI::App& app) {
           fmt::format("--state needs {} values (q, qd), got {}", 2 * n, s.size()));
     }
     args->options.validate();
+    if (!args->png.empty() && args->history.empty())
+      throw std::invalid_argument("--png needs --history FILE.csv");
     std::unique_ptr<AtomicFile> history;
     if (!args->history.empty()) history = std::make_unique<AtomicFile>(args->history);
     std::fprintf(stderr, "lyapunov: %s, %g s (after %g s transient), QR every 1 ms step\n",
@@ -65,6 +69,13 @@ Command add_lyapunov(CLI::App& app) {
       history->write(text);
       history->commit();
       j["history"] = args->history;
+      if (!args->png.empty()) {
+        std::cout.flush();
+        if (run_figure_script(GYMSIM_ANALYSIS_SCRIPT,
+                              {"lyapunov", args->history, "-o", args->png, "--quiet"}) != 0)
+          return 1;
+        j["png"] = args->png;
+      }
     }
     std::cout << j.dump(2) << std::endl;
     return r.status == "ok" ? 0 : 3;

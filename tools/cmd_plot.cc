@@ -26,6 +26,7 @@ std::string python() {
 
 // runs argv[0] (searched on PATH), passing stdout and stderr through; its exit status
 int spawn(const std::vector<std::string>& args) {
+  std::fflush(stdout);
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -45,6 +46,16 @@ int spawn(const std::vector<std::string>& args) {
 }
 
 }  // namespace
+
+int run_figure_script(const std::string& script, const std::vector<std::string>& args) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(script, ec)) {
+    throw std::runtime_error("the figure script " + script + " is missing");
+  }
+  std::vector<std::string> argv = {python(), script};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return spawn(argv);
+}
 
 Command add_plot(CLI::App& app) {
   struct Args {

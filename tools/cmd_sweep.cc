@@ -19,7 +19,7 @@ namespace gymsim::tools {
 
 Command add_sweep(CLI::App& app) {
   struct Args {
-    std::string scenario, out, shard;
+    std::string scenario, out, shard, png;
     std::vector<std::string> vary, sets;
     std::optional<double> duration;
     int threads = 0;
@@ -36,6 +36,8 @@ Command add_sweep(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--shard", args->shard, "run only block I of N of the grid, as I/N");
   c->add_option("-o,--output", args->out, "output CSV")->required();
+  c->add_option("--png", args->png,
+                "also draw the basin of attraction (one or two --vary) to this PNG");
   return [args] {
     SweepOptions options;
     for (const std::string& v : args->vary) options.axes.push_back(parse_axis(v));
@@ -86,6 +88,10 @@ Command add_sweep(CLI::App& app) {
     if (mpi.rank() != 0) return 0;
     out->write(sweep_csv_header(options.axes) + text);
     out->commit();
+    if (!args->png.empty() &&
+        run_figure_script(GYMSIM_ANALYSIS_SCRIPT, {"basin", args->out, "-o", args->png, "--quiet"}) != 0) {
+      return 1;
+    }
     const long runs = std::count(text.begin(), text.end(), '\n');
     std::printf("{\"runs\": %ld, \"ranks\": %d, \"output\": \"%s\"}\n", runs, mpi.size(),
                 args->out.c_str());

@@ -20,6 +20,10 @@ Command add_render(CLI::App& app);  // render and stick: tools/cmd_render.cc
 Command add_stick(CLI::App& app);
 Command add_plot(CLI::App& app);
 
+// Runs a matplotlib script of tools/ with python3 ($GYMSIM_PYTHON overrides);
+// its exit status. Throws when python3 cannot be started.
+int run_figure_script(const std::string& script, const std::vector<std::string>& args);
+
 // one-line progress on stderr, overwritten in place when stderr is a terminal
 void progress_line(const std::string& text);
 void progress_done();

@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""Figures of gymsim's analyses (matplotlib, Agg backend).
+
+    plot_analysis.py basin SWEEP.csv -o FILE.png
+        the basin of attraction of a sweep over two varied quantities (paper 2,
+        Fig. 8; DDFC's capture region around the orbit): each grid point coloured
+        by its time to converge, grey where it did not, black where singular.
+        A sweep over one quantity gives a strip.
+    plot_analysis.py lyapunov HISTORY.csv -o FILE.png
+        the convergence history of a Lyapunov spectrum (per second) against the
+        simulated time accumulated.
+
+Bad input: one line on stderr, exit status 1 (2 if matplotlib is missing).
+"""
+import argparse
+import csv
+import sys
+
+
+def fail(message, status=1):
+    print(f"gymsim: plot: {message}", file=sys.stderr)
+    sys.exit(status)
+
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError as e:  # pragma: no cover
+    fail(f"matplotlib and numpy are needed ({e})", 2)
+
+
+def read(path):
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        fail(f"cannot read {path}: {e.strerror}")
+    if not rows:
+        fail(f"{path} has no rows")
+    return rows
+
+
+QUIET = False
+
+
+def save(fig, out):
+    try:
+        fig.savefig(out + ".partial.png", dpi=110)
+    except OSError as e:
+        fail(f"cannot write {out}: {e.strerror}")
+    import os
+
+    os.replace(out + ".partial.png", out)
+    plt.close(fig)
+    if not QUIET:
+        print(f'{{"figure": "{out}"}}')
+
+
+def basin(path, out):
+    rows = read(path)
+    fixed = {"index", "status", "converged", "time_to_converge", "max_abs_u", "singular", "message"}
+    axes = [c for c in rows[0].keys() if c not in fixed]
+    if not 1 <= len(axes) <= 2:
+        fail(f"a basin plot needs one or two varied quantities, {path} has {len(axes)}")
+    x = np.array([float(r[axes[0]]) for r in rows])
+    y = np.array([float(r[axes[1]]) for r in rows]) if len(axes) == 2 else np.zeros(len(rows))
+    conv = np.array([r["converged"] == "1" for r in rows])
+    sing = np.array([r["singular"] == "1" for r in rows])
+    t = np.array([float(r["time_to_converge"]) if r["time_to_converge"] else np.nan for r in rows])
+    fig, ax = plt.subplots(figsize=(7, 5.5 if len(axes) == 2 else 2.5))
+    size = max(8, 4000 / max(1, len(rows)))
+    if (~conv & ~sing).any():
+        ax.scatter(x[~conv & ~sing], y[~conv & ~sing], s=size, marker="s", c="0.8", label="did not converge")
+    if sing.any():
+        ax.scatter(x[sing], y[sing], s=size, marker="s", c="k", label="singular")
+    if conv.any():
+        sc = ax.scatter(x[conv], y[conv], s=size, marker="s", c=t[conv], cmap="viridis", label="converged")
+        fig.colorbar(sc, ax=ax, label="time to converge [s]")
+    ax.set_xlabel(axes[0])
+    if len(axes) == 2:
+        ax.set_ylabel(axes[1])
+    else:
+        ax.set_yticks([])
+    ax.set_title(f"basin of attraction: {conv.sum()} of {len(rows)} runs converge")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=8, frameon=False)
+    fig.tight_layout()
+    save(fig, out)
+
+
+def lyapunov(path, out):
+    rows = read(path)
+    names = [c for c in rows[0].keys() if c != "t"]
+    t = np.array([float(r["t"]) for r in rows])
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for n in names:
+        ax.plot(t, [float(r[n]) for r in rows], lw=1, label=n.replace("lambda", "λ"))
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_xlabel("simulated time accumulated [s]")
+    ax.set_ylabel("exponent estimate [1/s]")
+    ax.set_title("Lyapunov spectrum (QR method), per second")
+    ax.legend(fontsize=8, ncol=3)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    save(fig, out)
+
+
+def main():
+    p = argparse.ArgumentParser(description="figures of gymsim's analyses")
+    p.add_argument("kind", choices=["basin", "lyapunov"])
+    p.add_argument("csv")
+    p.add_argument("-o", "--output", required=True)
+    p.add_argument("--quiet", action="store_true", help="print nothing on success")
+    a = p.parse_args()
+    global QUIET
+    QUIET = a.quiet
+    (basin if a.kind == "basin" else lyapunov)(a.csv, a.output)
+
+
+if __name__ == "__main__":
+    main()
