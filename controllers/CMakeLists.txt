@@ -5,6 +5,7 @@ find_library(SLICOT_LIBRARY slicot REQUIRED)
 find_package(LAPACK REQUIRED)
 
 add_library(gymsim_controllers STATIC
+  composite_law.cc
   ddfc.cc
   ddfc_law.cc
   lqr.cc

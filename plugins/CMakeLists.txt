@@ -3,6 +3,8 @@
 add_library(gymsim_plugins
   atomic_file.cc
   chain.cc
+  composite_controller.cc
+  composite_coordinates.cc
   control_binding.cc
   controller.cc
   ddfc_controller.cc

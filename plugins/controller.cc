@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "plugins/composite_controller.h"
 #include "plugins/ddfc_controller.h"
 
 namespace gymsim {
@@ -12,7 +13,11 @@ class FreeMotion final : public Controller {
  public:
   explicit FreeMotion(int nu) : nu_(nu) {}
   std::string name() const override { return "none"; }
-  Hold on_section(long, const Crossing&) override { return {Eigen::VectorXd::Zero(nu_)}; }
+  Hold on_section(long, const Crossing&) override {
+    Hold h;
+    h.u = Eigen::VectorXd::Zero(nu_);
+    return h;
+  }
 
  private:
   int nu_;
@@ -24,6 +29,7 @@ std::unique_ptr<Controller> make_controller(const Scenario& scenario) {
   const std::string& name = scenario.params.text("controller");
   if (name == "none") return std::make_unique<FreeMotion>(scenario.model->nu);
   if (name == "ddfc") return make_ddfc_controller(scenario);
+  if (name == "composite") return make_composite_controller(scenario);
   throw std::invalid_argument("controller '" + name + "' is not available");
 }
 

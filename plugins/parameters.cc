@@ -21,6 +21,10 @@ ParameterSpec number(const char* name, const char* units, std::vector<double> va
 ParameterSpec vector(const char* name, const char* units, const char* doc) {
   return {name, Kind::vector, units, doc, {}, "", 0, -kInf, kInf, false, {}};
 }
+ParameterSpec vector(const char* name, const char* units, std::vector<double> value, int length,
+                     const char* doc) {
+  return {name, Kind::vector, units, doc, std::move(value), "", length, -kInf, kInf, false, {}};
+}
 ParameterSpec text(const char* name, const char* value, std::vector<std::string> choices,
                    const char* doc) {
   return {name, Kind::text, "", doc, {}, value, 1, -kInf, kInf, false, std::move(choices)};
@@ -31,7 +35,7 @@ ParameterSpec text(const char* name, const char* value, std::vector<std::string>
 const std::vector<ParameterSpec>& parameter_specs() {
   // clang-format off
   static const std::vector<ParameterSpec> specs = {
-      text("controller", "none", {"none", "ddfc"}, "control law run on the robot"),
+      text("controller", "none", {"none", "ddfc", "composite"}, "control law run on the robot"),
       vector("initial.qpos", "rad", "initial joint angles (keyframe 'initial'; length nq)"),
       vector("initial.qvel", "rad/s", "initial joint velocities (keyframe 'initial'; length nv)"),
       number("section.joint", "", {0}, 0, kInf, "joint whose angle defines the Poincare section (0: q1)", true),
@@ -54,6 +58,16 @@ const std::vector<ParameterSpec>& parameter_specs() {
       vector("ddfc.orbit_guess", "rad/s", "shooting start for qd2..qdn (default: grid search)"),
       number("ddfc.u_max", "N m", {0}, 0, kInf, "input limit per joint (0: none)"),
       number("ddfc.force", "", {0}, 0, 1, "1: run a design whose closed loop is not Schur", true),
+      // composite control (paper 2, eq. 33 and Theorem 2; plugins/composite_controller.h)
+      number("composite.theta", "", {3}, 1e-6, 1e6, "Theta of eq. (33): time-scale factor of the fast sigma loop"),
+      vector("composite.k", "N m/s^2, 1/s^3, 1/s^2, 1/s", {200, 6, 12, 8}, 4, "K1..K4 of eq. (33): K1 > 0, s^3 + K4 s^2 + K3 s + K2 Hurwitz"),
+      number("composite.center_joint", "", {1}, 1, kInf, "index of the joint carrying w, 1..n-1 (1: q2)", true),
+      vector("composite.k_slow", "1/s^2, 1/s", {1, 2}, 0, "K_i1, K_i2 of v_i = -K_i1 (q_i - q_i*) - K_i2 qd_i for the other joints (2 values, or 2 per joint)"),
+      number("composite.u_max", "N m", {0}, 0, kInf, "torque limit per joint (0: none)"),
+      number("composite.singular_tol", "", {1e-2}, 0, 0.999, "|h_c| / (g M reach) below which the state counts as singular"),
+      text("composite.on_singular", "stop", {"stop", "saturate"}, "at a singular point: stop the run, or bound h_c and the torques and go on"),
+      vector("composite.targets", "rad", "target postures q2..qn, flattened (q1 of each: centre of mass over the pivot; default: straight up)"),
+      number("composite.hold", "s", {30}, 1e-3, kInf, "seconds each target is held before the next (composite.targets)"),
   };
   // clang-format on
   return specs;

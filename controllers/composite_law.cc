@@ -1,0 +1,151 @@
+#include "controllers/composite_law.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace gymsim {
+namespace {
+
+[[noreturn]] void reject(const std::string& why) {
+  throw std::invalid_argument("composite: " + why);
+}
+
+bool finite_positive(double x) { return std::isfinite(x) && x > 0; }
+
+}  // namespace
+
+bool composite_hurwitz(double K2, double K3, double K4) {
+  // Routh array of s^3 + K4 s^2 + K3 s + K2: first column 1, K4, (K4 K3 - K2)/K4, K2
+  return K4 > 0 && K2 > 0 && K4 * K3 > K2;
+}
+
+void CompositeParams::validate(int n) const {
+  if (n < 2) reject("a chain needs at least 2 links");
+  if (!finite_positive(theta)) reject("composite.theta must be > 0");
+  if (!k.allFinite()) reject("composite.k must be finite");
+  if (!(k[0] > 0)) reject("composite.k: K1 must be > 0 (Theorem 1)");
+  if (!composite_hurwitz(k[1], k[2], k[3])) {
+    reject(
+        "composite.k: s^3 + K4 s^2 + K3 s + K2 is not Hurwitz (needs K4 > 0, K2 > 0, K4 K3 > "
+        "K2; Theorem 1)");
+  }
+  if (center < 1 || center > n - 1) {
+    reject("composite.center_joint must be in [1, " + std::to_string(n - 1) +
+           "] (the index of an actuated joint; 1 is q2)");
+  }
+  const Eigen::Index pairs = k_slow.size() / 2;
+  if (k_slow.size() % 2 != 0 || (pairs != 1 && pairs != n - 2)) {
+    reject("composite.k_slow needs 2 values (K_i1, K_i2 for every other joint) or " +
+           std::to_string(2 * (n - 2)) + " (one pair per joint)");
+  }
+  for (Eigen::Index i = 0; i < k_slow.size(); ++i) {
+    if (!finite_positive(k_slow[i])) reject("composite.k_slow: every gain must be > 0");
+  }
+  if (!(u_max >= 0) || !std::isfinite(u_max)) reject("composite.u_max must be >= 0");
+  if (!(singular_tol >= 0) || !(singular_tol < 1))
+    reject("composite.singular_tol must be in [0, 1)");
+}
+
+Eigen::Vector2d CompositeParams::slow_gains(int k_joint, int n) const {
+  if (k_slow.size() == 2) return k_slow.head<2>();
+  // one pair per joint other than q1 and the centre, in joint order
+  int slot = 0;
+  for (int j = 1; j < n; ++j) {
+    if (j == center) continue;
+    if (j == k_joint) return k_slow.segment<2>(2 * slot);
+    ++slot;
+  }
+  reject("slow_gains: joint " + std::to_string(k_joint) + " has no slow loop");
+}
+
+Eigen::VectorXcd monic_roots(const Eigen::VectorXd& c) {
+  const Eigen::Index n = c.size();
+  if (n == 0) return {};
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+  C.bottomLeftCorner(n - 1, n - 1).setIdentity();
+  C.col(n - 1) = -c;  // companion matrix: char. polynomial s^n + c[n-1] s^(n-1) + ... + c[0]
+  return Eigen::EigenSolver<Eigen::MatrixXd>(C, false).eigenvalues();
+}
+
+Eigen::VectorXcd composite_predicted_poles(const CompositeParams& p, int n, double d11) {
+  p.validate(n);
+  if (!finite_positive(d11)) reject("composite_predicted_poles: d11 must be > 0");
+  const double T = p.theta;
+  Eigen::VectorXcd poles(2 * n);
+  // s^4 + T K4 s^3 + T^2 K3 s^2 + T^3 K2 s + K1/d11 (coefficients from s^0 up)
+  poles.head(4) =
+      monic_roots(Eigen::Vector4d(p.k[0] / d11, T * T * T * p.k[1], T * T * p.k[2], T * p.k[3]));
+  Eigen::Index at = 4;
+  for (int j = 1; j < n; ++j) {
+    if (j == p.center) continue;
+    const Eigen::Vector2d g = p.slow_gains(j, n);
+    poles.segment(at, 2) = monic_roots(Eigen::Vector2d(g[0], g[1]));
+    at += 2;
+  }
+  return poles;
+}
+
+CompositeOutput composite_step(const CompositeParams& p, const CompositeInputs& in) {
+  const Eigen::Index n = in.qd.size();
+  if (n < 2 || in.q_err.size() != n || in.M.rows() != n || in.M.cols() != n ||
+      in.bias.size() != n || in.h.size() != n || p.center < 1 || p.center >= n) {
+    throw std::invalid_argument("composite_step: inconsistent sizes");
+  }
+  const int c = p.center;
+  CompositeOutput out;
+  out.qdd = Eigen::VectorXd::Zero(n);
+  out.tau = Eigen::VectorXd::Zero(n - 1);
+
+  // eq. (33): the fast sigma loop with the slow p term
+  const double T = p.theta;
+  out.w = -p.k[0] * in.xi[0] - T * T * T * p.k[1] * in.xi[1] - T * T * p.k[2] * in.xi[2] -
+          T * p.k[3] * in.xi[3];
+
+  // Theorem 2: slow linear loops on the actuated joints other than the centre
+  double rest = in.h[0];  // h1 + sum_{k != c} h_k v_k
+  for (Eigen::Index k = 1; k < n; ++k) {
+    if (k == c) continue;
+    const Eigen::Vector2d g = p.slow_gains(static_cast<int>(k), static_cast<int>(n));
+    out.qdd[k] = -g[0] * in.q_err[k] - g[1] * in.qd[k];
+    rest += in.h[k] * out.qdd[k];
+  }
+
+  // the centre joint carries w: solve eq. (51) for v_c
+  double hc = in.h[c];
+  out.h_ratio = std::abs(hc) / in.h_scale;
+  const bool inputs_finite = in.xi.allFinite() && in.q_err.allFinite() && in.qd.allFinite() &&
+                             in.M.allFinite() && in.bias.allFinite() && in.h.allFinite() &&
+                             std::isfinite(out.w) && finite_positive(in.h_scale);
+  out.singular = !inputs_finite || !(out.h_ratio >= p.singular_tol) || hc == 0;
+  if (out.singular) {
+    if (p.on_singular == CompositeParams::OnSingular::stop || !inputs_finite) {
+      out.qdd.setZero();
+      return out;  // tau = 0; the caller stops
+    }
+    // saturate: the smallest admissible |h_c|, with h_c's sign (+ when it is exactly 0)
+    const double floor = std::max(p.singular_tol, 1e-12) * in.h_scale;
+    hc = std::signbit(hc) ? -floor : floor;
+  }
+  out.qdd[c] = (out.w - rest) / hc;
+
+  // eq. (6): the passive joint's acceleration, then inverse dynamics for the torques
+  double s = in.bias[0];
+  for (Eigen::Index k = 1; k < n; ++k) s += in.M(0, k) * out.qdd[k];
+  out.qdd[0] = -s / in.M(0, 0);
+  const Eigen::VectorXd tau = in.M * out.qdd + in.bias;  // tau[0] = 0 up to rounding
+  out.tau = tau.tail(n - 1);
+
+  if (p.u_max > 0 && out.tau.cwiseAbs().maxCoeff() > p.u_max) {
+    out.tau = out.tau.cwiseMax(-p.u_max).cwiseMin(p.u_max);
+    out.saturated = true;
+  }
+  if (!out.tau.allFinite()) {  // cannot happen with finite inputs and h_c != 0; never pass NaN on
+    out.tau.setZero();
+    out.singular = true;
+  }
+  return out;
+}
+
+}  // namespace gymsim
