@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/cli_support.h"
 #include "tests/test_support.h"
 
 namespace gymsim {
@@ -16,54 +17,9 @@ namespace {
 namespace fs = std::filesystem;
 using testing::model_path;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gymsim_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result gymsim(const std::string& args) {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd =
-        std::string(GYMSIM_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-  }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
-
-  // bad input: non-zero exit, exactly one line on stderr, saying what is wrong
-  void expect_one_line_error(const std::string& args, const std::string& says) {
-    const Result r = gymsim(args);
-    EXPECT_NE(r.code, 0) << args;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\nstderr: " << r.err;
-    EXPECT_NE(r.err.find(says), std::string::npos) << args << "\nstderr: " << r.err;
-    EXPECT_EQ(r.err.rfind("gymsim: ", 0), 0u) << r.err;
-  }
-
-  fs::path dir_;
-};
+using Cli = testing::CliTest;
+using testing::Result;
+using testing::slurp;
 
 TEST_F(Cli, RunWritesTrajectorySectionsAndSummary) {
   const fs::path out = dir_ / "run";

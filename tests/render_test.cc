@@ -15,6 +15,7 @@
 #include "plugins/recorder.h"
 #include "plugins/run.h"
 #include "plugins/video_reader.h"
+#include "tests/cli_support.h"
 #include "tests/test_support.h"
 
 namespace gymsim {
@@ -23,17 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 using testing::model_path;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using testing::Result;
+using testing::slurp;
 
 // Pixels of the links: saturated colours (the links are orange, blue and green;
 // the background is white, the overlay, bar and joints grey). Their count and
@@ -71,40 +63,7 @@ long non_background(const std::vector<unsigned char>& rgb) {
   return n;
 }
 
-class Render : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gymsim_render_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result gymsim(const std::string& args) {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd =
-        std::string(GYMSIM_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-  }
-
-  // bad input: non-zero exit, one line on stderr saying what is wrong, and
-  // neither `file` nor file.partial left behind
-  void expect_one_line_error(const std::string& args, const std::string& says,
-                             const fs::path& file) {
-    const Result r = gymsim(args);
-    EXPECT_NE(r.code, 0) << args;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\nstderr: " << r.err;
-    EXPECT_NE(r.err.find(says), std::string::npos) << args << "\nstderr: " << r.err;
-    EXPECT_EQ(r.err.rfind("gymsim: ", 0), 0u) << r.err;
-    EXPECT_FALSE(fs::exists(file)) << args;
-    EXPECT_FALSE(fs::exists(file.string() + ".partial")) << args;
-  }
-
-  fs::path dir_;
-};
+using Render = testing::CliTest;
 
 const std::string kFree = "scenarios/free-grm1-case1.xml";
 

@@ -1,0 +1,76 @@
+// The fixture of the command-line tests: a private temporary directory, a way
+// to run the gymsim executable, and the check of the bad-input contract.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace gymsim::testing {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+inline std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("gymsim_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // runs `gymsim ARGS`, capturing stdout, stderr and the exit status
+  Result gymsim(const std::string& args) {
+    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
+    const std::string cmd =
+        std::string(GYMSIM_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+  // bad input: non-zero exit, exactly one line on stderr saying what is wrong,
+  // and (when given) neither `file` nor file.partial left behind
+  void expect_one_line_error(const std::string& args, const std::string& says,
+                             const fs::path& file = {}) {
+    const Result r = gymsim(args);
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\nstderr: " << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << "\nstderr: " << r.err;
+    EXPECT_EQ(r.err.rfind("gymsim: ", 0), 0u) << r.err;
+    if (!file.empty()) {
+      EXPECT_FALSE(fs::exists(file)) << args;
+      EXPECT_FALSE(fs::exists(file.string() + ".partial")) << args;
+    }
+  }
+
+  fs::path dir_;
+};
+
+}  // namespace gymsim::testing
