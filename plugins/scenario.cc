@@ -78,6 +78,11 @@ Scenario load_robot(const std::string& path) {
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   Scenario s = load_robot(path);
   read_custom(s.model.get(), s.params, path);
+  apply_overrides(s, overrides);
+  return s;
+}
+
+void apply_overrides(Scenario& s, const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -85,6 +90,15 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     s.params.set(o.substr(0, eq), o.substr(eq + 1));
   }
   s.section();  // validates the section parameters against the model
+}
+
+Scenario Scenario::copy() const {
+  Scenario s;
+  s.path = path;
+  s.name = name;
+  s.model = copy_model(model.get());
+  s.chain = chain;
+  s.params = params;
   return s;
 }
 

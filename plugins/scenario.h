@@ -24,6 +24,8 @@ struct Scenario {
   Eigen::VectorXd initial_qpos() const;
   Eigen::VectorXd initial_qvel() const;
   Section section() const;
+  // an independent copy (its own mjModel), for a run with other overrides
+  Scenario copy() const;
 };
 
 // Loads, checks the robot, reads the keyframe `initial` (the model's reference
@@ -31,6 +33,9 @@ struct Scenario {
 // applies `overrides` ("name=value" each). Throws std::runtime_error or
 // std::invalid_argument with a one-line message.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Applies "name=value" overrides to a loaded scenario (as load_scenario does).
+void apply_overrides(Scenario& scenario, const std::vector<std::string>& overrides);
 
 // Loads a bare robot file (no parameters needed) and checks it is a chain.
 Scenario load_robot(const std::string& path);

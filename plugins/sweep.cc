@@ -55,11 +55,13 @@ std::pair<long, long> shard_range(long size, int index, int count) {
 std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOptions& options,
                                 const std::function<void(long, long)>& progress) {
   options.validate();
-  // check the scenario and every axis name once, before any work
+  // parse the scenario once; check every axis name before any work
+  const Scenario base = load_scenario(scenario_path, options.overrides);
   {
-    std::vector<std::string> sets = options.overrides;
+    Scenario check = base.copy();
+    std::vector<std::string> sets;
     for (const SweepAxis& a : options.axes) sets.push_back(fmt::format("{}={}", a.name, a.lo));
-    load_scenario(scenario_path, sets);
+    apply_overrides(check, sets);
   }
   const auto [first, last] =
       shard_range(grid_size(options.axes), options.shard_index, options.shard_count);
@@ -71,7 +73,7 @@ std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOpt
       [&](long i, int&) {
         SweepRow& row = rows[static_cast<size_t>(i)];
         row.index = first + i;
-        std::vector<std::string> sets = options.overrides;
+        std::vector<std::string> sets;
         long rest = row.index;
         row.values.resize(options.axes.size());
         for (size_t a = options.axes.size(); a-- > 0;) {  // the last axis varies fastest
@@ -83,7 +85,8 @@ std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOpt
           sets.push_back(fmt::format("{}={}", options.axes[a].name, row.values[a]));
         }
         try {
-          const Scenario scenario = load_scenario(scenario_path, sets);
+          Scenario scenario = base.copy();
+          apply_overrides(scenario, sets);
           NullSink sink;
           const RunResult r = run_scenario(scenario, sink);
           row.status = r.status;

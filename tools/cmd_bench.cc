@@ -45,15 +45,16 @@ double bare_steps_per_second(const Scenario& s, long steps) {
   return static_cast<double>(steps) / seconds;
 }
 
-// steps per second of gymsim's loop with the scenario's controller (design excluded)
+// steps per second of gymsim's loop with the scenario's controller; each
+// repetition gets a fresh controller, designed before the clock starts
 double loop_steps_per_second(const Scenario& s, double duration) {
-  std::unique_ptr<Controller> controller = make_controller(s);
+  constexpr int kRepeats = 3;
+  std::vector<std::unique_ptr<Controller>> controllers;
+  for (int i = 0; i < kRepeats; ++i) controllers.push_back(make_controller(s));
   NullSink sink;
-  const double seconds = best_seconds(3, [&] {
-    auto c = make_controller(s);
-    run_scenario(s, *c, sink);
-  });
-  (void)controller;
+  int next = 0;
+  const double seconds =
+      best_seconds(kRepeats, [&] { run_scenario(s, *controllers[next++], sink); });
   return duration / s.model->opt.timestep / seconds;
 }
 
@@ -123,12 +124,12 @@ Command add_bench(CLI::App& app) {
     std::fprintf(stderr, "bench: sweep of 8 free runs, 1 and 2 threads\n");
     SweepOptions sweep;
     sweep.axes = {parse_axis("initial.qvel.0=7:8:8")};
-    sweep.overrides = {"run.duration=5"};
+    sweep.overrides = {"run.duration=10"};
     sweep.threads = 1;
     const std::string scenario = models + "/scenarios/free-grm1-case1.xml";
-    const double s1 = best_seconds(2, [&] { run_sweep(scenario, sweep); });
+    const double s1 = best_seconds(3, [&] { run_sweep(scenario, sweep); });
     sweep.threads = 2;
-    const double s2 = best_seconds(2, [&] { run_sweep(scenario, sweep); });
+    const double s2 = best_seconds(3, [&] { run_sweep(scenario, sweep); });
     j["sweep_runs_per_second"] = {{"threads_1", 8 / s1}, {"threads_2", 8 / s2}};
     j["ratio_sweep_2_to_1_threads"] = s1 / s2;
     j["target_sweep"] = ">= 1.8";
