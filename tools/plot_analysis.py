@@ -98,7 +98,12 @@ def lyapunov(path, out):
     for n in names:
         ax.plot(t, [float(r[n]) for r in rows], lw=1, label=n.replace("lambda", "λ"))
     ax.axhline(0, color="k", lw=0.5)
-    ax.set_xlabel("simulated time accumulated [s]")
+    # the estimates settle like 1/T: a log time axis, and limits from the later half
+    ax.set_xscale("log")
+    late = [abs(float(r[n])) for r in rows[len(rows) // 2 :] for n in names]
+    if late and max(late) > 0:
+        ax.set_ylim(-3 * max(late), 3 * max(late))
+    ax.set_xlabel("simulated time accumulated [s] (log)")
     ax.set_ylabel("exponent estimate [1/s]")
     ax.set_title("Lyapunov spectrum (QR method), per second")
     ax.legend(fontsize=8, ncol=3)
