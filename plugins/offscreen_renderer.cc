@@ -1,5 +1,7 @@
 #include "plugins/offscreen_renderer.h"
 
+#include "plugins/video_encoder.h"
+
 #include <GL/osmesa.h>
 
 #include <algorithm>
@@ -34,14 +36,7 @@ int font_scale(int height) {
 }  // namespace
 
 void RenderSettings::validate(const mjModel* m) const {
-  if (width <= 0 || height <= 0) {
-    throw std::invalid_argument("--size " + std::to_string(width) + "x" + std::to_string(height) +
-                                ": width and height must be positive");
-  }
-  if (width % 2 || height % 2) {
-    throw std::invalid_argument("--size " + std::to_string(width) + "x" + std::to_string(height) +
-                                ": width and height must be even (H.264 yuv420p)");
-  }
+  validate_frame_size(width, height);
   if (width > m->vis.global.offwidth || height > m->vis.global.offheight) {
     throw std::invalid_argument(
         "--size " + std::to_string(width) + "x" + std::to_string(height) +

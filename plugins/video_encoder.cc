@@ -31,7 +31,7 @@ void AvFrameDeleter::operator()(AVFrame* f) const { av_frame_free(&f); }
 void AvPacketDeleter::operator()(AVPacket* p) const { av_packet_free(&p); }
 void SwsDeleter::operator()(SwsContext* s) const { sws_freeContext(s); }
 
-void EncoderSettings::validate() const {
+void validate_frame_size(int width, int height) {
   if (width <= 0 || height <= 0) {
     throw std::invalid_argument("--size " + std::to_string(width) + "x" + std::to_string(height) +
                                 ": width and height must be positive");
@@ -40,6 +40,10 @@ void EncoderSettings::validate() const {
     throw std::invalid_argument("--size " + std::to_string(width) + "x" + std::to_string(height) +
                                 ": width and height must be even (H.264 yuv420p)");
   }
+}
+
+void EncoderSettings::validate() const {
+  validate_frame_size(width, height);
   if (fps <= 0 || fps > 1000) throw std::invalid_argument("--fps must be in [1, 1000]");
   if (crf < 0 || crf > 51) throw std::invalid_argument("crf must be in [0, 51]");
   if (threads < 0) throw std::invalid_argument("threads must be >= 0");

@@ -20,6 +20,10 @@ struct SwsContext;
 
 namespace gymsim {
 
+// Throws std::invalid_argument unless width x height is a positive, even size
+// (H.264 in yuv420p halves both for the chroma planes).
+void validate_frame_size(int width, int height);
+
 struct EncoderSettings {
   int width = 1280, height = 720;  // width, height = 1280, 720: [pixels], even
   int fps = 60;                    // fps = 60: frames per second, the time base is 1/fps

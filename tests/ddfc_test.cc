@@ -17,19 +17,15 @@
 
 #include "controllers/pole_placement.h"
 
+#include "tests/test_support.h"
+
 namespace gymsim {
 namespace {
 
 using cd = std::complex<double>;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-Eigen::MatrixXd randn(std::mt19937& rng, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> N(0.0, 1.0);
-  Eigen::MatrixXd M(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j)
-    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = N(rng);
-  return M;
-}
+using testing::randn;
 
 // A random plant with A = 0.8 G / sqrt(n), G standard normal (spectral radius ~0.8 by the
 // circular law), redrawn until I − A and I + A have smallest singular value > 0.2.

@@ -13,18 +13,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/test_support.h"
+
 namespace gymsim {
 namespace {
 
 using cd = std::complex<double>;
 
-Eigen::MatrixXd randn(std::mt19937& rng, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> N(0.0, 1.0);
-  Eigen::MatrixXd M(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j)
-    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = N(rng);
-  return M;
-}
+using testing::randn;
 
 // n poles inside the unit disk: n/2 or fewer complex pairs, the rest real, pairwise at least
 // 0.05 apart (distinct, so each eigenvalue of A + BK is simple and well defined).

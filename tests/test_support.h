@@ -1,6 +1,8 @@
 // Shared helpers for the tests: model paths and loading.
 #pragma once
 
+#include <Eigen/Core>
+#include <random>
 #include <string>
 
 #include "plugins/scenario.h"
@@ -16,6 +18,15 @@ inline Eigen::VectorXd vec(std::initializer_list<double> v) {
   Eigen::Index i = 0;
   for (double e : v) x[i++] = e;
   return x;
+}
+
+// a rows x cols matrix of standard normal entries (seeded tests)
+inline Eigen::MatrixXd randn(std::mt19937& rng, Eigen::Index rows, Eigen::Index cols) {
+  std::normal_distribution<double> N(0.0, 1.0);
+  Eigen::MatrixXd M(rows, cols);
+  for (Eigen::Index j = 0; j < cols; ++j)
+    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = N(rng);
+  return M;
 }
 
 }  // namespace gymsim::testing
