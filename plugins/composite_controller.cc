@@ -87,7 +87,8 @@ CompositeTarget make_composite_target(CompositeCoordinates& coords, int center,
 
 CompositeInputs composite_inputs(CompositeCoordinates& coords, int center,
                                  const CompositeTarget& target, const Eigen::VectorXd& q,
-                                 const Eigen::VectorXd& qd, CompositeValues* values) {
+                                 const Eigen::VectorXd& qd, CompositeValues* values,
+                                 const mjData* stages) {
   CompositeInputs in;
   // q1 and the slow joints are compared with the target modulo 2 pi; the centre joint is not:
   // p is not 2 pi-periodic in q_c (the integral of d1c/d11 over a turn is not a multiple of
@@ -96,9 +97,9 @@ CompositeInputs composite_inputs(CompositeCoordinates& coords, int center,
   in.q_err = wrapped(q, target.q);
   in.q_err[center] = q[center] - target.q[center];
   const Eigen::VectorXd qw = target.q + in.q_err;  // the copy of q the law works with
-  CompositeValues v = coords.evaluate(qw, qd);
-  in.xi = Eigen::Vector4d(coords.p(qw, center) - target.p, v.sigma, v.sigma_d - target.sigma_d,
-                          v.sigma_dd);
+  CompositeValues v =
+      stages ? coords.evaluate(*stages, qw, center) : coords.evaluate(qw, qd, center);
+  in.xi = Eigen::Vector4d(v.p - target.p, v.sigma, v.sigma_d - target.sigma_d, v.sigma_dd);
   in.qd = qd;
   in.M = v.M;
   in.bias = v.bias;
@@ -182,8 +183,9 @@ class CompositeRuntime final : public Controller {
     return h;
   }
 
-  Eigen::VectorXd on_step(double t, const Eigen::VectorXd& qpos,
-                          const Eigen::VectorXd& qvel) override {
+  Eigen::VectorXd on_step(const StepState& state) override {
+    const double t = state.t;
+    const Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
     last_t_ = t;
     const size_t i = segment_at(t);
     Segment& seg = segments_[i];
@@ -191,7 +193,8 @@ class CompositeRuntime final : public Controller {
       seg.started = true;
       seg.from = t;
     }
-    const CompositeInputs in = composite_inputs(coords_, s_.law.center, seg.target, qpos, qvel);
+    const CompositeInputs in =
+        composite_inputs(coords_, s_.law.center, seg.target, qpos, qvel, nullptr, &state.stages);
     const CompositeOutput out = composite_step(s_.law, in);
     min_h_ratio_ = std::min(min_h_ratio_, out.h_ratio);
     u_.setZero();

@@ -54,9 +54,12 @@ CompositeTarget make_composite_target(CompositeCoordinates& coords, int center,
                                       const Eigen::VectorXd& joint_angles);
 
 // The law's inputs at (q, q̇) for a target; q is mapped to the copy nearest the target first.
+// With `stages` (MuJoCo's position and velocity stages at this q, q̇: Simulator::begin_step)
+// the coordinates are read from them, else computed on coords' own mjData.
 CompositeInputs composite_inputs(CompositeCoordinates& coords, int center,
                                  const CompositeTarget& target, const Eigen::VectorXd& q,
-                                 const Eigen::VectorXd& qd, CompositeValues* values = nullptr);
+                                 const Eigen::VectorXd& qd, CompositeValues* values = nullptr,
+                                 const mjData* stages = nullptr);
 
 // q̈ = M⁻¹((0, τ) − bias) for joint torques τ of q2..qn.
 Eigen::VectorXd composite_qdd(const CompositeValues& v, const Eigen::VectorXd& tau);

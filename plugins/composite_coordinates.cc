@@ -9,13 +9,16 @@
 namespace gymsim {
 namespace {
 
-// 8-point Gauss-Legendre nodes and weights on [-1, 1]
-constexpr std::array<double, 4> kNodes = {0.1834346424956498, 0.5255324099163290,
-                                          0.7966664774136267, 0.9602898564975363};
-constexpr std::array<double, 4> kWeights = {0.3626837833783620, 0.3137066458778873,
-                                            0.2223810344533745, 0.1012285362903763};
-constexpr double kPanel = 0.5;      // widest quadrature panel [rad]
 constexpr double kBetaStep = 1e-5;  // central-difference step for eq. (12) [rad]
+
+// the antiderivative of 1/(a + r cos y) (a > |r|) that is continuous in y for every y:
+//   F(y) = y/s - (2/s) atan(kappa sin y / (1 + kappa cos y)),  s = sqrt(a^2 - r^2),
+//   kappa = r/(a + s), |kappa| < 1, so the denominator stays positive and F' = 1/(a + r cos y)
+double cosine_antiderivative(double a, double r, double y) {
+  const double s = std::sqrt((a - r) * (a + r));
+  const double kappa = r / (a + s);
+  return (y - 2 * std::atan(kappa * std::sin(y) / (1 + kappa * std::cos(y)))) / s;
+}
 
 }  // namespace
 
@@ -29,7 +32,6 @@ CompositeCoordinates::CompositeCoordinates(const mjModel* m)
   mass_ = m_->body_subtreemass[1];
   h_scale_ = g_ * mass_ * chain_.reach;
   dense_.resize(static_cast<size_t>(chain_.n) * chain_.n);
-  jac_.resize(3 * static_cast<size_t>(chain_.n));
 }
 
 void CompositeCoordinates::set_position(const Eigen::VectorXd& q) {
@@ -37,33 +39,48 @@ void CompositeCoordinates::set_position(const Eigen::VectorXd& q) {
   for (int i = 0; i < chain_.n; ++i) d_->qpos[i] = q[i];
 }
 
-CompositeValues CompositeCoordinates::evaluate(const Eigen::VectorXd& q,
-                                               const Eigen::VectorXd& qd) {
+CompositeValues CompositeCoordinates::evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                               int center) {
+  if (qd.size() != chain_.n) throw std::invalid_argument("composite: qd has the wrong size");
+  position_stages(q);
+  // the velocity stage of mj_forward that the bias forces need (no actuation, no constraints)
+  for (int i = 0; i < chain_.n; ++i) d_->qvel[i] = qd[i];
+  mj_comVel(m_.get(), d_.get());
+  mj_rne(m_.get(), d_.get(), 0, d_->qfrc_bias);
+  return evaluate(*d_, q, center);
+}
+
+void CompositeCoordinates::gravity_rows(const mjData& at, Eigen::VectorXd& G,
+                                        Eigen::RowVectorXd& dG1) const {
+  // G_k = g M_k e.(P_k - c_k) and, since turning joint k moves P_1 by (M_k/M_tot) a x (P_k - c_k)
+  // and e.(a x w) = -up.w, dG1/dq_k = -g M_k up.(P_k - c_k); joint k sits on body k + 1
   const int n = chain_.n;
-  set_position(q);
-  if (qd.size() != n) throw std::invalid_argument("composite: qd has the wrong size");
-  for (int i = 0; i < n; ++i) d_->qvel[i] = qd[i];
-  for (int a = 0; a < m_->nu; ++a) d_->ctrl[a] = 0;
-  mj_forward(m_.get(), d_.get());
+  G.resize(n);
+  dG1.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const int b = m_->jnt_bodyid[k];
+    const Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(at.subtree_com + 3 * b) -
+                              Eigen::Map<const Eigen::Vector3d>(at.xanchor + 3 * k);
+    G[k] = g_ * m_->body_subtreemass[b] * e_.dot(r);
+    dG1[k] = -g_ * m_->body_subtreemass[b] * up_.dot(r);
+  }
+}
+
+CompositeValues CompositeCoordinates::evaluate(const mjData& at, const Eigen::VectorXd& q,
+                                               int center) {
+  const int n = chain_.n;
+  if (center != 0) check_center(center);
+  if (q.size() != n) throw std::invalid_argument("composite: q has the wrong size");
+  const Eigen::Map<const Eigen::VectorXd> qd(at.qvel, n);
 
   CompositeValues v;
   // mass matrix and bias forces
-  mj_fullM(m_.get(), dense_.data(), d_->qM);
+  mj_fullM(m_.get(), dense_.data(), at.qM);
   v.M = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       dense_.data(), n, n);
-  v.bias = Eigen::Map<const Eigen::VectorXd>(d_->qfrc_bias, n);
-
-  // gravity torques G_k = g M_k e.(P_k - c_k): joint k sits on body k + 1
-  v.G.resize(n);
-  for (int k = 0; k < n; ++k) {
-    const int b = m_->jnt_bodyid[k];
-    const Eigen::Map<const Eigen::Vector3d> P(d_->subtree_com + 3 * b);
-    const Eigen::Map<const Eigen::Vector3d> c(d_->xanchor + 3 * k);
-    v.G[k] = g_ * m_->body_subtreemass[b] * e_.dot(P - c);
-  }
-
-  // dG1/dq = g M_tot e.J_com (MuJoCo's subtree centre-of-mass Jacobian of link 1)
-  v.dG1 = g_ * mass_ * horizontal_jacobian_row();
+  v.bias = Eigen::Map<const Eigen::VectorXd>(at.qfrc_bias, n);
+  if (center != 0) v.p = q[0] + integral(at, v.M(0, 0), v.M(0, center), center, q[center]);
+  gravity_rows(at, v.G, v.dG1);
 
   v.sigma = v.M.row(0).dot(qd);
   v.sigma_d = -v.G[0];
@@ -95,66 +112,65 @@ CompositeValues CompositeCoordinates::evaluate(const Eigen::VectorXd& q,
   return v;
 }
 
-const std::vector<mjtNum>& CompositeCoordinates::mass_matrix(const Eigen::VectorXd& q, int center,
-                                                             double angle) {
-  for (int i = 0; i < chain_.n; ++i) d_->qpos[i] = i == center ? angle : q[i];
+void CompositeCoordinates::check_center(int center) const {
+  if (center < 1 || center >= chain_.n)
+    throw std::invalid_argument("composite: the centre joint must be in [1, n-1]");
+}
+
+void CompositeCoordinates::position_stages(const Eigen::VectorXd& q) {
+  set_position(q);
   mj_kinematics(m_.get(), d_.get());
   mj_comPos(m_.get(), d_.get());
   mj_crb(m_.get(), d_.get());
   mj_fullM(m_.get(), dense_.data(), d_->qM);
-  return dense_;  // row-major: row 0 is d11, d12, ..., d1n
 }
 
-double CompositeCoordinates::integrand(const Eigen::VectorXd& q, int center, double angle) {
-  const std::vector<mjtNum>& M = mass_matrix(q, center, angle);
-  return M[center] / M[0];
-}
-
-double CompositeCoordinates::integral(const Eigen::VectorXd& q, int center) {
-  // the integrand is 2 pi-periodic in q_c: whole turns count as multiples of one turn's
-  // integral, so the cost stays bounded however far q_c has wound up
-  auto gauss = [&](double from, double to) {
-    const int panels = std::max(1, static_cast<int>(std::ceil(std::abs(to - from) / kPanel)));
-    const double width = (to - from) / panels, half = 0.5 * width;
-    double sum = 0;
-    for (int p = 0; p < panels; ++p) {
-      const double mid = from + (p + 0.5) * width;
-      for (size_t i = 0; i < kNodes.size(); ++i) {
-        sum += kWeights[i] * half *
-               (integrand(q, center, mid - half * kNodes[i]) +
-                integrand(q, center, mid + half * kNodes[i]));
-      }
-    }
-    return sum;
-  };
-  const double end = q[center];
-  if (!std::isfinite(end)) return end;
-  if (std::abs(end) <= 2 * M_PI) return gauss(0, end);
-  const double turns = std::trunc(end / (2 * M_PI));
-  return turns * gauss(0, 2 * M_PI) + gauss(0, end - turns * 2 * M_PI);
+double CompositeCoordinates::integral(const mjData& at, double d11, double d1c, int center,
+                                      double qc) const {
+  // Turning q_c by y (the other joints held) rotates the links from c outwards about the
+  // anchor c_c of joint c. With u = (c_c - c_1) and v = (P_c - c_c) projected on the plane of
+  // motion (a the hinge axis) and W(y) = M_c u.R(y)v = M_c (u.v cos y + u.(a x v) sin y), row 0
+  // of the mass matrix is (d1k = sum over links j >= k of a'I_j a + m_j (r_j - c_1).(r_j - c_k))
+  //   d11(y) = A + 2 W(y),   d1c(y) = B + W(y),   A = d11 - 2 W(0), B = d1c - W(0),
+  // so d1c/d11 = 1/2 + (B - A/2)/(A + r cos(y - phi)) with r cos(y - phi) = 2 W(y), and the
+  // integral over q_c from 0 has the closed form of cosine_antiderivative (d11 > 0 for
+  // every y, so A > |r|). Exact for any chain of parallel hinges; whole turns need no care.
+  const Eigen::Vector3d a = chain_.axis.normalized();
+  auto planar = [&](const Eigen::Vector3d& x) -> Eigen::Vector3d { return x - a.dot(x) * a; };
+  const int b = m_->jnt_bodyid[center];
+  const Eigen::Map<const Eigen::Vector3d> c1(at.xanchor), cc(at.xanchor + 3 * center);
+  const Eigen::Map<const Eigen::Vector3d> Pc(at.subtree_com + 3 * b);
+  const Eigen::Vector3d u = planar(cc - c1), v = planar(Pc - cc);
+  const double mc = m_->body_subtreemass[b];
+  const double w_cos = mc * u.dot(v), w_sin = mc * u.dot(a.cross(v));
+  const double A = d11 - 2 * w_cos, B = d1c - w_cos;
+  const double r = 2 * std::hypot(w_cos, w_sin), phi = std::atan2(w_sin, w_cos);
+  // y = x - q_c runs from -q_c to 0 as x runs from 0 to q_c
+  return 0.5 * qc + (B - 0.5 * A) * (cosine_antiderivative(A, r, -phi) -
+                                     cosine_antiderivative(A, r, -qc - phi));
 }
 
 double CompositeCoordinates::p(const Eigen::VectorXd& q, int center) {
-  if (center < 1 || center >= chain_.n)
-    throw std::invalid_argument("composite: the centre joint must be in [1, n-1]");
-  set_position(q);
-  return q[0] + integral(q, center);
+  check_center(center);
+  position_stages(q);
+  return q[0] + integral(*d_, dense_[0], dense_[center], center, q[center]);
 }
 
 Eigen::VectorXd CompositeCoordinates::p_rate_coefficients(const Eigen::VectorXd& q, int center) {
   const int n = chain_.n;
-  if (center < 1 || center >= n)
-    throw std::invalid_argument("composite: the centre joint must be in [1, n-1]");
-  set_position(q);
+  check_center(center);
   Eigen::VectorXd beta = Eigen::VectorXd::Zero(n);
   for (int k = 1; k < n; ++k) {
     if (k == center) continue;
-    Eigen::VectorXd a = q, b = q;
-    a[k] += kBetaStep;
-    b[k] -= kBetaStep;
-    const double derivative = (integral(a, center) - integral(b, center)) / (2 * kBetaStep);
-    const std::vector<mjtNum>& M = mass_matrix(q, center, q[center]);
-    beta[k] = derivative - M[k] / M[0];
+    Eigen::VectorXd shifted = q;
+    shifted[k] = q[k] + kBetaStep;
+    position_stages(shifted);
+    const double above = integral(*d_, dense_[0], dense_[center], center, q[center]);
+    shifted[k] = q[k] - kBetaStep;
+    position_stages(shifted);
+    const double below = integral(*d_, dense_[0], dense_[center], center, q[center]);
+    position_stages(q);
+    beta[k] = (above - below) / (2 * kBetaStep) - dense_[k] / dense_[0];
   }
   return beta;
 }
@@ -173,16 +189,10 @@ Eigen::RowVectorXd CompositeCoordinates::com_offset_jacobian(const Eigen::Vector
   set_position(q);
   mj_kinematics(m_.get(), d_.get());
   mj_comPos(m_.get(), d_.get());
-  return horizontal_jacobian_row();
-}
-
-Eigen::RowVectorXd CompositeCoordinates::horizontal_jacobian_row() {
-  const int n = chain_.n;
-  mj_jacSubtreeCom(m_.get(), d_.get(), jac_.data(), m_->jnt_bodyid[0]);  // 3 x n, row-major
-  Eigen::RowVectorXd row(n);
-  for (int k = 0; k < n; ++k)
-    row[k] = e_[0] * jac_[k] + e_[1] * jac_[n + k] + e_[2] * jac_[2 * n + k];
-  return row;
+  Eigen::VectorXd G;
+  Eigen::RowVectorXd dG1;
+  gravity_rows(*d_, G, dG1);
+  return dG1 / (g_ * mass_);
 }
 
 Eigen::VectorXd CompositeCoordinates::balanced_posture(const Eigen::VectorXd& joints) {

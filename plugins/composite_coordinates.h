@@ -1,6 +1,7 @@
 // The transformed coordinates of composite control (paper 2, §3–4) for any planar chain
 // passive at the pivot, from MuJoCo's own quantities (mass matrix, bias forces, subtree
-// centres of mass and their Jacobian), evaluated on a private mjData. ∂G1/∂q_k works out as
+// centres of mass, joint anchors), evaluated on a private mjData or read from a Simulator's
+// stages at the start of a step. ∂G1/∂q_k works out as
 // −g M_k (height of P_k above c_k), so α = 0 wherever every such height vanishes (all links
 // horizontal through the pivot: the Acrobot's (π/2, 0) of paper 2, Fig. 6).
 //
@@ -12,24 +13,29 @@
 //
 //   G_k = ∂V/∂q_k = g M_k e·(P_k − c_k)              (checked against qfrc_bias at q̇ = 0)
 //   σ   = M₁ q̇,    σ̇ = −G1 = −g M_tot e·(P_1 − c_1)  (kinetic symmetry, u1 = 0)
-//   ∂G1/∂q = g M_tot e·J_com      (J_com: mj_jacSubtreeCom of link 1, 3 × n)
+//   ∂G1/∂q_k = g M_tot e·∂P_1/∂q_k = g M_k e·(a × (P_k − c_k)) = −g M_k up·(P_k − c_k)
 //   σ̈   = −(∂G1/∂q) q̇
 //   σ⃛   = −q̇ᵀ(∂²G1/∂q²)q̇ − (∂G1/∂q) q̈,   q̈ = M⁻¹(Bτ − bias)
 //
 // The second derivatives are derived, not differenced: a point p moved by joints i, j has
 // ∂²p/∂q_i∂q_j = a × (a × (p − c_max(i,j))), so with e ⊥ a
 //   −q̇ᵀ(∂²G1/∂q²)q̇ = Σ_k G_k (Ω_k² − Ω_{k−1}²),   Ω_k = q̇_1 + ... + q̇_k (link k's rate).
-// (tests/composite_test.cc checks it against central differences of MuJoCo's COM Jacobian.)
+// (tests/composite_test.cc checks G against qfrc_bias at q̇ = 0, ∂G1/∂q against central
+// differences of G, and this term against central differences of ∂G1/∂q.)
 // Hence α = −(∂G1/∂q) M⁻¹ B (1 × nu, actuator order), β = Σ_k G_k(Ω_k² − Ω_{k−1}²) +
 // (∂G1/∂q) M⁻¹ bias, and in the collocated coordinates v_k = q̈_k (eq. 6, 51)
 //   h1 = Σ_k G_k(Ω_k² − Ω_{k−1}²) + (∂G1/∂q1) bias1/d11,   h_k = (∂G1/∂q1) d1k/d11 − ∂G1/∂q_k.
 //
-// p (eq. 10) with centre joint c: p = q1 + ∫₀^{q_c} d1c/d11 dτ (the other joints held), by
-// Gauss–Legendre quadrature, 8 nodes on panels of at most 0.5 rad, whole turns of q_c as
-// multiples of one turn's integral (the integrand is analytic and 2π-periodic; 2e-15 against
-// Example 2's closed form for |q2| < 3π). Its rate
+// p (eq. 10) with centre joint c: p = q1 + ∫₀^{q_c} d1c/d11 dτ (the other joints held), in
+// closed form: for parallel hinges d11 and d1c are A + 2W, B + W with W a sinusoid in q_c, so
+// the integrand is 1/2 + const/(a + r cos) (derivation at integral(); tests/composite_test.cc
+// checks it against Gauss–Legendre quadrature of MuJoCo's mass matrix and Example 2). Its rate
 // ṗ = σ/d11 + Σ_{k≠1,c} β_k q̇_k (eq. 11) with β_k = ∂/∂q_k ∫₀^{q_c} d1c/d11 dτ − d1k/d11 (eq. 12),
-// the derivative by central differences of the quadrature (step 1e-5 rad, error ~1e-10).
+// the derivative by central differences of the closed form (step 1e-5 rad, error ~1e-10).
+//
+// Cost: evaluate(q, q̇) is the position and velocity stages of one mj_forward (kinematics,
+// COM, CRB, COM velocities, RNE) and an n x n LDLT; evaluate(at, q) reuses stages someone
+// else computed (the run loop's: no MuJoCo pass of its own); p adds a few trig calls.
 //
 // Not thread-safe (one private mjData); one instance per controller or thread. Assumes no
 // passive forces (damping, springs) — the shipped models have none.
@@ -55,6 +61,7 @@ struct CompositeValues {
   Eigen::RowVectorXd alpha;  // σ⃛ = α τ + β: α [1/s^2] (1 x nu, actuator order)
   double beta = 0;           // [N m/s^2]
   Eigen::VectorXd h;         // σ⃛ = h(0) + Σ_{k≥1} h(k) q̈_k [N m/s^2, N m] (n)
+  double p = 0;              // eq. (10) [rad], when evaluate() is given a centre joint
   double sigma_ddd(const Eigen::VectorXd& tau) const { return alpha.dot(tau) + beta; }
 };
 
@@ -69,8 +76,13 @@ class CompositeCoordinates {
   // g M_tot reach [N m]: the scale of ∂G1/∂q, what singular tolerances are relative to
   double h_scale() const { return h_scale_; }
 
-  // Everything at (q, q̇) but p. Sizes n.
-  CompositeValues evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  // Everything at (q, q̇); p too when `center` (1..n-1) is given (0: p left 0). Sizes n.
+  CompositeValues evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int center = 0);
+  // The same from MuJoCo's position and velocity stages already computed in `at` for the
+  // same model (a Simulator's mjData at the start of a step: Simulator::begin_step) at its
+  // qpos, qvel; `q` is that qpos with whole turns of q1 and the slow joints shifted as the
+  // caller wants them in p (the stages themselves are 2 pi-periodic).
+  CompositeValues evaluate(const mjData& at, const Eigen::VectorXd& q, int center = 0);
 
   // eq. (10) with centre joint `center` (1..n-1) [rad]
   double p(const Eigen::VectorXd& q, int center);
@@ -83,17 +95,18 @@ class CompositeCoordinates {
 
   // horizontal offset of the centre of mass from the pivot, e·(P_1 − c_1) [m]
   double com_offset(const Eigen::VectorXd& q);
-  // the centre of mass Jacobian's horizontal row e·J_com [m/rad] (1 x n), from MuJoCo
+  // the centre of mass Jacobian's horizontal row e·J_com [m/rad] (1 x n)
   Eigen::RowVectorXd com_offset_jacobian(const Eigen::VectorXd& q);
 
  private:
   void set_position(const Eigen::VectorXd& q);
-  // the dense mass matrix at q with q_center = angle (position stages only; row-major)
-  const std::vector<mjtNum>& mass_matrix(const Eigen::VectorXd& q, int center, double angle);
-  // e.J_com at the position already computed in d_
-  Eigen::RowVectorXd horizontal_jacobian_row();
-  double integrand(const Eigen::VectorXd& q, int center, double angle);  // d1c/d11 at q_c = angle
-  double integral(const Eigen::VectorXd& q, int center);                 // ∫₀^{q_c} d1c/d11
+  void check_center(int center) const;
+  // kinematics, COM, CRB and the dense mass matrix at q (row-major into dense_)
+  void position_stages(const Eigen::VectorXd& q);
+  // G_k and ∂G1/∂q_k from the subtree centres of mass and joint anchors in `at`
+  void gravity_rows(const mjData& at, Eigen::VectorXd& G, Eigen::RowVectorXd& dG1) const;
+  // ∫₀^{q_c} d1c/d11 dτ from the kinematics in `at` and its d11, d1c (q_c = qc there)
+  double integral(const mjData& at, double d11, double d1c, int center, double qc) const;
 
   ModelPtr m_;
   DataPtr d_;
@@ -101,7 +114,6 @@ class CompositeCoordinates {
   Eigen::Vector3d e_, up_;  // horizontal in-plane axis and up
   double g_ = 0, mass_ = 0, h_scale_ = 0;
   std::vector<mjtNum> dense_;  // mj_fullM buffer (row-major n x n)
-  std::vector<mjtNum> jac_;    // mj_jacSubtreeCom buffer (3 x n, row-major)
 };
 
 }  // namespace gymsim

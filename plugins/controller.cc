@@ -25,6 +25,14 @@ class FreeMotion final : public Controller {
 
 }  // namespace
 
+std::optional<Eigen::VectorXd> sample_step_law(Controller& controller, Simulator& sim) {
+  const mjData& stages = sim.begin_step();
+  Eigen::VectorXd u = controller.on_step({sim.time(), sim.qpos(), sim.qvel(), stages});
+  if (!controller.stop_reason().empty()) return std::nullopt;
+  sim.set_ctrl(u);
+  return u;
+}
+
 std::unique_ptr<Controller> make_controller(const Scenario& scenario) {
   const std::string& name = scenario.params.text("controller");
   if (name == "none") return std::make_unique<FreeMotion>(scenario.model->nu);

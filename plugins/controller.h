@@ -26,6 +26,15 @@ struct Hold {
   Eigen::VectorXd log;  // the controller's own sections.csv columns (log_names())
 };
 
+// What a law sampled once per step sees: the state at the start of the step and MuJoCo's
+// position and velocity stages computed there (Simulator::begin_step), which the step then
+// goes on from, so the law's mass matrix, bias forces, ... cost no MuJoCo pass of their own.
+struct StepState {
+  double t;
+  Eigen::Map<const Eigen::VectorXd> qpos, qvel;
+  const mjData& stages;
+};
+
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -36,9 +45,8 @@ class Controller {
   // the loop calls on_step with the state at the start of each step and holds
   // the input it returns over that step (zero-order hold at the model's timestep).
   virtual bool samples_every_step() const { return false; }
-  virtual Eigen::VectorXd on_step(double t, const Eigen::VectorXd& qpos,
-                                  const Eigen::VectorXd& qvel) {
-    (void)t, (void)qpos, (void)qvel;
+  virtual Eigen::VectorXd on_step(const StepState& state) {
+    (void)state;
     return {};
   }
   // Set when the law asks the loop to stop (a singular point, say): the reason.
@@ -56,6 +64,11 @@ class Controller {
   // extra summary keys (design, spectrum, ...)
   virtual nlohmann::json summary() const { return nlohmann::json::object(); }
 };
+
+// One sample of a per-step law at the simulator's state, held over the next step (both run
+// loops call this before each step of a controller with samples_every_step()). Returns the
+// input, or nothing when the controller asks to stop (its stop_reason()).
+std::optional<Eigen::VectorXd> sample_step_law(Controller& controller, Simulator& sim);
 
 // The controller named by the scenario's `controller` parameter.
 std::unique_ptr<Controller> make_controller(const Scenario& scenario);

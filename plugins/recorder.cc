@@ -139,14 +139,13 @@ MotionResult simulate_steps(const Scenario& scenario, Controller& controller, do
   double hold_until = std::numeric_limits<double>::infinity();
   while (sim.time() < duration) {
     if (controller.samples_every_step()) {  // committed between steps, held over the step
-      step.u = controller.on_step(sim.time(), sim.qpos(), sim.qvel());
-      const std::string stop = controller.stop_reason();
-      if (!stop.empty()) {
+      std::optional<Eigen::VectorXd> sample = sample_step_law(controller, sim);
+      if (!sample) {
         r.status = "stopped";
-        r.message = stop;
+        r.message = controller.stop_reason();
         break;
       }
-      sim.set_ctrl(step.u);
+      step.u = std::move(*sample);
       step.active = step.u.size() && step.u.cwiseAbs().maxCoeff() > 0;
     }
     step.t0 = sim.time();

@@ -52,14 +52,13 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
 
   while (sim.time() < duration) {
     if (controller.samples_every_step()) {  // committed between steps, held over the step
-      u = controller.on_step(sim.time(), sim.qpos(), sim.qvel());
-      const std::string stop = controller.stop_reason();
-      if (!stop.empty()) {
+      std::optional<Eigen::VectorXd> sample = sample_step_law(controller, sim);
+      if (!sample) {
         r.status = "stopped";
-        r.message = stop;
+        r.message = controller.stop_reason();
         break;
       }
-      sim.set_ctrl(u);
+      u = std::move(*sample);
       r.max_abs_u = std::max(r.max_abs_u, u.size() ? u.cwiseAbs().maxCoeff() : 0.0);
     }
     const double limit = std::min(duration, hold_until);

@@ -59,6 +59,7 @@ void Simulator::set_state(double t, const Eigen::VectorXd& qpos, const Eigen::Ve
     throw std::invalid_argument("state has a non-finite entry");
   }
   mj_resetData(m_.get(), d_.get());
+  begun_ = false;
   d_->time = t;
   Eigen::Map<Eigen::VectorXd>(d_->qpos, m_->nq) = qpos;
   Eigen::Map<Eigen::VectorXd>(d_->qvel, m_->nv) = qvel;
@@ -90,15 +91,46 @@ void Simulator::save(Saved& s) const {
 }
 
 void Simulator::restore(const Saved& s) {
+  begun_ = false;
   d_->time = s.t;
   Eigen::Map<Eigen::VectorXd>(d_->qpos, m_->nq) = s.qpos;
   Eigen::Map<Eigen::VectorXd>(d_->qvel, m_->nv) = s.qvel;
 }
 
+const mjData& Simulator::begin_step() {
+  begun_warnings_ = warning_count(d_.get());
+  mj_step1(m_.get(), d_.get());
+  begun_ = true;
+  return *d_;
+}
+
+void Simulator::finish_step() {
+  // mj_step = checks, mj_forward, checkAcc, integrator; mj_forward = position and velocity
+  // stages (mj_step1), the control callback, actuation, acceleration, constraints. mj_step2
+  // does the rest but integrates by Euler only, so RK4 is finished here by hand.
+  if (mjcb_control) mjcb_control(m_.get(), d_.get());  // the input committed after begin_step
+  if (m_->opt.integrator != mjINT_RK4) {
+    mj_step2(m_.get(), d_.get());
+    return;
+  }
+  mj_fwdActuation(m_.get(), d_.get());
+  mj_fwdAcceleration(m_.get(), d_.get());
+  mj_fwdConstraint(m_.get(), d_.get());
+  mj_sensorAcc(m_.get(), d_.get());
+  mj_checkAcc(m_.get(), d_.get());
+  mj_RungeKutta(m_.get(), d_.get(), 4);
+}
+
 bool Simulator::advance(double h) {
-  const int warnings = warning_count(d_.get());
+  const bool begun = begun_ && h == dt_;
+  const int warnings = begun ? begun_warnings_ : warning_count(d_.get());
+  begun_ = false;
   m_->opt.timestep = h;
-  mj_step(m_.get(), d_.get());
+  if (begun) {
+    finish_step();
+  } else {
+    mj_step(m_.get(), d_.get());
+  }
   m_->opt.timestep = dt_;
   // MuJoCo resets the data (and warns) when the state or acceleration goes bad
   if (warning_count(d_.get()) != warnings) {
@@ -192,6 +224,7 @@ double Simulator::energy() {
   // MuJoCo fills d->energy only with the energy flag on; set it just for this call
   const int flags = m_->opt.enableflags;
   m_->opt.enableflags |= mjENBL_ENERGY;
+  begun_ = false;
   mj_forward(m_.get(), d_.get());
   m_->opt.enableflags = flags;
   return d_->energy[0] + d_->energy[1];

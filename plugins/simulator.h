@@ -66,6 +66,13 @@ class Simulator {
   // StepStatus::diverged and a message; the state is then left as it was before.
   StepStatus step(double t_limit = std::numeric_limits<double>::infinity());
 
+  // MuJoCo's position and velocity stages at the current state (mj_step1): mass matrix, bias
+  // forces, centres of mass, ... for a law sampled once per step to read instead of
+  // recomputing them. The next step() of a full timestep goes on from these stages rather
+  // than starting mj_step afresh (same result to the bit: tests/simulation_test.cc); a
+  // fractional step, set_state() or a crossing's re-integration starts afresh.
+  const mjData& begin_step();
+
   const Crossing& last_crossing() const { return crossing_; }
 
   // The last step taken: its start state and the length actually integrated
@@ -99,6 +106,7 @@ class Simulator {
   void save(Saved& s) const;
   void restore(const Saved& s);
   bool advance(double h);  // one mj_step of length h; false on divergence
+  void finish_step();      // the rest of mj_step after begin_step()
   void locate(const Saved& pre, double h, double target);
 
   ModelPtr m_;
@@ -112,6 +120,8 @@ class Simulator {
   std::string divergence_;
   long revolutions_ = 0;
   double last_h_ = 0;
+  bool begun_ = false;      // begin_step() ran at the current state
+  int begun_warnings_ = 0;  // MuJoCo's warning count before it
 };
 
 }  // namespace gymsim

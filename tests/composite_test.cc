@@ -72,7 +72,8 @@ TEST(CompositeCoordinates, GravityTermsAgreeWithMujocoAndTheEnergyDerivation) {
     CompositeCoordinates c(robot.model.get());
     const int n = c.n();
     const testing::PlanarChain chain = reference_chain(file);  // chain convention only
-    double worst_bias = 0, worst_ref = 0, worst_dg = 0, worst_quad = 0;
+    double worst_bias = 0, worst_ref = 0, worst_jac = 0, worst_dg = 0, worst_quad = 0;
+    DataPtr data = make_data(robot.model.get());
     for (int s = 0; s < 100; ++s) {
       const Eigen::VectorXd q = uniform(rng, n, M_PI), qd = uniform(rng, n, 5);
       const CompositeValues v = c.evaluate(q, qd);
@@ -85,8 +86,25 @@ TEST(CompositeCoordinates, GravityTermsAgreeWithMujocoAndTheEnergyDerivation) {
         for (int k = 0; k < n; ++k)
           worst_ref = std::max(worst_ref, std::abs(v.G[k] - reference[k]) / scale);
       }
-      // dG1/dq (MuJoCo's COM Jacobian) against central differences of G1 (step 1e-6:
-      // truncation ~1e-12 relative, rounding ~1e-10)
+      // dG1/dq against MuJoCo's subtree COM Jacobian, g M_tot e.J_com
+      {
+        mjData* d = data.get();
+        for (int k = 0; k < n; ++k) d->qpos[k] = q[k];
+        mj_forward(robot.model.get(), d);
+        std::vector<mjtNum> jac(3 * static_cast<size_t>(n));
+        mj_jacSubtreeCom(robot.model.get(), d, jac.data(), robot.model->jnt_bodyid[0]);
+        const Eigen::Vector3d up =
+            -Eigen::Map<const Eigen::Vector3d>(robot.model->opt.gravity) / robot.chain.gravity;
+        const Eigen::Vector3d e = up.cross(robot.chain.axis.normalized());
+        for (int k = 0; k < n; ++k) {
+          const double row = e[0] * jac[k] + e[1] * jac[n + k] + e[2] * jac[2 * n + k];
+          worst_jac = std::max(
+              worst_jac,
+              std::abs(v.dG1[k] - robot.chain.gravity * robot.chain.total_mass * row) / scale);
+        }
+      }
+      // dG1/dq against central differences of G1 (step 1e-6: truncation ~1e-12 relative,
+      // rounding ~1e-10)
       Eigen::RowVectorXd fd(n);
       for (int k = 0; k < n; ++k) {
         Eigen::VectorXd a = q, b = q;
@@ -95,8 +113,8 @@ TEST(CompositeCoordinates, GravityTermsAgreeWithMujocoAndTheEnergyDerivation) {
         fd[k] = (c.evaluate(a, qd).G[0] - c.evaluate(b, qd).G[0]) / 2e-6;
       }
       worst_dg = std::max(worst_dg, (v.dG1 - fd).cwiseAbs().maxCoeff() / scale);
-      // the derived -qd^T (d2G1/dq2) qd against central differences of MuJoCo's COM
-      // Jacobian along qd: -g M e.(J(q + h qd) - J(q - h qd)) qd / 2h, h = 1e-6 / |qd|
+      // the derived -qd^T (d2G1/dq2) qd against central differences of dG1/dq along qd:
+      // -(dG1(q + h qd) - dG1(q - h qd)) qd / 2h, h = 1e-6 / |qd|
       const double h = 1e-6 / qd.norm();
       const double quad_fd =
           -(c.evaluate(q + h * qd, qd).dG1.dot(qd) - c.evaluate(q - h * qd, qd).dG1.dot(qd)) /
@@ -105,16 +123,46 @@ TEST(CompositeCoordinates, GravityTermsAgreeWithMujocoAndTheEnergyDerivation) {
           std::max(worst_quad, std::abs(v.quadratic - quad_fd) / (scale * qd.squaredNorm()));
     }
     std::printf(
-        "%s: G vs qfrc_bias %.2g, vs energy derivation %.2g (chains only), dG1 %.2g, "
-        "qd'H qd %.2g\n",
-        file, worst_bias, worst_ref, worst_dg, worst_quad);
+        "%s: G vs qfrc_bias %.2g, vs energy derivation %.2g (chains only), dG1 vs COM "
+        "Jacobian %.2g, vs differences %.2g, qd'H qd %.2g\n",
+        file, worst_bias, worst_ref, worst_jac, worst_dg, worst_quad);
     EXPECT_LT(worst_bias, 1e-13) << file;  // the same sums, rounding only
     EXPECT_LT(worst_ref, 1e-13) << file;
+    EXPECT_LT(worst_jac, 1e-13) << file;
     EXPECT_LT(worst_dg, 1e-8) << file;  // central differences, step 1e-6
     EXPECT_LT(worst_quad, 1e-7) << file;
   }
 }
 #pragma GCC diagnostic pop
+
+// Read from a Simulator's stages at the start of a step (what the run loop does) or computed
+// on the coordinates' own mjData: the same values, p with whole turns of q1 included.
+TEST(CompositeCoordinates, StagesOfTheStepGiveTheSameValues) {
+  std::mt19937 rng(53);
+  for (const char* file : kModels) {
+    const Scenario robot = load_robot(model_path(file));
+    CompositeCoordinates c(robot.model.get());
+    const int n = c.n();
+    Section off;
+    off.enabled = false;
+    Simulator sim(robot.model.get(), off);
+    double worst = 0;
+    for (int s = 0; s < 50; ++s) {
+      const Eigen::VectorXd q = uniform(rng, n, 3 * M_PI), qd = uniform(rng, n, 5);
+      sim.set_state(0, q, qd);
+      const CompositeValues a = c.evaluate(sim.begin_step(), q, n - 1);
+      const CompositeValues b = c.evaluate(q, qd, n - 1);
+      const double gap = std::max(
+          {(a.M - b.M).cwiseAbs().maxCoeff(), (a.bias - b.bias).cwiseAbs().maxCoeff(),
+           (a.G - b.G).cwiseAbs().maxCoeff(), (a.dG1 - b.dG1).cwiseAbs().maxCoeff(),
+           (a.h - b.h).cwiseAbs().maxCoeff(), std::abs(a.beta - b.beta), std::abs(a.p - b.p)});
+      worst = std::max(worst, gap);
+      ASSERT_TRUE(std::isfinite(a.p));
+    }
+    std::printf("%s: stages of the step vs own evaluation: %.3g\n", file, worst);
+    EXPECT_EQ(worst, 0) << file;  // the same MuJoCo stages on the same state
+  }
+}
 
 // The collocated form (eq. 6, 51) and the torque form give the same sigma''' for the q''
 // and tau that belong together, and the law's torques produce the accelerations it commands.
@@ -200,6 +248,57 @@ TEST(CompositeCoordinates, TimeDerivativesAlongSimulatedTrajectories) {
   }
 }
 
+// p in closed form (the sinusoidal structure of row 0 of M in q_c) against composite
+// Gauss-Legendre quadrature (16 nodes on panels of at most 0.25 rad) of MuJoCo's own d1c/d11,
+// the other joints held, for every centre joint, with q_c up to 3 pi (wound past whole turns).
+TEST(CompositeCoordinates, PMatchesQuadratureOfTheMassMatrix) {
+  // 8 of the 16 Gauss-Legendre nodes and weights on [-1, 1] (the rule is symmetric)
+  const double nodes[] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274,
+                          0.6178762444026438, 0.7554044083550030, 0.8656312023878318,
+                          0.9445750230732326, 0.9894009349916499};
+  const double weights[] = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025,
+                            0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
+                            0.0622535239386479, 0.0271524594117541};
+  std::mt19937 rng(61);
+  for (const char* file : kModels) {
+    const Scenario robot = load_robot(model_path(file));
+    const mjModel* m = robot.model.get();
+    CompositeCoordinates c(m);
+    const int n = c.n();
+    DataPtr data = make_data(m);
+    std::vector<mjtNum> dense(static_cast<size_t>(n) * n);
+    auto integrand = [&](Eigen::VectorXd q, int center, double angle) {
+      q[center] = angle;
+      for (int k = 0; k < n; ++k) data->qpos[k] = q[k];
+      mj_forward(m, data.get());
+      mj_fullM(m, dense.data(), data->qM);
+      return dense[center] / dense[0];
+    };
+    double worst = 0;
+    for (int s = 0; s < 20; ++s) {
+      for (int center = 1; center < n; ++center) {
+        Eigen::VectorXd q = uniform(rng, n, M_PI);
+        q[center] = 3 * M_PI * (2 * std::uniform_real_distribution<double>(0, 1)(rng) - 1);
+        const int panels = static_cast<int>(std::ceil(std::abs(q[center]) / 0.25));
+        const double half = 0.5 * q[center] / panels;
+        double integral = 0;
+        for (int p = 0; p < panels; ++p) {
+          const double mid = (2 * p + 1) * half;
+          for (int i = 0; i < 8; ++i) {
+            integral += weights[i] * half *
+                        (integrand(q, center, mid - half * nodes[i]) +
+                         integrand(q, center, mid + half * nodes[i]));
+          }
+        }
+        worst = std::max(worst, std::abs(c.p(q, center) - (q[0] + integral)));
+      }
+    }
+    std::printf("%s: p in closed form vs quadrature of MuJoCo's d1c/d11, |q_c| < 3 pi: %.3g\n",
+                file, worst);
+    EXPECT_LT(worst, 1e-12) << file;  // the quadrature's own error ~1e-15 per panel
+  }
+}
+
 // Example 2, derived anew: with d11 = A + B cos q2 (A = t1 + t2, B = 2 t3), d12 = t2 + t3 cos q2,
 //   d12/d11 = 1/2 + (t2 - t1)/2 / (A + B cos q2), and int_0^x dq/(A + B cos q) =
 //   2/sqrt(A^2 - B^2) atan(sqrt((A - B)/(A + B)) tan(x/2)) (+ pi per turn, continued), so
@@ -225,8 +324,8 @@ TEST(CompositeCoordinates, PMatchesExample2ClosedForm) {
     const double q1 = 0.3 * std::sin(q2);
     worst = std::max(worst, std::abs(c.p(vec({q1, q2}), 1) - example2_p(q1, q2, t1, t2, t3)));
   }
-  std::printf("p by quadrature vs Example 2's closed form, |q2| < 3 pi: %.3g\n", worst);
-  EXPECT_LT(worst, 1e-12);  // Gauss-Legendre on 0.5 rad panels: ~1e-15 per panel
+  std::printf("p in closed form vs Example 2's closed form, |q2| < 3 pi: %.3g\n", worst);
+  EXPECT_LT(worst, 1e-12);  // two closed forms of one integral: rounding
   // the printed line, q1 - (integral), is a different function: its rate is not sigma/d11
   const Eigen::VectorXd q = vec({0.4, 2.0});
   const double printed = 2 * q[0] - example2_p(q[0], q[1], t1, t2, t3);

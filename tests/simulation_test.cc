@@ -177,6 +177,40 @@ TEST(Shooting, FindsCaseIIAndGrm2FromTheirGuesses) {
   }
 }
 
+// A step begun with begin_step() (MuJoCo's position and velocity stages computed first, the
+// input committed after them) ends bit-identical to a plain mj_step with that input: under
+// RK4 (finished by hand) and Euler (mj_step2), across section crossings and a final
+// fractional step.
+TEST(Simulation, BegunStepEqualsPlainStep) {
+  for (const int integrator : {int(mjINT_RK4), int(mjINT_EULER)}) {
+    const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
+    ModelPtr model = copy_model(robot.model.get());
+    model->opt.integrator = integrator;
+    Simulator begun(model.get(), Section{0, -M_PI, 1}), plain(model.get(), Section{0, -M_PI, 1});
+    for (Simulator* sim : {&begun, &plain})
+      sim->set_state(0, vec({-M_PI, 0.1, 0.2}), vec({6.683, 0.222, 3.183}));
+    int crossings = 0;
+    while (plain.time() < 3.0) {
+      // an input that depends on the state, as a per-step law's does
+      const Eigen::VectorXd u = 5 * vec({std::sin(plain.qpos()[1]), std::cos(plain.qvel()[2])});
+      const mjData& stages = begun.begin_step();
+      EXPECT_EQ(stages.qpos[0], plain.qpos()[0]);
+      begun.set_ctrl(u);
+      plain.set_ctrl(u);
+      const StepStatus a = begun.step(3.0), b = plain.step(3.0);
+      ASSERT_EQ(a, b);
+      ASSERT_NE(a, StepStatus::diverged);
+      crossings += a == StepStatus::crossed;
+      ASSERT_EQ(begun.time(), plain.time());
+      for (int i = 0; i < model->nq; ++i) {
+        ASSERT_EQ(begun.qpos()[i], plain.qpos()[i]) << "t = " << plain.time();
+        ASSERT_EQ(begun.qvel()[i], plain.qvel()[i]) << "t = " << plain.time();
+      }
+    }
+    EXPECT_GE(crossings, 3);  // the crossings' re-integrations were exercised
+  }
+}
+
 TEST(Simulation, DivergenceIsReportedNotHidden) {
   const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
   Simulator sim(robot.model.get(), Section{0, -M_PI, 1});
