@@ -126,71 +126,31 @@ void copy_step_state(const MotionStep& step, bool end, MotionState& out) {
 MotionResult simulate_steps(const Scenario& scenario, Controller& controller, double duration,
                             const std::function<void(const MotionStep&)>& on_step,
                             const Progress& progress) {
-  const mjModel* model = scenario.model.get();
-  Simulator sim(model, scenario.section());
-  sim.set_state(0.0, scenario.initial_qpos(), scenario.initial_qvel());
-  const int nu = model->nu;
-  const auto wall_start = Clock::now();
-  auto last_report = wall_start;
+  // a sink that watches the steps and keeps nothing else
+  class StepSink final : public RunSink {
+   public:
+    explicit StepSink(const std::function<void(const MotionStep&)>& f) : f_(f) {}
+    void sample(double, const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&,
+                long) override {}
+    void section(const SectionRecord&) override {}
+    bool wants_steps() const override { return true; }
+    void step(const MotionStep& step) override { f_(step); }
 
+   private:
+    const std::function<void(const MotionStep&)>& f_;
+  } sink(on_step);
+  ClosedLoopSettings settings;
+  settings.duration = duration;
+  settings.log_dt = duration;  // no trajectory samples are kept
+  const RunResult run =
+      run_closed_loop(scenario.model.get(), scenario.section(), scenario.initial_qpos(),
+                      scenario.initial_qvel(), controller, settings, sink, progress);
   MotionResult r;
-  MotionStep step;
-  step.u = Eigen::VectorXd::Zero(nu);  // the input held, as in run_closed_loop
-  double hold_until = std::numeric_limits<double>::infinity();
-  while (sim.time() < duration) {
-    if (controller.samples_every_step()) {  // committed between steps, held over the step
-      std::optional<Eigen::VectorXd> sample = sample_step_law(controller, sim);
-      if (!sample) {
-        r.status = "stopped";
-        r.message = controller.stop_reason();
-        break;
-      }
-      step.u = std::move(*sample);
-      step.active = step.u.size() && step.u.cwiseAbs().maxCoeff() > 0;
-    }
-    step.t0 = sim.time();
-    step.qpos0 = sim.qpos();
-    step.qvel0 = sim.qvel();
-    step.revolutions0 = sim.revolutions();
-    const StepStatus status = sim.step(std::min(duration, hold_until));
-    if (status == StepStatus::diverged) {
-      r.status = "diverged";
-      r.message = sim.divergence();
-      break;
-    }
-    step.t1 = sim.time();
-    step.qpos1 = sim.qpos();
-    step.qvel1 = sim.qvel();
-    step.revolutions1 = sim.revolutions();
-    step.crossed = status == StepStatus::crossed;
-    if (step.crossed) ++r.sections;
-    step.sections = r.sections;
-    on_step(step);
-
-    // events at the step's end set the input held from here on
-    if (sim.time() >= hold_until) {  // the hold ends exactly here
-      step.u.setZero();
-      sim.set_ctrl(step.u);
-      hold_until = std::numeric_limits<double>::infinity();
-    }
-    if (step.crossed) {
-      Hold hold = controller.on_section(r.sections, sim.last_crossing());
-      step.u = hold.u;
-      sim.set_ctrl(step.u);
-      hold_until = hold.until;
-      step.active = hold.active;
-      if (step.u.size() && step.u.cwiseAbs().maxCoeff() > 0) {
-        step.last_hold = step.u;
-        step.last_hold_t = sim.time();
-      }
-    }
-    if (progress && Clock::now() - last_report > std::chrono::seconds(2)) {
-      progress(sim.time(), duration, r.sections);
-      last_report = Clock::now();
-    }
-  }
-  r.t_end = sim.time();
-  r.revolutions = sim.revolutions();
+  r.status = run.status;
+  r.message = run.message;
+  r.t_end = run.t_end;
+  r.sections = run.sections;
+  r.revolutions = run.revolutions;
   return r;
 }
 

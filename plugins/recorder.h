@@ -9,8 +9,8 @@
 // lands on any limit). Nothing is interpolated and the trajectory itself is not
 // perturbed by the frame times.
 //
-// The loop below mirrors run_closed_loop (plugins/run.cc) through the same
-// Controller interface; a frame-time hook there would make the two one loop.
+// The loop is run_closed_loop (plugins/run.cc) itself, watched step by step through
+// RunSink::step (MotionStep, plugins/run.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -27,20 +27,6 @@
 
 namespace gymsim {
 
-// One step of the closed loop, as the pictures need it.
-struct MotionStep {
-  double t0 = 0, t1 = 0;                    // start and end of the step [s]
-  Eigen::VectorXd qpos0, qvel0;             // state at t0 (section joint as simulated)
-  Eigen::VectorXd qpos1, qvel1;             // state at t1 (after a crossing: reduced to the level)
-  Eigen::VectorXd u;                        // input held over the step [N m]
-  long revolutions0 = 0, revolutions1 = 0;  // net section crossings before and after
-  long sections = 0;                        // crossings located up to t1
-  bool crossed = false;                     // the step ends on a section crossing
-  bool active = false;        // the law acted at the last crossing (or acts on this step)
-  Eigen::VectorXd last_hold;  // the last non-zero hold (empty: none yet) [N m]
-  double last_hold_t = 0;     // its start [s]
-};
-
 struct MotionResult {
   std::string status = "ok";  // "ok", "diverged" or "stopped" (the law asked)
   std::string message;
@@ -48,7 +34,7 @@ struct MotionResult {
   long sections = 0, revolutions = 0;
 };
 
-// The closed loop from the scenario's initial state to `duration`, calling
+// The closed loop (run_closed_loop) from the scenario's initial state to `duration`, calling
 // on_step after every step.
 MotionResult simulate_steps(const Scenario& scenario, Controller& controller, double duration,
                             const std::function<void(const MotionStep&)>& on_step,

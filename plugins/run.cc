@@ -50,6 +50,10 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
   };
   log_sample(true);
 
+  const bool watch = sink.wants_steps();
+  MotionStep step;  // filled only for a sink that watches every step
+  auto nonzero = [](const Eigen::VectorXd& v) { return v.size() && v.cwiseAbs().maxCoeff() > 0; };
+
   while (sim.time() < duration) {
     if (controller.samples_every_step()) {  // committed between steps, held over the step
       std::optional<Eigen::VectorXd> sample = sample_step_law(controller, sim);
@@ -60,6 +64,14 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
       }
       u = std::move(*sample);
       r.max_abs_u = std::max(r.max_abs_u, u.size() ? u.cwiseAbs().maxCoeff() : 0.0);
+      step.active = nonzero(u);
+    }
+    if (watch) {
+      step.t0 = sim.time();
+      step.qpos0 = sim.qpos();
+      step.qvel0 = sim.qvel();
+      step.revolutions0 = sim.revolutions();
+      step.u = u;
     }
     const double limit = std::min(duration, hold_until);
     const StepStatus status = sim.step(limit);
@@ -67,6 +79,15 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
       r.status = "diverged";
       r.message = sim.divergence();
       break;
+    }
+    if (watch) {
+      step.t1 = sim.time();
+      step.qpos1 = sim.qpos();
+      step.qvel1 = sim.qvel();
+      step.revolutions1 = sim.revolutions();
+      step.crossed = status == StepStatus::crossed;
+      step.sections = r.sections + (step.crossed ? 1 : 0);
+      sink.step(step);
     }
     if (sim.time() >= hold_until) {  // the hold ends exactly here
       u.setZero();
@@ -89,6 +110,11 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
       u = hold.u;
       sim.set_ctrl(u);
       hold_until = hold.until;
+      step.active = hold.active;
+      if (nonzero(u)) {
+        step.last_hold = u;
+        step.last_hold_t = sim.time();
+      }
       rec.u = u;
       rec.active = hold.active;
       rec.log = hold.log;

@@ -23,6 +23,20 @@ struct SectionRecord {
   Eigen::VectorXd log;         // the controller's extra columns (Controller::log_names())
 };
 
+// One step of the loop, for sinks that watch every step (the pictures: plugins/recorder.h).
+struct MotionStep {
+  double t0 = 0, t1 = 0;                    // start and end of the step [s]
+  Eigen::VectorXd qpos0, qvel0;             // state at t0 (section joint as simulated)
+  Eigen::VectorXd qpos1, qvel1;             // state at t1 (after a crossing: reduced to the level)
+  Eigen::VectorXd u;                        // input held over the step [N m]
+  long revolutions0 = 0, revolutions1 = 0;  // net section crossings before and after
+  long sections = 0;                        // crossings located up to t1
+  bool crossed = false;                     // the step ends on a section crossing
+  bool active = false;        // the law acted at the last crossing (or acts on this step)
+  Eigen::VectorXd last_hold;  // the last non-zero hold (empty: none yet) [N m]
+  double last_hold_t = 0;     // its start [s]
+};
+
 class RunSink {
  public:
   virtual ~RunSink() = default;
@@ -32,6 +46,11 @@ class RunSink {
   virtual void sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
                       const Eigen::VectorXd& u, long revolutions) = 0;
   virtual void section(const SectionRecord& record) = 0;
+  // Every step, right after it is taken and before the events at its end (a hold ending, a
+  // crossing's controller update) are handled; called only if wants_steps() (filling the
+  // record copies the state twice per step).
+  virtual bool wants_steps() const { return false; }
+  virtual void step(const MotionStep& step) { (void)step; }
 };
 
 struct RunResult {

@@ -127,10 +127,14 @@ TEST(DdfcRun, PulsesLastExactlyTau) {
     // a sample lands exactly on t_k + tau (the pulse ends on a fractional step) ...
     bool end_found = false;
     for (const auto& [t, u] : log.samples) {
-      if (t > s.t && t < s.t + tau - 1e-12) EXPECT_GT(u, 0) << "pulse off early at " << t;
+      if (t > s.t && t < s.t + tau - 1e-12) {
+        EXPECT_GT(u, 0) << "pulse off early at " << t;
+      }
       if (std::abs(t - (s.t + tau)) < 1e-12) end_found = true;
       // ... and after it the input is zero until the next crossing
-      if (t > s.t + tau + 1e-12 && t < s.t + 0.5) EXPECT_EQ(u, 0) << "pulse still on at " << t;
+      if (t > s.t + tau + 1e-12 && t < s.t + 0.5) {
+        EXPECT_EQ(u, 0) << "pulse still on at " << t;
+      }
     }
     EXPECT_TRUE(end_found) << "no step ends at t_k + tau for the crossing at " << s.t;
   }
