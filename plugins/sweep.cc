@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <mutex>
+#include <random>
 #include <stdexcept>
 
 #include "plugins/parallel.h"
@@ -14,20 +15,23 @@ namespace gymsim {
 
 SweepAxis parse_axis(const std::string& text) {
   const auto eq = text.find('=');
+  const std::string usage = "--vary expects NAME=LO:HI:N (grid) or NAME=LO:HI (random samples)";
   if (eq == std::string::npos || eq == 0)
-    throw std::invalid_argument("--vary expects NAME=LO:HI:N, got '" + text + "'");
+    throw std::invalid_argument(usage + ", got '" + text + "'");
   const std::vector<std::string> parts = split(text.substr(eq + 1), ':');
-  if (parts.size() != 3)
-    throw std::invalid_argument("--vary expects NAME=LO:HI:N, got '" + text + "'");
+  if (parts.size() != 2 && parts.size() != 3)
+    throw std::invalid_argument(usage + ", got '" + text + "'");
   SweepAxis a;
   a.name = trim(text.substr(0, eq));
   a.lo = parse_number(parts[0]);
   a.hi = parse_number(parts[1]);
-  const double n = parse_number(parts[2]);
-  if (n < 1 || n != static_cast<int>(n) || n > 1e6) {
-    throw std::invalid_argument("--vary " + a.name + ": N must be a whole number from 1 to 1e6");
+  if (parts.size() == 3) {
+    const double n = parse_number(parts[2]);
+    if (n < 1 || n != static_cast<int>(n) || n > 1e6) {
+      throw std::invalid_argument("--vary " + a.name + ": N must be a whole number from 1 to 1e6");
+    }
+    a.n = static_cast<int>(n);
   }
-  a.n = static_cast<int>(n);
   return a;
 }
 
@@ -38,14 +42,48 @@ void SweepOptions::validate() const {
         fmt::format("--shard {}/{}: need 0 <= I < N", shard_index, shard_count));
   }
   if (threads < 0) throw std::invalid_argument("--threads must be >= 0");
-  if (grid_size(axes) > 100'000'000)
-    throw std::invalid_argument("sweep: the grid has more than 1e8 points");
+  if (samples < 0 || samples > 100'000'000)
+    throw std::invalid_argument("--samples must be from 1 to 1e8");
+  for (const SweepAxis& a : axes) {
+    if (samples > 0 && a.n != 0) {
+      throw std::invalid_argument(
+          "--vary " + a.name + ": with --samples give NAME=LO:HI (no :N, the points are random)");
+    }
+    if (samples == 0 && a.n == 0)
+      throw std::invalid_argument("--vary " + a.name + ": NAME=LO:HI needs --samples M");
+  }
+  if (samples == 0) {
+    double size = 1;
+    for (const SweepAxis& a : axes) size *= a.n;
+    if (size > 1e8) throw std::invalid_argument("sweep: the grid has more than 1e8 points");
+  }
 }
 
-long grid_size(const std::vector<SweepAxis>& axes) {
+long SweepOptions::size() const {
+  if (samples > 0) return samples;
   long size = 1;
   for (const SweepAxis& a : axes) size *= a.n;
   return size;
+}
+
+std::vector<double> SweepOptions::point(long index) const {
+  std::vector<double> values(axes.size());
+  if (samples > 0) {
+    std::seed_seq seq{static_cast<unsigned long long>(seed),
+                      static_cast<unsigned long long>(index)};
+    std::mt19937_64 gen(seq);
+    for (size_t a = 0; a < axes.size(); ++a) {
+      const double u = static_cast<double>(gen() >> 11) * 0x1p-53;  // [0, 1), 53 bits
+      values[a] = axes[a].lo + (axes[a].hi - axes[a].lo) * u;
+    }
+    return values;
+  }
+  long rest = index;
+  for (size_t a = axes.size(); a-- > 0;) {  // the last axis varies fastest
+    values[a] = axes[a].value(static_cast<int>(rest % axes[a].n));
+    rest /= axes[a].n;
+  }
+  return values;
 }
 
 std::pair<long, long> shard_range(long size, int index, int count) {
@@ -63,8 +101,7 @@ std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOpt
     for (const SweepAxis& a : options.axes) sets.push_back(fmt::format("{}={}", a.name, a.lo));
     apply_overrides(check, sets);
   }
-  const auto [first, last] =
-      shard_range(grid_size(options.axes), options.shard_index, options.shard_count);
+  const auto [first, last] = shard_range(options.size(), options.shard_index, options.shard_count);
   std::vector<SweepRow> rows(static_cast<size_t>(last - first));
   std::mutex progress_mutex;
   long done = 0;
@@ -73,14 +110,8 @@ std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOpt
       [&](long i, int&) {
         SweepRow& row = rows[static_cast<size_t>(i)];
         row.index = first + i;
+        row.values = options.point(row.index);
         std::vector<std::string> sets;
-        long rest = row.index;
-        row.values.resize(options.axes.size());
-        for (size_t a = options.axes.size(); a-- > 0;) {  // the last axis varies fastest
-          const SweepAxis& axis = options.axes[a];
-          row.values[a] = axis.value(static_cast<int>(rest % axis.n));
-          rest /= axis.n;
-        }
         for (size_t a = 0; a < options.axes.size(); ++a) {
           sets.push_back(fmt::format("{}={}", options.axes[a].name, row.values[a]));
         }

@@ -1,13 +1,15 @@
-// Sweeps: one scenario run over a grid of parameter values (initial conditions,
-// gains, ...), in parallel with one mjData per worker thread.
+// Sweeps: one scenario run over a grid or a random sample of parameter values (initial
+// conditions, gains, ...), in parallel with one mjData per worker thread.
 //
-//   run_sweep(scenario, axes) -> one SweepRow per grid point, in grid order
+//   run_sweep(scenario, axes) -> one SweepRow per point, in point order
 //
-// Axes are `--vary NAME=LO:HI:N` (N evenly spaced values, the ends included;
-// NAME is any scenario parameter, `initial.qvel.0` for one component). The grid
-// is the Cartesian product, the last axis varying fastest. Every run is
-// independent and deterministic, so the rows do not depend on the thread count;
-// a shard i/N takes the i-th of N contiguous blocks of the grid, so the shards'
+// Grid: axes `--vary NAME=LO:HI:N` (N evenly spaced values, the ends included; NAME is any
+// scenario parameter, `initial.qvel.0` for one component), the Cartesian product, the last
+// axis varying fastest. Random sample (`--samples M`, axes `--vary NAME=LO:HI`): M points,
+// each axis uniform on [LO, HI); point i draws from its own generator (mt19937_64 seeded with
+// seed_seq{seed, i}, 53-bit doubles), so a point's values depend only on the seed and i.
+// Every run is independent and deterministic, so the rows do not depend on the thread
+// count; a shard i/N takes the i-th of N contiguous blocks of the points, so the shards'
 // rows, concatenated in order, are the whole sweep's.
 #pragma once
 
@@ -20,23 +22,28 @@ namespace gymsim {
 struct SweepAxis {
   std::string name;
   double lo = 0, hi = 0;
-  int n = 1;
+  int n = 0;  // grid values; 0: a range for random samples (NAME=LO:HI)
   double value(int i) const { return n == 1 ? lo : lo + (hi - lo) * i / (n - 1); }
 };
 
-// Parses "NAME=LO:HI:N"; throws std::invalid_argument.
+// Parses "NAME=LO:HI:N" or "NAME=LO:HI"; throws std::invalid_argument.
 SweepAxis parse_axis(const std::string& text);
 
 struct SweepOptions {
   std::vector<SweepAxis> axes;           // at least one
   std::vector<std::string> overrides;    // --set for every run
+  long samples = 0;                      // > 0: that many random points instead of the grid
+  unsigned long seed = 1;                // of the random points
   int threads = 0;                       // 0: one per core
-  int shard_index = 0, shard_count = 1;  // this process's block of the grid
+  int shard_index = 0, shard_count = 1;  // this process's block of the points
   void validate() const;
+  long size() const;  // points in the whole sweep (grid or sample)
+  // the axis values of point `index`
+  std::vector<double> point(long index) const;
 };
 
 struct SweepRow {
-  long index = 0;              // position in the whole grid
+  long index = 0;              // position in the whole sweep
   std::vector<double> values;  // one per axis
   std::string status;          // ok, diverged, stopped, error
   bool converged = false;
@@ -46,7 +53,6 @@ struct SweepRow {
   std::string message;
 };
 
-long grid_size(const std::vector<SweepAxis>& axes);
 // [first, last) of the grid that shard i of N runs
 std::pair<long, long> shard_range(long size, int index, int count);
 

@@ -51,8 +51,53 @@ TEST(Sweep, ShardsConcatenateToTheWholeSweep) {
   EXPECT_EQ(parts, all);
 }
 
+// A random sample: each point's values come from the seed and its index only, so threads and
+// shards change nothing; the values lie in [LO, HI) and another seed gives other points.
+TEST(Sweep, RandomSamplesAreReproducibleAndShardable) {
+  auto sampled = [](unsigned long seed) {
+    SweepOptions o = options();
+    o.axes = {parse_axis("initial.qvel.1=-0.5:-0.1"), parse_axis("initial.qvel.2=4.2:4.6")};
+    o.samples = 5;
+    o.seed = seed;
+    return o;
+  };
+  SweepOptions one = sampled(7), two = sampled(7);
+  one.threads = 1;
+  two.threads = 2;
+  const std::vector<SweepRow> a = run_sweep(kScenario, one);
+  const std::string all = csv(one.axes, a);
+  EXPECT_EQ(all, csv(two.axes, run_sweep(kScenario, two)));
+  std::string parts = sweep_csv_header(one.axes);
+  for (int i = 0; i < 3; ++i) {
+    SweepOptions shard = sampled(7);
+    shard.shard_index = i;
+    shard.shard_count = 3;
+    parts += csv(shard.axes, run_sweep(kScenario, shard), false);
+  }
+  EXPECT_EQ(parts, all);
+  ASSERT_EQ(a.size(), 5u);
+  for (const SweepRow& r : a) {
+    EXPECT_EQ(r.status, "ok") << r.message;
+    EXPECT_GE(r.values[0], -0.5);
+    EXPECT_LT(r.values[0], -0.1);
+    EXPECT_GE(r.values[1], 4.2);
+    EXPECT_LT(r.values[1], 4.6);
+  }
+  EXPECT_NE(a[0].values[0], a[1].values[0]);  // points differ from one another
+  const SweepOptions other = sampled(8);
+  EXPECT_NE(other.point(0), one.point(0));  // and from seed to seed
+  // a range needs --samples; a grid axis is refused with it
+  SweepOptions bad = sampled(7);
+  bad.samples = 0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad = options();
+  bad.samples = 3;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 TEST(Sweep, BadAxesAndNamesAreRefusedBeforeAnyRun) {
-  EXPECT_THROW(parse_axis("initial.qvel.1=1:2"), std::invalid_argument);
+  EXPECT_THROW(parse_axis("initial.qvel.1=1"), std::invalid_argument);
+  EXPECT_THROW(parse_axis("initial.qvel.1=1:2:3:4"), std::invalid_argument);
   EXPECT_THROW(parse_axis("=1:2:3"), std::invalid_argument);
   EXPECT_THROW(parse_axis("x=1:2:0"), std::invalid_argument);
   EXPECT_THROW(parse_axis("x=1:nan:3"), std::invalid_argument);

@@ -1,5 +1,6 @@
 // gymsim sweep SCENARIO.xml --vary NAME=LO:HI:N [--vary ...] [--duration S] [--set K=V]...
-//              [--threads N] [--shard I/N] -o FILE.csv
+//              [--threads N] [--shard I/N] -o FILE.csv [--png FILE.png]
+// gymsim sweep SCENARIO.xml --samples M [--seed S] --vary NAME=LO:HI [--vary ...] ...
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -23,13 +24,21 @@ Command add_sweep(CLI::App& app) {
     std::vector<std::string> vary, sets;
     std::optional<double> duration;
     int threads = 0;
+    long samples = 0;
+    unsigned long seed = 1;
   };
   auto args = std::make_shared<Args>();
   CLI::App* c =
-      app.add_subcommand("sweep", "run a scenario over a grid of parameters; one CSV row per run");
+      app.add_subcommand("sweep",
+                         "run a scenario over a grid or a random sample of parameters; one CSV "
+                         "row per run");
   c->add_option("scenario", args->scenario, "scenario MJCF file")->required();
-  c->add_option("--vary", args->vary, "NAME=LO:HI:N, N values from LO to HI (repeatable)")
+  c->add_option("--vary", args->vary,
+                "NAME=LO:HI:N, N values from LO to HI; with --samples NAME=LO:HI (repeatable)")
       ->required();
+  c->add_option("--samples", args->samples,
+                "run M random points, each --vary uniform on [LO, HI), instead of the grid");
+  c->add_option("--seed", args->seed, "seed of the random points")->capture_default_str();
   c->add_option("--duration", args->duration, "simulated time of each run [s] (run.duration)");
   c->add_option("--set", args->sets, "override a parameter for every run, name=value (repeatable)");
   c->add_option("--threads", args->threads, "worker threads (0: one per core)")
@@ -45,6 +54,8 @@ Command add_sweep(CLI::App& app) {
     if (args->duration)
       options.overrides.push_back(fmt::format("run.duration={}", *args->duration));
     options.threads = args->threads;
+    options.samples = args->samples;
+    options.seed = args->seed;
     if (!args->shard.empty()) {
       const std::vector<std::string> p = split(args->shard, '/');
       if (p.size() != 2)
@@ -64,11 +75,16 @@ Command add_sweep(CLI::App& app) {
     std::unique_ptr<AtomicFile> out;
     if (mpi.rank() == 0) out = std::make_unique<AtomicFile>(args->out);
     const auto [first, last] =
-        shard_range(grid_size(options.axes), options.shard_index, options.shard_count);
-    std::fprintf(stderr, "sweep%s: %s, %ld runs (grid %ld, shard %d/%d), %d thread(s), out %s\n",
-                 mpi.active() ? fmt::format(" [rank {}/{}]", mpi.rank(), mpi.size()).c_str() : "",
-                 args->scenario.c_str(), last - first, grid_size(options.axes), options.shard_index,
-                 options.shard_count, resolve_threads(options.threads), args->out.c_str());
+        shard_range(options.size(), options.shard_index, options.shard_count);
+    const std::string points =
+        options.samples > 0 ? fmt::format("{} random points, seed {}", options.size(), options.seed)
+                            : fmt::format("grid of {}", options.size());
+    const std::string rank =
+        mpi.active() ? fmt::format(" [rank {}/{}]", mpi.rank(), mpi.size()) : "";
+    std::fprintf(stderr, "sweep%s: %s, %ld runs (%s, shard %d/%d), %d thread(s), out %s\n",
+                 rank.c_str(), args->scenario.c_str(), last - first, points.c_str(),
+                 options.shard_index, options.shard_count, resolve_threads(options.threads),
+                 args->out.c_str());
     const auto start = std::chrono::steady_clock::now();
     auto last_report = start;
     const std::vector<SweepRow> rows =
@@ -89,7 +105,8 @@ Command add_sweep(CLI::App& app) {
     out->write(sweep_csv_header(options.axes) + text);
     out->commit();
     if (!args->png.empty() &&
-        run_figure_script(GYMSIM_ANALYSIS_SCRIPT, {"basin", args->out, "-o", args->png, "--quiet"}) != 0) {
+        run_figure_script(GYMSIM_ANALYSIS_SCRIPT,
+                          {"basin", args->out, "-o", args->png, "--quiet"}) != 0) {
       return 1;
     }
     const long runs = std::count(text.begin(), text.end(), '\n');
