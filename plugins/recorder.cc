@@ -123,9 +123,9 @@ void copy_step_state(const MotionStep& step, bool end, MotionState& out) {
 
 // ---------------------------------------------------------------- the loop
 
-MotionResult simulate_steps(const Scenario& scenario, Controller& controller, double duration,
-                            const std::function<void(const MotionStep&)>& on_step,
-                            const Progress& progress) {
+RunResult simulate_steps(const Scenario& scenario, Controller& controller, double duration,
+                         const std::function<void(const MotionStep&)>& on_step,
+                         const Progress& progress) {
   // a sink that watches the steps and keeps nothing else
   class StepSink final : public RunSink {
    public:
@@ -142,16 +142,8 @@ MotionResult simulate_steps(const Scenario& scenario, Controller& controller, do
   ClosedLoopSettings settings;
   settings.duration = duration;
   settings.log_dt = duration;  // no trajectory samples are kept
-  const RunResult run =
-      run_closed_loop(scenario.model.get(), scenario.section(), scenario.initial_qpos(),
-                      scenario.initial_qvel(), controller, settings, sink, progress);
-  MotionResult r;
-  r.status = run.status;
-  r.message = run.message;
-  r.t_end = run.t_end;
-  r.sections = run.sections;
-  r.revolutions = run.revolutions;
-  return r;
+  return run_closed_loop(scenario.model.get(), scenario.section(), scenario.initial_qpos(),
+                         scenario.initial_qvel(), controller, settings, sink, progress);
 }
 
 StepInterpolant::StepInterpolant(const Scenario& scenario)
@@ -182,10 +174,10 @@ void StepInterpolant::state_at(const MotionStep& step, double t, MotionState& ou
   out.last_hold_t = step.last_hold_t;
 }
 
-MotionResult simulate_at(const Scenario& scenario, Controller& controller, double duration,
-                         const std::vector<double>& times,
-                         const std::function<void(size_t, const MotionState&)>& at,
-                         const Progress& progress) {
+RunResult simulate_at(const Scenario& scenario, Controller& controller, double duration,
+                      const std::vector<double>& times,
+                      const std::function<void(size_t, const MotionState&)>& at,
+                      const Progress& progress) {
   for (size_t i = 0; i < times.size(); ++i) {
     if (!(times[i] >= 0 && times[i] <= duration) || (i && times[i] < times[i - 1]))
       throw std::invalid_argument("simulate_at: times must ascend within [0, duration]");
@@ -349,7 +341,7 @@ RecordResult record(const Scenario& scenario, Controller& controller, const Reco
   const std::string controller_name = scenario.params.text("controller");
 
   RecordResult r;
-  static_cast<MotionResult&>(r) = simulate_at(
+  static_cast<RunResult&>(r) = simulate_at(
       scenario, controller, duration, times,
       [&](size_t i, const MotionState& state) {
         const Overlay overlay = overlay_text(m, controller_name, state, s.render.width);
@@ -408,7 +400,7 @@ StickResult draw_stick(const Scenario& scenario, Controller& controller, const S
   std::vector<MotionStep> current, last;
   bool from_crossing = false;  // `current` starts on a crossing
   StickResult r;
-  static_cast<MotionResult&>(r) = simulate_steps(
+  static_cast<RunResult&>(r) = simulate_steps(
       scenario, controller, s.duration,
       [&](const MotionStep& step) {
         current.push_back(step);

@@ -27,18 +27,11 @@
 
 namespace gymsim {
 
-struct MotionResult {
-  std::string status = "ok";  // "ok", "diverged" or "stopped" (the law asked)
-  std::string message;
-  double t_end = 0;
-  long sections = 0, revolutions = 0;
-};
-
 // The closed loop (run_closed_loop) from the scenario's initial state to `duration`, calling
 // on_step after every step.
-MotionResult simulate_steps(const Scenario& scenario, Controller& controller, double duration,
-                            const std::function<void(const MotionStep&)>& on_step,
-                            const Progress& progress = {});
+RunResult simulate_steps(const Scenario& scenario, Controller& controller, double duration,
+                         const std::function<void(const MotionStep&)>& on_step,
+                         const Progress& progress = {});
 
 // One instant as a picture shows it.
 struct MotionState {
@@ -63,10 +56,10 @@ class StepInterpolant {
 
 // The loop with states at the given times (ascending, within [0, duration]):
 // at(i, state) for times[i].
-MotionResult simulate_at(const Scenario& scenario, Controller& controller, double duration,
-                         const std::vector<double>& times,
-                         const std::function<void(size_t, const MotionState&)>& at,
-                         const Progress& progress = {});
+RunResult simulate_at(const Scenario& scenario, Controller& controller, double duration,
+                      const std::vector<double>& times,
+                      const std::function<void(size_t, const MotionState&)>& at,
+                      const Progress& progress = {});
 
 // Frame times k / fps in [from, duration): k = ceil(from fps) .. ceil(duration fps) - 1.
 std::vector<double> frame_times(double from, double duration, int fps);
@@ -95,9 +88,9 @@ struct RecordSettings {
   void validate() const;  // throws std::invalid_argument
 };
 
-struct RecordResult : MotionResult {
+// the run's result (its wall_seconds: the whole job, encoding included) and the video's
+struct RecordResult : RunResult {
   long frames = 0;          // frames written to the video
-  double wall_seconds = 0;  // the whole job
   double ms_per_frame = 0;  // wall time per video frame [ms]
   long long bytes = 0;      // size of the video file
   std::string encoder;      // the H.264 encoder used (libx264)
@@ -119,7 +112,7 @@ struct StickSettings {
   void validate() const;  // throws std::invalid_argument
 };
 
-struct StickResult : MotionResult {
+struct StickResult : RunResult {
   double t_from = 0, t_to = 0;  // the revolution drawn: two successive section crossings [s]
   int instants = 0;
 };

@@ -121,8 +121,11 @@ TEST_F(Cli, SweepAndLyapunovDrawTheirFigures) {
   EXPECT_EQ(j["spectrum"].size(), 6u);
   EXPECT_TRUE(is_png(dir_ / "lyap.png"));
   expect_one_line_error("sweep " + model_path("scenarios/free-grm1-case1.xml") +
-                            " --vary x=1:2 -o " + (dir_ / "t.csv").string(),
+                            " --vary x=1 -o " + (dir_ / "t.csv").string(),
                         "NAME=LO:HI:N");
+  expect_one_line_error("sweep " + model_path("scenarios/free-grm1-case1.xml") +
+                            " --vary x=1:2 -o " + (dir_ / "t.csv").string(),
+                        "needs --samples");
   expect_one_line_error("lyapunov " + model_path("gymnast-grm1.xml") + " --state=1,2 --duration 1",
                         "needs 6 values");
 }

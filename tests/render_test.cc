@@ -225,7 +225,7 @@ void expect_frames_exact_and_run_unperturbed(const std::string& scenario_file, d
   times.push_back(duration);  // and the end, to compare with run_closed_loop
   std::vector<MotionState> states;
   std::unique_ptr<Controller> controller = make_controller(scenario);
-  const MotionResult m =
+  const RunResult m =
       simulate_at(scenario, *controller, duration, times, [&](size_t i, const MotionState& s) {
         EXPECT_EQ(s.t, times[i]);
         if (i < frames) {

@@ -94,14 +94,7 @@ Command add_render(CLI::App& app) {
                  s.snapshot.empty() ? "" : (", snapshot " + s.snapshot).c_str());
     const RecordResult r = record(scenario, *controller, s, progress_for("render"));
     progress_done();
-    nlohmann::json j;
-    j["scenario"] = scenario.name;
-    j["controller"] = scenario.params.text("controller");
-    j["status"] = r.status;
-    if (!r.message.empty()) j["message"] = r.message;
-    j["t_end"] = r.t_end;
-    j["sections"] = r.sections;
-    j["revolutions"] = r.revolutions;
+    nlohmann::json j = summary_json(scenario, r);  // the run's keys, as gymsim run has them
     j["size"] = {s.render.width, s.render.height};
     if (!s.video.empty()) {
       j["video"] = s.video;
@@ -116,7 +109,6 @@ Command add_render(CLI::App& app) {
       j["snapshot"] = s.snapshot;
       j["snapshot_time"] = std::isnan(s.snapshot_time) ? s.from : s.snapshot_time;
     }
-    j["wall_seconds"] = r.wall_seconds;
     std::cout << j.dump(2) << std::endl;
     if (r.status != "ok") {
       std::fprintf(stderr, "gymsim: render: the run %s: %s\n", r.status.c_str(), r.message.c_str());
@@ -157,11 +149,7 @@ Command add_stick(CLI::App& app) {
                  s.instants, s.render.width, s.render.height, s.path.c_str());
     const StickResult r = draw_stick(scenario, *controller, s, progress_for("stick"));
     progress_done();
-    nlohmann::json j;
-    j["scenario"] = scenario.name;
-    j["controller"] = scenario.params.text("controller");
-    j["status"] = r.status;
-    if (!r.message.empty()) j["message"] = r.message;
+    nlohmann::json j = summary_json(scenario, r);
     j["picture"] = s.path;
     j["size"] = {s.render.width, s.render.height};
     j["revolution"] = {r.t_from, r.t_to};
