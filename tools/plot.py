@@ -24,22 +24,8 @@ import argparse
 import json
 import math
 import os
-import sys
 
-
-def fail(message, status=1):
-    print(f"gymsim: plot: {message}", file=sys.stderr)
-    sys.exit(status)
-
-
-try:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-except ImportError as e:
-    fail(f"needs python3 with matplotlib and numpy (apt-get install python3-matplotlib): {e}", 2)
+from figure_support import fail, np, plt, save_png
 
 
 def read_csv(path):
@@ -92,10 +78,7 @@ def label(name):
 
 def save(fig, out, name, written):
     path = os.path.join(out, name)
-    partial = path + ".partial"
-    fig.savefig(partial, format="png", dpi=110)
-    plt.close(fig)
-    os.replace(partial, path)
+    save_png(fig, path)
     written.append(path)
 
 

@@ -14,22 +14,8 @@ Bad input: one line on stderr, exit status 1 (2 if matplotlib is missing).
 """
 import argparse
 import csv
-import sys
 
-
-def fail(message, status=1):
-    print(f"gymsim: plot: {message}", file=sys.stderr)
-    sys.exit(status)
-
-
-try:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-except ImportError as e:  # pragma: no cover
-    fail(f"matplotlib and numpy are needed ({e})", 2)
+from figure_support import fail, np, plt, save_png
 
 
 def read(path):
@@ -47,14 +33,7 @@ QUIET = False
 
 
 def save(fig, out):
-    try:
-        fig.savefig(out + ".partial.png", dpi=110)
-    except OSError as e:
-        fail(f"cannot write {out}: {e.strerror}")
-    import os
-
-    os.replace(out + ".partial.png", out)
-    plt.close(fig)
+    save_png(fig, out)
     if not QUIET:
         print(f'{{"figure": "{out}"}}')
 
