@@ -238,6 +238,10 @@ class CompositeRuntime final : public Controller {
     return err < kConvergeTol;
   }
 
+  double converged_since() const override {
+    return segments_[segment_at(last_t_)].coarse.since;  // |q - q*|, |qd| < 1e-2 from then on
+  }
+
   nlohmann::json summary() const override {
     nlohmann::json j;
     j["law"] = "composite control, paper 2 eq. (33), Theorem 2";

@@ -25,12 +25,22 @@ class FreeMotion final : public Controller {
 
 }  // namespace
 
-std::optional<Eigen::VectorXd> sample_step_law(Controller& controller, Simulator& sim) {
-  const mjData& stages = sim.begin_step();
-  Eigen::VectorXd u = controller.on_step({sim.time(), sim.qpos(), sim.qvel(), stages});
-  if (!controller.stop_reason().empty()) return std::nullopt;
-  sim.set_ctrl(u);
-  return u;
+StepSample sample_step_law(Controller& controller, Simulator& sim) {
+  StepSample s;
+  const mjData* stages = sim.begin_step();
+  if (!stages) {
+    s.status = "diverged";
+    s.message = sim.divergence();
+    return s;
+  }
+  s.u = controller.on_step({sim.time(), sim.qpos(), sim.qvel(), *stages});
+  if (!controller.stop_reason().empty()) {
+    s.status = "stopped";
+    s.message = controller.stop_reason();
+    return s;
+  }
+  sim.set_ctrl(s.u);
+  return s;
 }
 
 std::unique_ptr<Controller> make_controller(const Scenario& scenario) {

@@ -29,6 +29,7 @@ struct Hold {
 // What a law sampled once per step sees: the state at the start of the step and MuJoCo's
 // position and velocity stages computed there (Simulator::begin_step), which the step then
 // goes on from, so the law's mass matrix, bias forces, ... cost no MuJoCo pass of their own.
+// Only those stages are current in `stages` (not qacc, actuator forces or ctrl).
 struct StepState {
   double t;
   Eigen::Map<const Eigen::VectorXd> qpos, qvel;
@@ -58,6 +59,9 @@ class Controller {
     (void)qpos, (void)qvel;
     return std::nullopt;
   }
+  // With an own criterion: the time from which it has held up to the end of the run
+  // (the run's time_to_converge); NaN while it does not hold.
+  virtual double converged_since() const { return std::numeric_limits<double>::quiet_NaN(); }
 
   // names of the extra sections.csv columns each Hold fills (y1.., say)
   virtual std::vector<std::string> log_names() const { return {}; }
@@ -65,10 +69,14 @@ class Controller {
   virtual nlohmann::json summary() const { return nlohmann::json::object(); }
 };
 
-// One sample of a per-step law at the simulator's state, held over the next step (both run
-// loops call this before each step of a controller with samples_every_step()). Returns the
-// input, or nothing when the controller asks to stop (its stop_reason()).
-std::optional<Eigen::VectorXd> sample_step_law(Controller& controller, Simulator& sim);
+// One sample of a per-step law at the simulator's state, held over the next step (the run
+// loop calls this before each step of a controller with samples_every_step()).
+struct StepSample {
+  Eigen::VectorXd u;    // the input held over the step [N m]
+  std::string status;   // empty: take the step; "stopped" (the law asked) or "diverged"
+  std::string message;  // why not
+};
+StepSample sample_step_law(Controller& controller, Simulator& sim);
 
 // The controller named by the scenario's `controller` parameter.
 std::unique_ptr<Controller> make_controller(const Scenario& scenario);

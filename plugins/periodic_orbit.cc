@@ -13,6 +13,12 @@
 namespace gymsim {
 namespace {
 
+PoincareMapOptions within(double max_time) {
+  PoincareMapOptions o;
+  o.max_time = max_time;
+  return o;
+}
+
 class HalfRevolution {
  public:
   HalfRevolution(const mjModel* m, const ChainInfo& chain, double qd1, double max_time)
@@ -34,7 +40,7 @@ class HalfRevolution {
   // F(z) = (q2..qn) at the bottom; NaN when the bottom is not reached
   Eigen::VectorXd operator()(const Eigen::VectorXd& z) {
     const Eigen::VectorXd x = start(z);
-    auto image = poincare_map(sim_, x.head(n_), x.tail(n_), {}, 0, {max_time_});
+    auto image = poincare_map(sim_, x.head(n_), x.tail(n_), {}, 0, within(max_time_));
     if (!image) return Eigen::VectorXd::Constant(n_ - 1, std::numeric_limits<double>::quiet_NaN());
     return image->x.qpos.tail(n_ - 1);
   }
@@ -129,7 +135,8 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
     orbit.iterations = it;
     // one full revolution, handstand to handstand
     Simulator full(m, Section{0, chain.top_angle, qd1 > 0 ? 1 : -1});
-    auto image = poincare_map(full, orbit.x0.head(n), orbit.x0.tail(n), {}, 0, {2 * opt.max_time});
+    auto image =
+        poincare_map(full, orbit.x0.head(n), orbit.x0.tail(n), {}, 0, within(2 * opt.max_time));
     if (!image) continue;
     Eigen::VectorXd x1(2 * n);
     x1 << image->x.qpos, image->x.qvel;

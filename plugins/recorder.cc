@@ -139,7 +139,7 @@ RunResult simulate_steps(const Scenario& scenario, Controller& controller, doubl
    private:
     const std::function<void(const MotionStep&)>& f_;
   } sink(on_step);
-  ClosedLoopSettings settings;
+  ClosedLoopSettings settings = ClosedLoopSettings::from(scenario);  // run.converge_tol
   settings.duration = duration;
   settings.log_dt = duration;  // no trajectory samples are kept
   return run_closed_loop(scenario.model.get(), scenario.section(), scenario.initial_qpos(),

@@ -12,12 +12,17 @@ RunResult run_scenario(const Scenario& scenario, RunSink& sink, const Progress& 
 
 RunResult run_scenario(const Scenario& scenario, Controller& controller, RunSink& sink,
                        const Progress& progress) {
+  return run_closed_loop(scenario.model.get(), scenario.section(), scenario.initial_qpos(),
+                         scenario.initial_qvel(), controller, ClosedLoopSettings::from(scenario),
+                         sink, progress);
+}
+
+ClosedLoopSettings ClosedLoopSettings::from(const Scenario& scenario) {
   ClosedLoopSettings settings;
   settings.duration = scenario.params.number("run.duration");
   settings.log_dt = scenario.params.number("run.log_dt");
   settings.converge_tol = scenario.params.number("run.converge_tol");
-  return run_closed_loop(scenario.model.get(), scenario.section(), scenario.initial_qpos(),
-                         scenario.initial_qvel(), controller, settings, sink, progress);
+  return settings;
 }
 
 RunResult run_closed_loop(const mjModel* model, const Section& section,
@@ -56,13 +61,13 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
 
   while (sim.time() < duration) {
     if (controller.samples_every_step()) {  // committed between steps, held over the step
-      std::optional<Eigen::VectorXd> sample = sample_step_law(controller, sim);
-      if (!sample) {
-        r.status = "stopped";
-        r.message = controller.stop_reason();
+      StepSample sample = sample_step_law(controller, sim);
+      if (!sample.status.empty()) {
+        r.status = sample.status;
+        r.message = sample.message;
         break;
       }
-      u = std::move(*sample);
+      u = std::move(sample.u);
       r.max_abs_u = std::max(r.max_abs_u, u.size() ? u.cwiseAbs().maxCoeff() : 0.0);
       step.active = nonzero(u);
     }
@@ -146,6 +151,8 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
   r.converged = r.status == "ok" && std::isfinite(r.step_norm) && r.step_norm < tol;
   if (const std::optional<bool> own = controller.converged(sim.qpos(), sim.qvel())) {
     r.converged = r.status == "ok" && *own;
+    const double since = controller.converged_since();
+    r.t_converged = r.converged && std::isfinite(since) ? since : -1;
   }
   r.final_state.resize(2 * model->nq);
   r.final_state << sim.qpos(), sim.qvel();

@@ -63,7 +63,8 @@ struct RunResult {
   Eigen::VectorXd fixed_point;  // last section state (q, qd); empty before any crossing
   Eigen::VectorXd final_state;  // (q, qd) at the end of the run
   double step_norm = std::numeric_limits<double>::quiet_NaN();
-  double t_converged = -1;  // first crossing of the final run of step_norm < tol (-1: none)
+  double t_converged = -1;  // first crossing of the final run of step_norm < tol, or the
+                            // controller's converged_since() (-1: none)
   double max_abs_u = 0;     // [N m]
   double energy_start = 0, energy_end = 0;  // [J]
   double wall_seconds = 0;
@@ -83,6 +84,8 @@ struct ClosedLoopSettings {
   double log_dt = 0.005;             // trajectory sample interval (0: every step) [s]
   double converge_tol = 1e-6;        // step_norm below which the run counts as converged
   bool stop_when_converged = false;  // end at the first crossing below converge_tol
+
+  static ClosedLoopSettings from(const Scenario& scenario);  // run.duration, log_dt, converge_tol
 };
 
 // The loop behind run_scenario, for any controller and start (design checks, sweeps).

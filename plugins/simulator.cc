@@ -97,11 +97,20 @@ void Simulator::restore(const Saved& s) {
   Eigen::Map<Eigen::VectorXd>(d_->qvel, m_->nv) = s.qvel;
 }
 
-const mjData& Simulator::begin_step() {
-  begun_warnings_ = warning_count(d_.get());
+const mjData* Simulator::begin_step() {
+  begun_ = false;
+  const int warnings = warning_count(d_.get());
+  save(pre_);
   mj_step1(m_.get(), d_.get());
+  if (warning_count(d_.get()) != warnings) {  // mj_checkPos / mj_checkVel reset the data
+    divergence_ = "the state became too large at t = " + std::to_string(pre_.t) +
+                  " (MuJoCo: " + last_mujoco_warning() + ")";
+    restore(pre_);
+    return nullptr;
+  }
   begun_ = true;
-  return *d_;
+  begun_warnings_ = warnings;
+  return d_.get();
 }
 
 void Simulator::finish_step() {
@@ -123,7 +132,7 @@ void Simulator::finish_step() {
 
 bool Simulator::advance(double h) {
   const bool begun = begun_ && h == dt_;
-  const int warnings = begun ? begun_warnings_ : warning_count(d_.get());
+  const int warnings = begun_ ? begun_warnings_ : warning_count(d_.get());
   begun_ = false;
   m_->opt.timestep = h;
   if (begun) {

@@ -68,10 +68,15 @@ class Simulator {
 
   // MuJoCo's position and velocity stages at the current state (mj_step1): mass matrix, bias
   // forces, centres of mass, ... for a law sampled once per step to read instead of
-  // recomputing them. The next step() of a full timestep goes on from these stages rather
-  // than starting mj_step afresh (same result to the bit: tests/simulation_test.cc); a
-  // fractional step, set_state() or a crossing's re-integration starts afresh.
-  const mjData& begin_step();
+  // recomputing them (only those stages are current: qacc, actuator forces and ctrl are
+  // still the previous step's). The next step() of a full timestep goes on from these
+  // stages rather than starting mj_step afresh (same state to the bit:
+  // tests/simulation_test.cc; mjcb_control is called once more than by mj_step, first with
+  // the old input); a fractional step, set_state() or a crossing's re-integration starts
+  // afresh. nullptr if MuJoCo's position or velocity check reset the data (a state beyond
+  // its limits): the state is then put back, divergence() says why and the step must not
+  // be taken.
+  const mjData* begin_step();
 
   const Crossing& last_crossing() const { return crossing_; }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <mutex>
 #include <random>
 #include <stdexcept>
@@ -43,7 +44,7 @@ void SweepOptions::validate() const {
   }
   if (threads < 0) throw std::invalid_argument("--threads must be >= 0");
   if (samples < 0 || samples > 100'000'000)
-    throw std::invalid_argument("--samples must be from 1 to 1e8");
+    throw std::invalid_argument("--samples must be from 1 to 1e8 (0: the grid)");
   for (const SweepAxis& a : axes) {
     if (samples > 0 && a.n != 0) {
       throw std::invalid_argument(
@@ -69,11 +70,15 @@ long SweepOptions::size() const {
 std::vector<double> SweepOptions::point(long index) const {
   std::vector<double> values(axes.size());
   if (samples > 0) {
-    std::seed_seq seq{static_cast<unsigned long long>(seed),
-                      static_cast<unsigned long long>(index)};
+    const auto word = [](unsigned long long x, int k) {
+      return static_cast<std::uint32_t>(x >> (32 * k));
+    };
+    const unsigned long long sd = seed, ix = static_cast<unsigned long long>(index);
+    std::seed_seq seq{word(sd, 0), word(sd, 1), word(ix, 0), word(ix, 1)};  // 32-bit words
     std::mt19937_64 gen(seq);
     for (size_t a = 0; a < axes.size(); ++a) {
       const double u = static_cast<double>(gen() >> 11) * 0x1p-53;  // [0, 1), 53 bits
+      // (lo + (hi - lo) u may round to hi itself when |hi| >> hi - lo: the range is closed)
       values[a] = axes[a].lo + (axes[a].hi - axes[a].lo) * u;
     }
     return values;

@@ -6,8 +6,9 @@
 // Grid: axes `--vary NAME=LO:HI:N` (N evenly spaced values, the ends included; NAME is any
 // scenario parameter, `initial.qvel.0` for one component), the Cartesian product, the last
 // axis varying fastest. Random sample (`--samples M`, axes `--vary NAME=LO:HI`): M points,
-// each axis uniform on [LO, HI); point i draws from its own generator (mt19937_64 seeded with
-// seed_seq{seed, i}, 53-bit doubles), so a point's values depend only on the seed and i.
+// each axis uniform on [LO, HI]; point i draws from its own generator (mt19937_64 seeded
+// with seed_seq of the 32-bit words of seed and i, 53-bit doubles), so a point's values
+// depend only on the seed and i.
 // Every run is independent and deterministic, so the rows do not depend on the thread
 // count; a shard i/N takes the i-th of N contiguous blocks of the points, so the shards'
 // rows, concatenated in order, are the whole sweep's.

@@ -120,8 +120,8 @@ TEST_F(Cli, SweepAndLyapunovDrawTheirFigures) {
   EXPECT_EQ(j["per"], "second");
   EXPECT_EQ(j["spectrum"].size(), 6u);
   EXPECT_TRUE(is_png(dir_ / "lyap.png"));
-  expect_one_line_error("sweep " + model_path("scenarios/free-grm1-case1.xml") +
-                            " --vary x=1 -o " + (dir_ / "t.csv").string(),
+  expect_one_line_error("sweep " + model_path("scenarios/free-grm1-case1.xml") + " --vary x=1 -o " +
+                            (dir_ / "t.csv").string(),
                         "NAME=LO:HI:N");
   expect_one_line_error("sweep " + model_path("scenarios/free-grm1-case1.xml") +
                             " --vary x=1:2 -o " + (dir_ / "t.csv").string(),

@@ -150,7 +150,9 @@ TEST(CompositeCoordinates, StagesOfTheStepGiveTheSameValues) {
     for (int s = 0; s < 50; ++s) {
       const Eigen::VectorXd q = uniform(rng, n, 3 * M_PI), qd = uniform(rng, n, 5);
       sim.set_state(0, q, qd);
-      const CompositeValues a = c.evaluate(sim.begin_step(), q, n - 1);
+      const mjData* stages = sim.begin_step();
+      ASSERT_NE(stages, nullptr);
+      const CompositeValues a = c.evaluate(*stages, q, n - 1);
       const CompositeValues b = c.evaluate(q, qd, n - 1);
       const double gap = std::max(
           {(a.M - b.M).cwiseAbs().maxCoeff(), (a.bias - b.bias).cwiseAbs().maxCoeff(),

@@ -193,8 +193,9 @@ TEST(Simulation, BegunStepEqualsPlainStep) {
     while (plain.time() < 3.0) {
       // an input that depends on the state, as a per-step law's does
       const Eigen::VectorXd u = 5 * vec({std::sin(plain.qpos()[1]), std::cos(plain.qvel()[2])});
-      const mjData& stages = begun.begin_step();
-      EXPECT_EQ(stages.qpos[0], plain.qpos()[0]);
+      const mjData* stages = begun.begin_step();
+      ASSERT_NE(stages, nullptr) << begun.divergence();
+      EXPECT_EQ(stages->qpos[0], plain.qpos()[0]);
       begun.set_ctrl(u);
       plain.set_ctrl(u);
       const StepStatus a = begun.step(3.0), b = plain.step(3.0);
@@ -221,6 +222,15 @@ TEST(Simulation, DivergenceIsReportedNotHidden) {
   EXPECT_EQ(s, StepStatus::diverged);
   EXPECT_FALSE(sim.divergence().empty());
   EXPECT_TRUE(sim.qpos().allFinite());
+
+  // a finite state beyond MuJoCo's limits (1e10): its position/velocity check resets the
+  // data inside begin_step(); that is a divergence too, and the state is put back
+  Simulator begun(robot.model.get(), Section{0, -M_PI, 1});
+  begun.set_state(0, vec({0.4, 2, 0}), vec({2e10, 0, 0}));
+  EXPECT_EQ(begun.begin_step(), nullptr);
+  EXPECT_FALSE(begun.divergence().empty());
+  EXPECT_EQ(begun.qpos(), vec({0.4, 2, 0}));
+  EXPECT_EQ(begun.qvel(), vec({2e10, 0, 0}));
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ TEST(Sweep, ShardsConcatenateToTheWholeSweep) {
 }
 
 // A random sample: each point's values come from the seed and its index only, so threads and
-// shards change nothing; the values lie in [LO, HI) and another seed gives other points.
+// shards change nothing; the values lie in [LO, HI] and another seed gives other points.
 TEST(Sweep, RandomSamplesAreReproducibleAndShardable) {
   auto sampled = [](unsigned long seed) {
     SweepOptions o = options();
@@ -79,9 +79,9 @@ TEST(Sweep, RandomSamplesAreReproducibleAndShardable) {
   for (const SweepRow& r : a) {
     EXPECT_EQ(r.status, "ok") << r.message;
     EXPECT_GE(r.values[0], -0.5);
-    EXPECT_LT(r.values[0], -0.1);
+    EXPECT_LE(r.values[0], -0.1);
     EXPECT_GE(r.values[1], 4.2);
-    EXPECT_LT(r.values[1], 4.6);
+    EXPECT_LE(r.values[1], 4.6);
   }
   EXPECT_NE(a[0].values[0], a[1].values[0]);  // points differ from one another
   const SweepOptions other = sampled(8);

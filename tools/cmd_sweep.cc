@@ -37,7 +37,7 @@ Command add_sweep(CLI::App& app) {
                 "NAME=LO:HI:N, N values from LO to HI; with --samples NAME=LO:HI (repeatable)")
       ->required();
   c->add_option("--samples", args->samples,
-                "run M random points, each --vary uniform on [LO, HI), instead of the grid");
+                "run M random points, each --vary uniform on [LO, HI], instead of the grid");
   c->add_option("--seed", args->seed, "seed of the random points")->capture_default_str();
   c->add_option("--duration", args->duration, "simulated time of each run [s] (run.duration)");
   c->add_option("--set", args->sets, "override a parameter for every run, name=value (repeatable)");

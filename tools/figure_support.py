@@ -25,6 +25,8 @@ def save_png(fig, path):
     try:
         fig.savefig(partial, format="png", dpi=110)
     except OSError as e:
+        if os.path.exists(partial):
+            os.remove(partial)
         fail(f"cannot write {path}: {e.strerror}")
     finally:
         plt.close(fig)

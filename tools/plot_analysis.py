@@ -55,8 +55,11 @@ def basin(path, out):
         ax.scatter(x[~conv & ~sing], y[~conv & ~sing], s=size, marker="s", c="0.8", label="did not converge")
     if sing.any():
         ax.scatter(x[sing], y[sing], s=size, marker="s", c="k", label="singular")
-    if conv.any():
-        sc = ax.scatter(x[conv], y[conv], s=size, marker="s", c=t[conv], cmap="viridis", label="converged")
+    timed = conv & np.isfinite(t)
+    if (conv & ~timed).any():  # converged, no time reported
+        ax.scatter(x[conv & ~timed], y[conv & ~timed], s=size, marker="s", c="tab:green", label="converged")
+    if timed.any():
+        sc = ax.scatter(x[timed], y[timed], s=size, marker="s", c=t[timed], cmap="viridis", label="converged")
         fig.colorbar(sc, ax=ax, label="time to converge [s]")
     ax.set_xlabel(axes[0])
     if len(axes) == 2:
