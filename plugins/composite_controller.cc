@@ -101,11 +101,17 @@ CompositeInputs composite_inputs(CompositeCoordinates& coords, int center,
       stages ? coords.evaluate(*stages, qw, center) : coords.evaluate(qw, qd, center);
   in.xi = Eigen::Vector4d(v.p - target.p, v.sigma, v.sigma_d - target.sigma_d, v.sigma_dd);
   in.qd = qd;
-  in.M = v.M;
-  in.bias = v.bias;
-  in.h = v.h;
   in.h_scale = coords.h_scale();
-  if (values) *values = std::move(v);
+  if (values) {
+    in.M = v.M;
+    in.bias = v.bias;
+    in.h = v.h;
+    *values = std::move(v);
+  } else {  // the run loop's case: no copies
+    in.M = std::move(v.M);
+    in.bias = std::move(v.bias);
+    in.h = std::move(v.h);
+  }
   return in;
 }
 

@@ -159,7 +159,7 @@ StepStatus Simulator::step(double t_limit) {
   if (!(h > 0))
     throw std::invalid_argument("Simulator::step: t_limit is not after the current time");
   const bool limited = h < dt_;
-  save(pre_);
+  if (!begun_) save(pre_);  // begin_step() saved this very state
   last_h_ = h;
   if (!advance(h)) {
     restore(pre_);
