@@ -3,8 +3,12 @@
 //   linearize: 2 threads vs 1;  sweep: runs per second on 2 threads vs 1
 #include <fmt/format.h>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -22,40 +26,57 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 template <class F>
-double best_seconds(int repeats, F f) {
-  double best = INFINITY;
-  for (int i = 0; i < repeats; ++i) {
-    const auto t0 = Clock::now();
-    f();
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
+double seconds(F f) {
+  const auto t0 = Clock::now();
+  f();
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Each timed loop once per round, for `rounds` rounds, best of each: interleaved, so a
+// slow spell of the machine touches every loop alike rather than one of a ratio's two ends.
+std::vector<double> best_interleaved(int rounds, const std::vector<std::function<void()>>& loops) {
+  std::vector<double> best(loops.size(), INFINITY);
+  for (int r = 0; r < rounds; ++r) {
+    for (size_t i = 0; i < loops.size(); ++i) best[i] = std::min(best[i], seconds(loops[i]));
   }
   return best;
 }
 
-// steps per second of plain mj_step on the scenario's robot (no gymsim in the loop)
-double bare_steps_per_second(const Scenario& s, long steps) {
-  ModelPtr m = copy_model(s.model.get());
-  DataPtr d = make_data(m.get());
-  const double seconds = best_seconds(3, [&] {
+// Runs f with this thread pinned to core `cpu` (then restores the affinity), so that the
+// two ends of a single-thread ratio run on one core: the cores of a virtual machine can
+// differ by tens of per cent at times. Unpinned if the system refuses.
+template <class F>
+void pinned(int cpu, F f) {
+  cpu_set_t old, one;
+  CPU_ZERO(&one);
+  if (cpu >= 0) CPU_SET(cpu, &one);
+  const bool ok = cpu >= 0 && pthread_getaffinity_np(pthread_self(), sizeof old, &old) == 0 &&
+                  pthread_setaffinity_np(pthread_self(), sizeof one, &one) == 0;
+  f();
+  if (ok) pthread_setaffinity_np(pthread_self(), sizeof old, &old);
+}
+
+// plain mj_step on the scenario's robot from its start (no gymsim in the loop)
+std::function<void()> bare_loop(const Scenario& s, long steps, ModelPtr& m, DataPtr& d) {
+  m = copy_model(s.model.get());
+  d = make_data(m.get());
+  return [&s, steps, &m, &d] {
     mj_resetData(m.get(), d.get());
     Eigen::Map<Eigen::VectorXd>(d->qpos, m->nq) = s.initial_qpos();
     Eigen::Map<Eigen::VectorXd>(d->qvel, m->nv) = s.initial_qvel();
     for (long i = 0; i < steps; ++i) mj_step(m.get(), d.get());
-  });
-  return static_cast<double>(steps) / seconds;
+  };
 }
 
-// steps per second of gymsim's loop with the scenario's controller; each
-// repetition gets a fresh controller, designed before the clock starts
-double loop_steps_per_second(const Scenario& s, double duration) {
-  constexpr int kRepeats = 3;
-  std::vector<std::unique_ptr<Controller>> controllers;
-  for (int i = 0; i < kRepeats; ++i) controllers.push_back(make_controller(s));
-  NullSink sink;
-  int next = 0;
-  const double seconds =
-      best_seconds(kRepeats, [&] { run_scenario(s, *controllers[next++], sink); });
-  return duration / s.model->opt.timestep / seconds;
+// gymsim's loop with the scenario's controller; each round gets a fresh controller,
+// designed before the clock starts
+std::function<void()> controlled_loop(const Scenario& s, int rounds,
+                                      std::vector<std::unique_ptr<Controller>>& controllers) {
+  for (int i = 0; i < rounds; ++i) controllers.push_back(make_controller(s));
+  return [&s, &controllers, next = size_t{0}]() mutable {
+    NullSink sink;
+    run_scenario(s, *controllers.at(next++), sink);
+  };
 }
 
 }  // namespace
@@ -74,30 +95,43 @@ Command add_bench(CLI::App& app) {
     const long steps = static_cast<long>(args->duration / 0.001);
     nlohmann::json j;
     std::fprintf(stderr, "bench: bare mj_step (before any control binding exists)\n");
-    // bare first: once a binding exists, mjcb_control is set for the whole process
     const Scenario free =
         load_scenario(models + "/scenarios/free-grm1-case1.xml", {d, "run.log_dt=0.01"});
     const Scenario ddfc =
         load_scenario(models + "/scenarios/ddfc-grm2.xml", {d, "run.log_dt=0.01"});
-    const double bare_gymnast = bare_steps_per_second(free, steps);
     const bool have_composite =
         std::filesystem::exists(models + "/scenarios/composite-acrobot.xml");
     std::optional<Scenario> composite;
-    double bare_acrobot = 0;
     if (have_composite) {
       composite.emplace(
           load_scenario(models + "/scenarios/composite-acrobot.xml", {d, "run.log_dt=0.01"}));
-      bare_acrobot = bare_steps_per_second(*composite, steps);
     }
-    std::fprintf(stderr, "bench: gymsim run (free, ddfc%s)\n", have_composite ? ", composite" : "");
-    const double free_rate = loop_steps_per_second(free, args->duration);
-    const double ddfc_rate = loop_steps_per_second(ddfc, args->duration);
+    constexpr int kRounds = 3;
+    ModelPtr mg, ma;
+    DataPtr dg, da;
+    std::vector<std::function<void()>> bare = {bare_loop(free, steps, mg, dg)};
+    if (composite) bare.push_back(bare_loop(*composite, steps, ma, da));
+    std::vector<double> bare_s, loop_s;
+    const int cpu = sched_getcpu();
+    // bare first: once a binding exists, mjcb_control is set for the whole process
+    pinned(cpu, [&] { bare_s = best_interleaved(kRounds, bare); });
+    std::fprintf(stderr, "bench: gymsim run (free, ddfc%s), interleaved, on core %d\n",
+                 have_composite ? ", composite" : "", cpu);
+    std::vector<std::unique_ptr<Controller>> cf, cd, cc;  // designed unpinned, before the clock
+    std::vector<std::function<void()>> loops = {controlled_loop(free, kRounds, cf),
+                                                controlled_loop(ddfc, kRounds, cd)};
+    if (composite) loops.push_back(controlled_loop(*composite, kRounds, cc));
+    pinned(cpu, [&] { loop_s = best_interleaved(kRounds, loops); });
+    const double step_count = args->duration / free.model->opt.timestep;
+    const double bare_gymnast = static_cast<double>(steps) / bare_s[0];
+    const double free_rate = step_count / loop_s[0], ddfc_rate = step_count / loop_s[1];
     j["steps_per_second"] = {
         {"bare_mj_step_gymnast", bare_gymnast}, {"run_free", free_rate}, {"run_ddfc", ddfc_rate}};
     j["ratio_run_free_to_bare"] = free_rate / bare_gymnast;
     j["ratio_run_ddfc_to_bare"] = ddfc_rate / bare_gymnast;
     if (composite) {
-      const double composite_rate = loop_steps_per_second(*composite, args->duration);
+      const double bare_acrobot = static_cast<double>(steps) / bare_s[1];
+      const double composite_rate = step_count / loop_s[2];
       j["steps_per_second"]["bare_mj_step_acrobot"] = bare_acrobot;
       j["steps_per_second"]["run_composite"] = composite_rate;
       j["ratio_run_composite_to_bare"] = composite_rate / bare_acrobot;
@@ -113,23 +147,25 @@ Command add_bench(CLI::App& app) {
     one.threads = 1;
     two.threads = 2;
     const Section section = robot.section();
-    const double t1 =
-        best_seconds(5, [&] { linearize_poincare_map(robot.model.get(), section, orbit.x0, one); });
-    const double t2 =
-        best_seconds(5, [&] { linearize_poincare_map(robot.model.get(), section, orbit.x0, two); });
+    const std::vector<double> lt = best_interleaved(
+        5, {[&] { linearize_poincare_map(robot.model.get(), section, orbit.x0, one); },
+            [&] { linearize_poincare_map(robot.model.get(), section, orbit.x0, two); }});
+    const double t1 = lt[0], t2 = lt[1];
     j["linearize_seconds"] = {{"threads_1", t1}, {"threads_2", t2}};
     j["ratio_linearize_parallel_to_serial"] = t2 / t1;
     j["target_linearize"] = "<= 0.6";
 
     std::fprintf(stderr, "bench: sweep of 8 free runs, 1 and 2 threads\n");
-    SweepOptions sweep;
-    sweep.axes = {parse_axis("initial.qvel.0=7:8:8")};
-    sweep.overrides = {"run.duration=10"};
-    sweep.threads = 1;
+    SweepOptions sweep1;
+    sweep1.axes = {parse_axis("initial.qvel.0=7:8:8")};
+    sweep1.overrides = {"run.duration=10"};
+    sweep1.threads = 1;
+    SweepOptions sweep2 = sweep1;
+    sweep2.threads = 2;
     const std::string scenario = models + "/scenarios/free-grm1-case1.xml";
-    const double s1 = best_seconds(3, [&] { run_sweep(scenario, sweep); });
-    sweep.threads = 2;
-    const double s2 = best_seconds(3, [&] { run_sweep(scenario, sweep); });
+    const std::vector<double> st = best_interleaved(
+        3, {[&] { run_sweep(scenario, sweep1); }, [&] { run_sweep(scenario, sweep2); }});
+    const double s1 = st[0], s2 = st[1];
     j["sweep_runs_per_second"] = {{"threads_1", 8 / s1}, {"threads_2", 8 / s2}};
     j["ratio_sweep_2_to_1_threads"] = s1 / s2;
     j["target_sweep"] = ">= 1.8";
