@@ -57,7 +57,7 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
 
   const bool watch = sink.wants_steps();
   MotionStep step;  // filled only for a sink that watches every step
-  auto nonzero = [](const Eigen::VectorXd& v) { return v.size() && v.cwiseAbs().maxCoeff() > 0; };
+  auto largest = [](const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; };
 
   while (sim.time() < duration) {
     if (controller.samples_every_step()) {  // committed between steps, held over the step
@@ -68,8 +68,8 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
         break;
       }
       u = std::move(sample.u);
-      r.max_abs_u = std::max(r.max_abs_u, u.size() ? u.cwiseAbs().maxCoeff() : 0.0);
-      step.active = nonzero(u);
+      r.max_abs_u = std::max(r.max_abs_u, largest(u));
+      step.active = largest(u) > 0;
     }
     if (watch) {
       step.t0 = sim.time();
@@ -116,14 +116,14 @@ RunResult run_closed_loop(const mjModel* model, const Section& section,
       sim.set_ctrl(u);
       hold_until = hold.until;
       step.active = hold.active;
-      if (nonzero(u)) {
+      if (largest(u) > 0) {
         step.last_hold = u;
         step.last_hold_t = sim.time();
       }
       rec.u = u;
       rec.active = hold.active;
       rec.log = hold.log;
-      r.max_abs_u = std::max(r.max_abs_u, u.size() ? u.cwiseAbs().maxCoeff() : 0.0);
+      r.max_abs_u = std::max(r.max_abs_u, largest(u));
       r.step_norm = rec.step_norm;
       if (rec.step_norm < tol) {
         if (!(r.t_converged >= 0)) r.t_converged = rec.t;
