@@ -16,6 +16,10 @@ bool finite_positive(double x) { return std::isfinite(x) && x > 0; }
 
 }  // namespace
 
+const char* to_string(CompositeParams::OnSingular on_singular) {
+  return on_singular == CompositeParams::OnSingular::stop ? "stop" : "saturate";
+}
+
 bool composite_hurwitz(double K2, double K3, double K4) {
   // Routh array of s^3 + K4 s^2 + K3 s + K2: first column 1, K4, (K4 K3 - K2)/K4, K2
   return K4 > 0 && K2 > 0 && K4 * K3 > K2;

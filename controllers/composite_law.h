@@ -77,6 +77,9 @@ struct CompositeParams {
   Eigen::Vector2d slow_gains(int k, int n) const;
 };
 
+/// "stop" or "saturate"
+const char* to_string(CompositeParams::OnSingular on_singular);
+
 /// True iff s³ + K4 s² + K3 s + K2 is Hurwitz (Routh: K4 > 0, K2 > 0, K4 K3 > K2).
 bool composite_hurwitz(double K2, double K3, double K4);
 

@@ -63,21 +63,21 @@ Eigen::MatrixXd inverse_of_identity_minus(const char* who, double c, const Eigen
 
 }  // namespace
 
-void DdfcController::validate(Eigen::Index n, Eigen::Index m) const {
+void DdfcCompensator::validate(Eigen::Index n, Eigen::Index m) const {
   const Eigen::Index nh = Ahat.rows();
   if (Ahat.cols() != nh || Bhat.rows() != nh || Bhat.cols() != n || Chat.rows() != m ||
       Chat.cols() != nh || Dhat.rows() != m || Dhat.cols() != n)
-    throw std::invalid_argument("DdfcController: sizes Ahat " + dims(Ahat) + ", Bhat " +
+    throw std::invalid_argument("DdfcCompensator: sizes Ahat " + dims(Ahat) + ", Bhat " +
                                 dims(Bhat) + ", Chat " + dims(Chat) + ", Dhat " + dims(Dhat) +
                                 " do not fit n = " + std::to_string(n) +
                                 ", m = " + std::to_string(m));
   if (!Ahat.allFinite() || !Bhat.allFinite() || !Chat.allFinite() || !Dhat.allFinite())
-    throw std::invalid_argument("DdfcController: matrices must be finite");
-  check_mu("DdfcController", mu);
+    throw std::invalid_argument("DdfcCompensator: matrices must be finite");
+  check_mu("DdfcCompensator", mu);
 }
 
 Eigen::MatrixXd ddfc_closed_loop(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                 const DdfcController& c) {
+                                 const DdfcCompensator& c) {
   check_plant("ddfc_closed_loop", A, B);
   const Eigen::Index n = A.rows(), nh = c.Ahat.rows();
   c.validate(n, B.cols());
@@ -95,7 +95,7 @@ Eigen::MatrixXd ddfc_closed_loop(const Eigen::MatrixXd& A, const Eigen::MatrixXd
 }
 
 Eigen::VectorXcd ddfc_spectrum(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                               const DdfcController& controller) {
+                               const DdfcCompensator& controller) {
   const Eigen::MatrixXd Ac = ddfc_closed_loop(A, B, controller);
   return Eigen::EigenSolver<Eigen::MatrixXd>(Ac, false).eigenvalues();
 }
@@ -113,13 +113,13 @@ bool is_schur(const Eigen::MatrixXd& M, double margin) {
   return spectral_radius(M) < 1.0 - margin;
 }
 
-DdfcController ddfc_paper(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                          const Eigen::MatrixXd& K, double mu) {
+DdfcCompensator ddfc_paper(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                           const Eigen::MatrixXd& K, double mu) {
   check_gain("ddfc_paper", A, B, K);
   check_mu("ddfc_paper", mu);
   const Eigen::MatrixXd S = inverse_of_identity_minus("ddfc_paper", 1.0, A);
   // Eq. (27).
-  DdfcController c;
+  DdfcCompensator c;
   c.Ahat = S * B * K;
   c.Bhat = -S * B * K * A * S;
   c.Chat = K;
@@ -149,13 +149,13 @@ Eigen::MatrixXd theorem1_matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
   return A + B * K * (Eigen::MatrixXd::Identity(n, n) - mu * A) * S;
 }
 
-DdfcController ddfc_general(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                            const Eigen::MatrixXd& K, double mu) {
+DdfcCompensator ddfc_general(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                             const Eigen::MatrixXd& K, double mu) {
   check_gain("ddfc_general", A, B, K);
   check_mu("ddfc_general", mu);
   const Eigen::MatrixXd S = inverse_of_identity_minus("ddfc_general", 1.0, A);
   // Third row of Q A_c Q zero: Â = SBĈ (32), B̂ = SBD̂ (34); (1,2) block zero: μD̂ = −KAS.
-  DdfcController c;
+  DdfcCompensator c;
   c.Chat = K;
   c.Dhat = -(1.0 / mu) * K * A * S;
   c.Bhat = S * B * c.Dhat;

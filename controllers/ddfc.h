@@ -32,7 +32,7 @@
 namespace gymsim {
 
 /// The controller of eq. (24) (n̂ = rows of Â; the paper uses n̂ = n).
-struct DdfcController {
+struct DdfcCompensator {
   Eigen::MatrixXd Ahat;  ///< n̂ x n̂
   Eigen::MatrixXd Bhat;  ///< n̂ x n
   Eigen::MatrixXd Chat;  ///< m x n̂
@@ -48,11 +48,11 @@ struct DdfcController {
 /// A_c of eq. (26), the closed loop of (16) and (24) in x_c = (x(k), x(k−1), x̂(k)):
 ///   [[A + μBD̂, −μBD̂, BĈ], [I, 0, 0], [μB̂, −μB̂, Â]], size 2n + n̂.
 Eigen::MatrixXd ddfc_closed_loop(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                 const DdfcController& controller);
+                                 const DdfcCompensator& controller);
 
 /// eig(A_c), A_c from ddfc_closed_loop() (unsorted, 2n + n̂ values).
 Eigen::VectorXcd ddfc_spectrum(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                               const DdfcController& controller);
+                               const DdfcCompensator& controller);
 
 /// Spectral radius max |eig(M)| of a square matrix (0 for an empty one).
 double spectral_radius(const Eigen::MatrixXd& M);
@@ -63,8 +63,8 @@ bool is_schur(const Eigen::MatrixXd& M, double margin = 0.0);
 /// Eq. (27) as printed: Â = SBK, B̂ = −SBKAS, Ĉ = K, D̂ = −KAS, S = (I − A)⁻¹; mu is stored.
 /// Gives eig(A_c) = eig(A + BK) ∪ {0} only for mu = 1 (see the note at the top).
 /// Throws std::invalid_argument on bad sizes or if I − A is numerically singular.
-DdfcController ddfc_paper(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                          const Eigen::MatrixXd& K, double mu);
+DdfcCompensator ddfc_paper(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                           const Eigen::MatrixXd& K, double mu);
 
 /// Eq. (37): K = K̂ (I − A)(I − μA)⁻¹ with K̂ = place_poles(A, B, poles), so that
 /// eig(A + BK(I − μA)(I − A)⁻¹) = poles (Theorem 1's matrix, theorem1_matrix()).
@@ -80,8 +80,8 @@ Eigen::MatrixXd theorem1_matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
 /// The corrected design: Â = SBK, B̂ = SBD̂, Ĉ = K, D̂ = −μ⁻¹KAS, giving
 /// eig(A_c) = eig(A + BK) ∪ {0 (2n times)} for every nonzero mu. Use K = place_poles(A, B, poles).
 /// Throws std::invalid_argument on bad sizes, mu = 0 or numerically singular I − A.
-DdfcController ddfc_general(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                            const Eigen::MatrixXd& K, double mu);
+DdfcCompensator ddfc_general(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                             const Eigen::MatrixXd& K, double mu);
 
 /// The splitting of DESIGN.md item 2. A has a simple real eigenvalue λ (the one nearest to
 /// `near`, e.g. the family direction of a conservative system's Poincaré map, λ ≈ 1).

@@ -5,7 +5,7 @@
 
 namespace gymsim {
 
-DdfcLaw::DdfcLaw(DdfcController controller, Eigen::MatrixXd projection, double epsilon,
+DdfcLaw::DdfcLaw(DdfcCompensator controller, Eigen::MatrixXd projection, double epsilon,
                  double u_max)
     : c_(std::move(controller)),
       projection_(std::move(projection)),

@@ -38,17 +38,17 @@ class DdfcLaw {
   // projection: d x nx (d = rows of Dhat's columns); epsilon > 0; u_max >= 0
   // (0: no limit; otherwise each input is clipped to [-u_max, u_max]).
   // Throws std::invalid_argument on inconsistent sizes or values.
-  DdfcLaw(DdfcController controller, Eigen::MatrixXd projection, double epsilon, double u_max = 0);
+  DdfcLaw(DdfcCompensator controller, Eigen::MatrixXd projection, double epsilon, double u_max = 0);
 
   DdfcLawState initial_state() const;
   // One crossing: x(k) in section coordinates; updates `state`.
   DdfcLawOutput step(const Eigen::VectorXd& x, DdfcLawState& state) const;
 
-  const DdfcController& controller() const { return c_; }
+  const DdfcCompensator& controller() const { return c_; }
   double epsilon() const { return epsilon_; }
 
  private:
-  DdfcController c_;
+  DdfcCompensator c_;
   Eigen::MatrixXd projection_;
   double epsilon_, u_max_;
 };

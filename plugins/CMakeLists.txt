@@ -1,43 +1,87 @@
-# Everything that touches mjModel/mjData: loading, scenarios, the event-exact
-# loop, Poincaré maps, shooting, controller bindings, output files.
-add_library(gymsim_plugins
-  atomic_file.cc
-  chain.cc
-  composite_controller.cc
-  composite_coordinates.cc
-  control_binding.cc
-  controller.cc
-  ddfc_controller.cc
-  json_output.cc
-  linearize.cc
-  lyapunov.cc
-  model_builder.cc
-  mpi_sweep.cc
-  offscreen_renderer.cc
-  mujoco_handles.cc
-  parameters.cc
-  periodic_orbit.cc
-  png_file.cc
-  poincare_map.cc
-  recorder.cc
-  run.cc
-  run_files.cc
-  scenario.cc
-  simulator.cc
-  sweep.cc
-  text.cc
-  video_encoder.cc
-  video_reader.cc
+# plugins/: everything that touches mjModel/mjData, one folder per concern, one static
+# library per folder. The folders stand in one include order, lowest first:
+#
+#   base       text parsing, Eigen -> JSON, files written whole, errors, exit status (no MuJoCo)
+#   mujoco     model and data handles, the mjcb_control trampoline, chain inspection, genmodel
+#   sim        section and simulator, Poincare map, control-law interfaces, the closed loop
+#   analysis   periodic orbits by shooting, Poincare-map Jacobians, Lyapunov spectra
+#   control    controller runtimes: DDFC design, auto design and law; composite control
+#   scenario   the parameter table, scenario files, the controller factory, run summaries
+#   batch      sweeps over parameters, on threads and MPI ranks
+#   render     off-screen pictures: renderer, encoder, video recorder, stick diagrams
+#
+# A file may include headers of its own folder, of folders earlier in this list and of
+# controllers/ (Eigen-only control mathematics); never of a later folder, of tools/ or of
+# tests/. tests/layout_test.py checks this on every #include line (the list below is its input).
+set(GYMSIM_PLUGIN_FOLDERS base mujoco sim analysis control scenario batch render PARENT_SCOPE)
+
+# gymsim_<folder> links the folder before it, so each library sees exactly what lies below it.
+function(gymsim_plugin folder below)
+  add_library(gymsim_${folder} STATIC ${ARGN})
+  target_include_directories(gymsim_${folder} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(gymsim_${folder} PUBLIC ${below} PRIVATE gymsim_warnings)
+endfunction()
+
+gymsim_plugin(base "Eigen3::Eigen;nlohmann_json::nlohmann_json;fmt::fmt;Threads::Threads"
+  base/atomic_file.cc
+  base/json_output.cc
+  base/text.cc
 )
-target_include_directories(gymsim_plugins PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gymsim_plugins
-  PUBLIC gymsim_controllers mujoco::mujoco Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
-  PRIVATE gymsim_warnings)
-# The recorder: OSMesa off-screen rendering, FFmpeg's libraries, libpng.
-find_package(PNG REQUIRED)
-target_link_libraries(gymsim_plugins PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG)
-# MPI for sweeps beyond one machine (plugins/mpi_sweep.h), when found
+gymsim_plugin(mujoco "gymsim_base;mujoco::mujoco"
+  mujoco/chain.cc
+  mujoco/control_binding.cc
+  mujoco/model_builder.cc
+  mujoco/mujoco_handles.cc
+)
+gymsim_plugin(sim gymsim_mujoco
+  sim/closed_loop.cc
+  sim/poincare_map.cc
+  sim/run_files.cc
+  sim/simulator.cc
+)
+gymsim_plugin(analysis gymsim_sim
+  analysis/linearize.cc
+  analysis/lyapunov.cc
+  analysis/periodic_orbit.cc
+)
+gymsim_plugin(control "gymsim_analysis;gymsim_controllers"
+  control/composite_coordinates.cc
+  control/composite_design.cc
+  control/composite_runtime.cc
+  control/controller.cc
+  control/ddfc_auto_design.cc
+  control/ddfc_design.cc
+  control/ddfc_runtime.cc
+)
+gymsim_plugin(scenario gymsim_control
+  scenario/controller_factory.cc
+  scenario/parameter_table.cc
+  scenario/parameters.cc
+  scenario/scenario.cc
+  scenario/scenario_run.cc
+)
+gymsim_plugin(batch gymsim_scenario
+  batch/mpi_sweep.cc
+  batch/sweep.cc
+)
+# MPI for sweeps beyond one machine (batch/mpi_sweep.h), when found
 if(MPI_C_FOUND)
-  target_compile_definitions(gymsim_plugins PRIVATE GYMSIM_WITH_MPI)
-  target_link_libraries(gymsim_plugins PRIVATE MPI::MPI_C)
+  target_compile_definitions(gymsim_batch PRIVATE GYMSIM_WITH_MPI)
+  target_link_libraries(gymsim_batch PRIVATE MPI::MPI_C)
 endif()
+# OSMesa off-screen rendering, FFmpeg's libraries, libpng
+gymsim_plugin(render gymsim_scenario
+  render/encoder_thread.cc
+  render/motion_sampler.cc
+  render/offscreen_renderer.cc
+  render/overlay.cc
+  render/png_file.cc
+  render/recorder.cc
+  render/stick_diagram.cc
+  render/video_encoder.cc
+)
+target_link_libraries(gymsim_render PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG)
+
+# the whole library, for the command line and the tests
+add_library(gymsim_plugins INTERFACE)
+target_link_libraries(gymsim_plugins INTERFACE gymsim_batch gymsim_render)

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "tests/cli_support.h"
-#include "tests/test_support.h"
+#include "tests/support/cli_support.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {

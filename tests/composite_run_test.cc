@@ -13,8 +13,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "plugins/run.h"
-#include "tests/test_support.h"
+#include "plugins/scenario/scenario_run.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {
@@ -28,9 +28,8 @@ struct Outcome {
 
 Outcome run(const char* file, std::vector<std::string> set = {}) {
   const Scenario sc = load_scenario(model_path(file), set);
-  NullSink sink;
   Outcome o;
-  o.r = run_scenario(sc, sink);
+  o.r = run_scenario(sc);
   const int n = sc.chain.n;
   const auto& target = o.r.controller["targets"].back()["q"];
   for (int i = 0; i < n; ++i) {
@@ -58,7 +57,7 @@ TEST(CompositeRun, AcrobotFig7ConvergesForEachTheta) {
           "max |u| %.1f N m, min |h_c|/scale %.3f\n",
           start, theta, settle(o.r, "settle_time_1e-2"), settle(o.r, "settle_time_1e-6"), o.err,
           o.r.max_abs_u, o.r.controller["min_h_ratio"].get<double>());
-      EXPECT_EQ(o.r.status, "ok");
+      EXPECT_EQ(o.r.status, RunStatus::ok);
       EXPECT_TRUE(o.r.converged);  // the law's own criterion: 1e-2 at the end
       EXPECT_FALSE(o.r.controller["singular"].get<bool>());
       EXPECT_LT(settle(o.r, "settle_time_1e-2"), 30);
@@ -76,7 +75,7 @@ TEST(CompositeRun, Chain4ShippedScenariosConverge) {
     const Outcome o = run(file);
     std::printf("%s: 1e-2 from %.2f s, 1e-6 from %.2f s, max |u| %.2f N m\n", file,
                 settle(o.r, "settle_time_1e-2"), settle(o.r, "settle_time_1e-6"), o.r.max_abs_u);
-    EXPECT_EQ(o.r.status, "ok") << file;
+    EXPECT_EQ(o.r.status, RunStatus::ok) << file;
     EXPECT_TRUE(o.r.converged) << file;
     EXPECT_LT(settle(o.r, "settle_time_1e-6"), 60) << file;
   }
@@ -105,7 +104,7 @@ TEST(CompositeRun, Chain4FromPointOneOffInEveryJoint) {
                     : fmt::format("stopped: {}", first.r.message.substr(0, 60)).c_str(),
                 first.r.max_abs_u);
     EXPECT_TRUE(first.r.final_state.allFinite()) << start;
-    EXPECT_TRUE(first.r.converged || (first.r.status == "stopped" && singular)) << start;
+    EXPECT_TRUE(first.r.converged || (first.r.status == RunStatus::stopped && singular)) << start;
     // the expected outcome: q1 and q2 of opposite signs, and not (+, -, +, +) or its mirror
     const bool expect = q[0] * q[1] < 0 && !(q[2] * q[0] > 0 && q[3] * q[0] > 0);
     EXPECT_EQ(first.r.converged, expect) << start;
@@ -117,7 +116,7 @@ TEST(CompositeRun, Chain4FromPointOneOffInEveryJoint) {
 TEST(CompositeRun, StepLikeTargetsAreEachReachedWithinTheirHold) {
   const Outcome o = run("scenarios/composite-chain4-steps.xml");
   ASSERT_EQ(o.r.controller["targets"].size(), 3u);
-  EXPECT_EQ(o.r.status, "ok");
+  EXPECT_EQ(o.r.status, RunStatus::ok);
   EXPECT_TRUE(o.r.converged);
   for (size_t i = 0; i < 3; ++i) {
     const auto& t = o.r.controller["targets"][i];
@@ -147,7 +146,7 @@ TEST(CompositeRun, GymnastHandstandIsCaughtFromEitherSide) {
 TEST(CompositeRun, SingularStartStopsWithAClearAnswer) {
   // Fig. 6's start: alpha = 0 exactly (both links horizontal); on_singular = stop
   const Outcome o = run("scenarios/composite-acrobot-singular.xml");
-  EXPECT_EQ(o.r.status, "stopped");
+  EXPECT_EQ(o.r.status, RunStatus::stopped);
   EXPECT_NE(o.r.message.find("singular"), std::string::npos) << o.r.message;
   EXPECT_FALSE(o.r.converged);
   const nlohmann::json& c = o.r.controller;
@@ -169,9 +168,9 @@ TEST(CompositeRun, SingularStartWithSaturationIsFiniteAndRecovers) {
     std::printf(
         "saturate, %s: status %s, singular steps %ld, max |u| %.4g, q at the end (%.6f, "
         "%.6f), 1e-2 from %.2f s\n",
-        limit, o.r.status.c_str(), o.r.controller["singular_steps"].get<long>(), o.r.max_abs_u,
+        limit, to_string(o.r.status), o.r.controller["singular_steps"].get<long>(), o.r.max_abs_u,
         o.r.final_state[0], o.r.final_state[1], settle(o.r, "settle_time_1e-2"));
-    EXPECT_EQ(o.r.status, "ok") << limit;
+    EXPECT_EQ(o.r.status, RunStatus::ok) << limit;
     EXPECT_TRUE(o.r.final_state.allFinite()) << limit;
     EXPECT_TRUE(o.r.controller["singular"].get<bool>()) << limit;
     EXPECT_TRUE(o.r.converged) << limit;

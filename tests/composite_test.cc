@@ -16,11 +16,14 @@
 #include <vector>
 
 #include "controllers/composite_law.h"
-#include "plugins/composite_controller.h"
-#include "plugins/composite_coordinates.h"
-#include "plugins/simulator.h"
-#include "tests/lagrangian.h"
-#include "tests/test_support.h"
+#include "plugins/control/composite_coordinates.h"
+#include "plugins/control/composite_design.h"
+#include "plugins/control/composite_internal.h"
+#include "plugins/scenario/controller_factory.h"
+#include "plugins/scenario/parameter_table.h"
+#include "plugins/sim/simulator.h"
+#include "tests/support/lagrangian.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {
@@ -462,10 +465,10 @@ TEST(CompositeLaw, LinearisedClosedLoopIsStableForEveryShippedScenario) {
       std::vector<std::string> set;
       if (*theta) set.push_back(theta);
       const Scenario sc = load_scenario(model_path(file), set);
-      const CompositeSettings s = CompositeSettings::from(sc);
+      const CompositeSettings s = read_composite(sc.params);
       CompositeCoordinates c(sc.model.get());
       const int n = c.n();
-      std::vector<Eigen::VectorXd> joints = s.joint_targets;
+      std::vector<Eigen::VectorXd> joints = s.joint_targets(n);
       if (joints.empty()) joints.push_back(Eigen::VectorXd::Zero(n - 1));
       for (const Eigen::VectorXd& j : joints) {
         const CompositeTarget t = make_composite_target(c, s.law.center, j);
@@ -489,12 +492,12 @@ TEST(CompositeLaw, LinearisedClosedLoopIsStableForEveryShippedScenario) {
 // printed p (= q1 minus the integral) each give an unstable linearised loop with K1 > 0.
 TEST(CompositeLaw, PrintedSignsOfXi1GiveAnUnstableLoop) {
   const Scenario sc = load_scenario(model_path("scenarios/composite-acrobot.xml"));
-  const CompositeSettings s = CompositeSettings::from(sc);
+  const CompositeSettings s = read_composite(sc.params);
   CompositeCoordinates c(sc.model.get());
   const CompositeTarget t = make_composite_target(c, 1, Eigen::VectorXd::Zero(1));
   auto largest_real = [&](const std::function<void(CompositeInputs&)>& map) {
-    return Eigen::EigenSolver<Eigen::MatrixXd>(composite_closed_loop_jacobian(c, s.law, t, map),
-                                               false)
+    return Eigen::EigenSolver<Eigen::MatrixXd>(
+               internal::composite_closed_loop_jacobian(c, s.law, t, map), false)
         .eigenvalues()
         .real()
         .maxCoeff();

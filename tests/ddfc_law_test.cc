@@ -11,8 +11,8 @@
 namespace gymsim {
 namespace {
 
-DdfcController small_controller() {
-  DdfcController c;
+DdfcCompensator small_controller() {
+  DdfcCompensator c;
   c.Ahat = Eigen::Matrix2d::Identity() * 0.5;
   c.Bhat = Eigen::Matrix2d::Identity();
   c.Chat = Eigen::RowVector2d(1, 2);
@@ -59,7 +59,7 @@ TEST(DdfcLaw, EpsilonIsComparedWithTheWholeDifference) {
   // a projection that drops a component must not widen the capture region
   Eigen::MatrixXd P(2, 3);
   P << 1, 0, 0, 0, 1, 0;
-  DdfcController c = small_controller();
+  DdfcCompensator c = small_controller();
   const DdfcLaw law(c, P, 0.5);
   DdfcLawState s = law.initial_state();
   law.step(Eigen::Vector3d(0, 0, 0), s);

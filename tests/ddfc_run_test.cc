@@ -9,11 +9,13 @@
 #include <fstream>
 
 #include "controllers/pole_placement.h"
-#include "plugins/ddfc_controller.h"
-#include "plugins/model_builder.h"
-#include "plugins/periodic_orbit.h"
-#include "plugins/run.h"
-#include "tests/test_support.h"
+#include "plugins/analysis/periodic_orbit.h"
+#include "plugins/control/ddfc_design.h"
+#include "plugins/mujoco/model_builder.h"
+#include "plugins/scenario/controller_factory.h"
+#include "plugins/scenario/parameter_table.h"
+#include "plugins/scenario/scenario_run.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {
@@ -24,7 +26,7 @@ const char* kScenarios[] = {"scenarios/ddfc-grm1-case1.xml", "scenarios/ddfc-grm
                             "scenarios/ddfc-grm2.xml"};
 
 // records the input seen at every step, to check where pulses start and end
-class InputLog final : public RunSink {
+class InputLog final : public RunObserver {
  public:
   void sample(double t, const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd& u,
               long) override {
@@ -38,8 +40,8 @@ class InputLog final : public RunSink {
 TEST(DdfcRun, EveryShippedScenarioIsSchur) {
   for (const char* file : kScenarios) {
     const Scenario sc = load_scenario(model_path(file));
-    const DdfcDesign d =
-        design_ddfc(sc.model.get(), sc.chain, sc.section(), DdfcSettings::from(sc));
+    const DdfcDesign d = design_ddfc(sc.model.get(), sc.chain, sc.section(),
+                                     read_ddfc(sc.params, sc.initial_qvel()[0]));
     std::printf("%s: spectral radius of A_c %.6f\n", file, d.spectral_radius);
     EXPECT_TRUE(d.schur) << file;
     EXPECT_LT(d.spectral_radius, 1.0) << file;
@@ -60,15 +62,14 @@ TEST(DdfcRun, EveryShippedScenarioIsSchur) {
 TEST(DdfcRun, Grm2ConvergesWithinTwoMinutes) {
   // paper 1, Table 4 with the paper's poles, mu, epsilon and tau
   const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=120"});
-  NullSink sink;
-  const RunResult r = run_scenario(sc, sink);
+  const RunResult r = run_scenario(sc);
   std::printf(
       "GRM-II: step_norm %.3g at t = %.1f s, first below 1e-6 at %.1f s, fixed point qd = (%.4f, "
       "%.4f, %.4f), "
       "max |u| %.0f N m\n",
       r.step_norm, r.t_end, r.t_converged, r.fixed_point[3], r.fixed_point[4], r.fixed_point[5],
       r.max_abs_u);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, RunStatus::ok);
   EXPECT_TRUE(r.converged);
   EXPECT_LT(r.step_norm, 1e-6);
   // it settles on a member of the design orbit's family, near the paper's (4.530, 8.811, -6.827)
@@ -89,7 +90,7 @@ TEST(DdfcRun, CaseIFromNearTheOrbitConverges) {
                     {fmt::format("initial.qpos={},{},{}", x[0], x[1], x[2]),
                      fmt::format("initial.qvel={},{},{}", x[3], x[4], x[5]), "run.duration=100"});
   InputLog log;
-  const RunResult r = run_scenario(sc, log);
+  const RunResult r = run_scenario(sc, {&log});
   std::printf("case I from 0.01 off: step_norm %.3g, below 1e-6 from %.1f s, max |u| %.1f N m\n",
               r.step_norm, r.t_converged, r.max_abs_u);
   EXPECT_TRUE(r.converged);
@@ -103,8 +104,7 @@ TEST(DdfcRun, PaperCasesFromTheirOwnInitialConditionsConverge) {
   // the open goal of issue 3; the scenarios document what differs from Table 2
   for (const char* file : {"scenarios/ddfc-grm1-case1.xml", "scenarios/ddfc-grm1-case2.xml"}) {
     const Scenario sc = load_scenario(model_path(file));
-    NullSink sink;
-    const RunResult r = run_scenario(sc, sink);
+    const RunResult r = run_scenario(sc);
     std::printf(
         "%s: step_norm %.3g, below 1e-6 from %.1f s, fixed point qd = (%.4f, %.4f, %.4f), max |u| "
         "%.0f N m\n",
@@ -118,7 +118,7 @@ TEST(DdfcRun, PulsesLastExactlyTau) {
   const Scenario sc =
       load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=20", "run.log_dt=0"});
   InputLog log;
-  run_scenario(sc, log);
+  run_scenario(sc, {&log});
   const double tau = sc.params.number("ddfc.tau");
   int pulses = 0;
   for (const SectionRecord& s : log.sections) {
@@ -160,8 +160,8 @@ TEST(DdfcRun, MuDoesNotChangeTheCorrectedLaw) {
   const Scenario b =
       load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=10", "ddfc.mu=-1"});
   InputLog la, lb;
-  run_scenario(a, la);
-  run_scenario(b, lb);
+  run_scenario(a, {&la});
+  run_scenario(b, {&lb});
   ASSERT_EQ(la.sections.size(), lb.sections.size());
   for (size_t k = 0; k < la.sections.size(); ++k) {
     EXPECT_LT((la.sections[k].u - lb.sections[k].u).norm(), 1e-9 * (1 + la.sections[k].u.norm()));
@@ -187,8 +187,7 @@ TEST(DdfcRun, AutoDesignsForARobotThePaperNeverSaw) {
       robot, {"controller=ddfc", "ddfc.design=auto", "ddfc.orbit_qd1=6", "run.duration=150",
               fmt::format("initial.qpos={},{},{}", x[0], x[1], x[2]),
               fmt::format("initial.qvel={},{},{}", x[3], x[4], x[5])});
-  NullSink sink;
-  const RunResult r = run_scenario(sc, sink);
+  const RunResult r = run_scenario(sc);
   std::filesystem::remove_all(dir);
   std::printf("auto design: %s\n", r.controller["notes"].dump().c_str());
   EXPECT_TRUE(r.converged);

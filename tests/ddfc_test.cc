@@ -17,7 +17,7 @@
 
 #include "controllers/pole_placement.h"
 
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {
@@ -114,7 +114,7 @@ TEST(Ddfc, GeneralDesignSpectrumForBothSigns) {
           const Plant P = random_plant(rng, n, m);
           const Eigen::VectorXcd poles = random_poles(rng, n, trial % (int(n) / 2 + 1));
           const Eigen::MatrixXd K = place_poles(P.A, P.B, poles);
-          const DdfcController c = ddfc_general(P.A, P.B, K, mu);
+          const DdfcCompensator c = ddfc_general(P.A, P.B, K, mu);
           const Eigen::MatrixXd Ac = ddfc_closed_loop(P.A, P.B, c);
           ASSERT_EQ(Ac.rows(), 3 * n);
           const double scale = std::max(1.0, Ac.norm());
@@ -184,7 +184,7 @@ TEST(Ddfc, GeneralDesignDoesNotDependOnMu) {
   // 1e-14 relative: the same floating-point products up to a sign flip.
   EXPECT_LT((plus - minus).norm(), 1e-14 * plus.norm());
   EXPECT_LT((plus - paper).norm(), 1e-14 * plus.norm());
-  const DdfcController c = ddfc_general(P.A, P.B, K, -1.0);
+  const DdfcCompensator c = ddfc_general(P.A, P.B, K, -1.0);
   EXPECT_EQ(c.mu, -1.0);
   // 1e-14 relative: D̂ flips sign with mu.
   EXPECT_LT((c.Dhat + ddfc_general(P.A, P.B, K, 1.0).Dhat).norm(), 1e-14 * c.Dhat.norm());
@@ -278,7 +278,7 @@ TEST(Ddfc, RejectsBadInput) {
   Eigen::VectorXcd poles(3);
   poles << 0.1, 0.2, 0.3;
   EXPECT_THROW(ddfc_paper_gain(Am, Eigen::Vector3d(1, 1, 1), poles, -1.0), std::invalid_argument);
-  DdfcController c = ddfc_general(P.A, P.B, K, 1.0);
+  DdfcCompensator c = ddfc_general(P.A, P.B, K, 1.0);
   c.Bhat.resize(2, 3);
   EXPECT_THROW(ddfc_closed_loop(P.A, P.B, c), std::invalid_argument);
   EXPECT_THROW(spectral_radius(randn(rng, 2, 3)), std::invalid_argument);

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "plugins/mujoco_handles.h"
-#include "tests/lagrangian.h"
+#include "plugins/mujoco/mujoco_handles.h"
+#include "tests/support/lagrangian.h"
 
 namespace gymsim {
 namespace {

@@ -4,10 +4,10 @@
 
 #include <random>
 
-#include "plugins/chain.h"
-#include "plugins/model_builder.h"
-#include "plugins/mujoco_handles.h"
-#include "tests/test_support.h"
+#include "plugins/mujoco/chain.h"
+#include "plugins/mujoco/model_builder.h"
+#include "plugins/mujoco/mujoco_handles.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {

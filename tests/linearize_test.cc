@@ -5,10 +5,10 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "plugins/linearize.h"
-#include "plugins/periodic_orbit.h"
-#include "plugins/scenario.h"
-#include "tests/test_support.h"
+#include "plugins/analysis/linearize.h"
+#include "plugins/analysis/periodic_orbit.h"
+#include "plugins/scenario/scenario.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 
-#include "plugins/lyapunov.h"
-#include "plugins/scenario.h"
-#include "tests/test_support.h"
+#include "plugins/analysis/lyapunov.h"
+#include "plugins/scenario/scenario.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {
@@ -45,7 +45,7 @@ TEST(Lyapunov, FreeGymnastIsConservative) {
   o.duration = 60;
   const LyapunovResult r = lyapunov_spectrum(robot.model.get(), testing::vec({-M_PI, 0.1, 0.2}),
                                              testing::vec({6.683, 0.222, 3.183}), o);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_EQ(r.status, RunStatus::ok);
   Eigen::VectorXd s = r.spectrum;
   std::sort(s.data(), s.data() + s.size(), std::greater<>());
   std::printf("free GRM-I (Table 2 case I start), 60 s: %.4f %.4f %.4f %.4f %.4f %.4f, sum %.2e\n",

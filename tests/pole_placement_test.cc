@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "tests/test_support.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {

@@ -11,12 +11,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "plugins/png_file.h"
-#include "plugins/recorder.h"
-#include "plugins/run.h"
-#include "plugins/video_reader.h"
-#include "tests/cli_support.h"
-#include "tests/test_support.h"
+#include "plugins/render/motion_sampler.h"
+#include "plugins/scenario/controller_factory.h"
+#include "plugins/sim/closed_loop.h"
+#include "tests/support/cli_support.h"
+#include "tests/support/png_reader.h"
+#include "tests/support/test_support.h"
+#include "tests/support/video_reader.h"
 
 namespace gymsim {
 namespace {
@@ -24,8 +25,12 @@ namespace {
 namespace fs = std::filesystem;
 using testing::model_path;
 
+using testing::read_png;
+using testing::read_video;
 using testing::Result;
+using testing::RgbImage;
 using testing::slurp;
+using testing::VideoInfo;
 
 // Pixels of the links: saturated colours (the links are orange, blue and green;
 // the background is white, the overlay, bar and joints grey). Their count and
@@ -203,14 +208,13 @@ TEST_F(Render, BadInputIsAOneLineErrorAndLeavesNoFile) {
 }
 
 // The end of the frame loop against run_closed_loop with every step logged.
-struct LastSample final : RunSink {
+struct LastSample final : RunObserver {
   Eigen::VectorXd qpos, qvel;
   double t = 0;
   void sample(double time, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
               const Eigen::VectorXd&, long) override {
     t = time, qpos = q, qvel = qd;
   }
-  void section(const SectionRecord&) override {}
 };
 
 // Frame k is the state at exactly k / fps, and the frame times do not perturb
@@ -224,9 +228,9 @@ void expect_frames_exact_and_run_unperturbed(const std::string& scenario_file, d
   ASSERT_EQ(times.size(), frames);
   times.push_back(duration);  // and the end, to compare with run_closed_loop
   std::vector<MotionState> states;
-  std::unique_ptr<Controller> controller = make_controller(scenario);
+  Controller controller = make_controller(scenario);
   const RunResult m =
-      simulate_at(scenario, *controller, duration, times, [&](size_t i, const MotionState& s) {
+      simulate_at(scenario, controller, duration, times, [&](size_t i, const MotionState& s) {
         EXPECT_EQ(s.t, times[i]);
         if (i < frames) {
           EXPECT_EQ(s.t, static_cast<double>(i) / fps);
@@ -236,13 +240,15 @@ void expect_frames_exact_and_run_unperturbed(const std::string& scenario_file, d
   ASSERT_EQ(states.size(), times.size());
 
   LastSample last;
-  ClosedLoopSettings settings;
-  settings.duration = duration;
-  settings.log_dt = 0;
-  std::unique_ptr<Controller> c2 = make_controller(scenario);
-  const RunResult run =
-      run_closed_loop(scenario.model.get(), scenario.section(), scenario.initial_qpos(),
-                      scenario.initial_qvel(), *c2, settings, last);
+  RunSpec spec{scenario.model.get(),
+               scenario.section(),
+               scenario.initial_qpos(),
+               scenario.initial_qvel(),
+               {}};
+  spec.settings.duration = duration;
+  spec.settings.log_dt = 0;
+  Controller c2 = make_controller(scenario);
+  const RunResult run = run_closed_loop(spec, c2.law(), c2.observers({&last}));
   EXPECT_EQ(m.status, run.status);
   EXPECT_EQ(m.sections, run.sections);
   EXPECT_EQ(m.revolutions, run.revolutions);
@@ -266,8 +272,8 @@ TEST(FrameLoop, FrameStatesAgreeWithSteppingOntoTheFrameTimes) {
   const Scenario scenario = load_scenario(model_path(kFree));
   const std::vector<double> times = frame_times(0, 1.5, 24);
   std::vector<MotionState> states;
-  std::unique_ptr<Controller> controller = make_controller(scenario);
-  simulate_at(scenario, *controller, 1.5, times,
+  Controller controller = make_controller(scenario);
+  simulate_at(scenario, controller, 1.5, times,
               [&](size_t, const MotionState& s) { states.push_back(s); });
   ASSERT_EQ(states.size(), times.size());
   Section s = scenario.section();

@@ -1,8 +1,8 @@
 // Scenario parameters: custom entries, keyframe, overrides and their checks.
 #include <gtest/gtest.h>
 
-#include "plugins/scenario.h"
-#include "tests/test_support.h"
+#include "plugins/scenario/scenario.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {

@@ -4,11 +4,11 @@
 
 #include <cmath>
 
-#include "plugins/periodic_orbit.h"
-#include "plugins/poincare_map.h"
-#include "plugins/scenario.h"
-#include "plugins/simulator.h"
-#include "tests/test_support.h"
+#include "plugins/analysis/periodic_orbit.h"
+#include "plugins/scenario/scenario.h"
+#include "plugins/sim/poincare_map.h"
+#include "plugins/sim/simulator.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {

@@ -1,8 +1,8 @@
 // Sweeps: the rows do not depend on the thread count, and shards add up to the whole.
 #include <gtest/gtest.h>
 
-#include "plugins/sweep.h"
-#include "tests/test_support.h"
+#include "plugins/batch/sweep.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {
@@ -35,7 +35,7 @@ TEST(Sweep, SameRowsWithOneAndTwoThreads) {
   EXPECT_DOUBLE_EQ(a[1].values[0], -0.4);
   EXPECT_DOUBLE_EQ(a[1].values[1], 4.5);
   EXPECT_DOUBLE_EQ(a[2].values[0], -0.3);
-  for (const SweepRow& r : a) EXPECT_EQ(r.status, "ok") << r.message;
+  for (const SweepRow& r : a) EXPECT_EQ(r.status, RunStatus::ok) << r.message;
 }
 
 TEST(Sweep, ShardsConcatenateToTheWholeSweep) {
@@ -77,7 +77,7 @@ TEST(Sweep, RandomSamplesAreReproducibleAndShardable) {
   EXPECT_EQ(parts, all);
   ASSERT_EQ(a.size(), 5u);
   for (const SweepRow& r : a) {
-    EXPECT_EQ(r.status, "ok") << r.message;
+    EXPECT_EQ(r.status, RunStatus::ok) << r.message;
     EXPECT_GE(r.values[0], -0.5);
     EXPECT_LE(r.values[0], -0.1);
     EXPECT_GE(r.values[1], 4.2);

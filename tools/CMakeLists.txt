@@ -1,6 +1,17 @@
 # The `gymsim` command line: parse, call the library, print.
-add_executable(gymsim gymsim.cc cmd_run.cc cmd_shoot.cc cmd_genmodel.cc cmd_linearize.cc cmd_lyapunov.cc cmd_sweep.cc cmd_bench.cc)
-target_sources(gymsim PRIVATE cmd_render.cc cmd_plot.cc)
+add_executable(gymsim
+  gymsim.cc
+  command_support.cc
+  cmd_bench.cc
+  cmd_genmodel.cc
+  cmd_linearize.cc
+  cmd_lyapunov.cc
+  cmd_plot.cc
+  cmd_render.cc
+  cmd_run.cc
+  cmd_shoot.cc
+  cmd_sweep.cc
+)
 target_link_libraries(gymsim PRIVATE gymsim_plugins CLI11::CLI11 gymsim_warnings)
 target_compile_definitions(gymsim PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}")
 

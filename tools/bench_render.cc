@@ -21,8 +21,11 @@
 #include <string>
 #include <thread>
 
-#include "plugins/recorder.h"
-#include "plugins/scenario.h"
+#include "plugins/render/motion_sampler.h"
+#include "plugins/render/overlay.h"
+#include "plugins/render/recorder.h"
+#include "plugins/scenario/controller_factory.h"
+#include "plugins/scenario/scenario.h"
 
 namespace {
 
@@ -53,16 +56,16 @@ nlohmann::json naive(const Scenario& scenario, double duration, int fps, int wid
   es.width = width;
   es.height = height;
   es.fps = fps;
-  std::unique_ptr<Controller> controller = make_controller(scenario);
+  Controller controller = make_controller(scenario);
   VideoEncoder encoder(path, es);
   OffscreenRenderer renderer(scenario.model.get(), scenario.chain, rs);
   std::vector<unsigned char> rgb(renderer.frame_bytes());
-  const std::string name = scenario.params.text("controller");
+  const ControllerKind kind = scenario.controller();
   double draw = 0, read = 0, encode = 0;
-  simulate_at(scenario, *controller, duration, frame_times(0, duration, fps),
+  simulate_at(scenario, controller, duration, frame_times(0, duration, fps),
               [&](size_t, const MotionState& s) {
                 auto t = Clock::now();
-                renderer.draw(s.qpos, overlay_text(scenario.model.get(), name, s));
+                renderer.draw(s.qpos, overlay_text(scenario.model.get(), kind, s));
                 draw += since(t);
                 t = Clock::now();
                 renderer.read(rgb.data());
@@ -88,8 +91,8 @@ nlohmann::json naive(const Scenario& scenario, double duration, int fps, int wid
 
 nlohmann::json shipped(const Scenario& scenario, const RecordSettings& s) {
   const double cpu0 = cpu_seconds();
-  std::unique_ptr<Controller> controller = make_controller(scenario);
-  const RecordResult r = record(scenario, *controller, s);
+  Controller controller = make_controller(scenario);
+  const RecordResult r = record(scenario, controller, s);
   return {{"wall_seconds", r.wall_seconds},
           {"cpu_seconds", cpu_seconds() - cpu0},
           {"frames", r.frames},
@@ -97,107 +100,128 @@ nlohmann::json shipped(const Scenario& scenario, const RecordSettings& s) {
           {"bytes", r.bytes}};
 }
 
+// the command line: the motion, the picture, and knobs for exploring the shipped settings
+struct Options {
+  std::string scenario = std::string(GYMSIM_MODELS_DIR) + "/scenarios/free-grm1-case1.xml";
+  std::string out = std::filesystem::temp_directory_path() / "gymsim_bench_render";
+  double duration = 10;
+  int fps = 60, width = 1280, height = 720;
+  bool variants = false, naive = true, help = false;
+  int samples = -1, slices = -1, x264_threads = -1, queue = -1;
+  std::string preset, tune = "-";
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--duration") {
+      o.duration = std::stod(value());
+    } else if (a == "--fps") {
+      o.fps = std::stoi(value());
+    } else if (a == "--size") {
+      const std::string v = value();
+      if (std::sscanf(v.c_str(), "%dx%d", &o.width, &o.height) != 2)
+        throw std::invalid_argument("--size WxH");
+    } else if (a == "--out") {
+      o.out = value();
+    } else if (a == "--samples") {
+      o.samples = std::stoi(value());
+    } else if (a == "--slices") {
+      o.slices = std::stoi(value());
+    } else if (a == "--preset") {
+      o.preset = value();
+    } else if (a == "--tune") {
+      o.tune = value();
+    } else if (a == "--x264-threads") {
+      o.x264_threads = std::stoi(value());
+    } else if (a == "--queue") {
+      o.queue = std::stoi(value());
+    } else if (a == "--no-naive") {
+      o.naive = false;
+    } else if (a == "--variants") {
+      o.variants = true;
+    } else if (a == "--help" || a == "-h") {
+      o.help = true;
+    } else {
+      o.scenario = a;
+    }
+  }
+  return o;
+}
+
+// the shipped recorder's settings, with the knobs given
+RecordSettings shipped_settings(const Options& o) {
+  RecordSettings s;
+  s.duration = o.duration;
+  s.fps = o.fps;
+  s.render.width = o.width;
+  s.render.height = o.height;
+  s.video = o.out + "/shipped.mp4";
+  if (o.samples >= 0) s.render.samples = o.samples;
+  if (o.slices >= 0) s.render.slices = o.slices;
+  if (!o.preset.empty()) s.encoder.preset = o.preset;
+  if (o.tune != "-") s.encoder.tune = o.tune;
+  if (o.x264_threads >= 0) s.encoder.threads = o.x264_threads;
+  if (o.queue >= 0) s.queue = o.queue;
+  return s;
+}
+
+// the two halves: threading alone (MuJoCo's and libx264's defaults), settings alone
+void variants(const Scenario& scenario, const Options& o, const RecordSettings& s,
+              nlohmann::json& j) {
+  RecordSettings threaded = s;
+  threaded.render = RenderSettings{};
+  threaded.render.width = o.width;
+  threaded.render.height = o.height;
+  threaded.encoder = EncoderSettings{};
+  threaded.video = o.out + "/threaded-defaults.mp4";
+  std::fprintf(stderr, "bench_render: default settings with the encoder thread...\n");
+  j["threaded_default_settings"] = shipped(scenario, threaded);
+  RecordSettings one = s;
+  one.queue = 0;
+  one.video = o.out + "/one-thread-fast.mp4";
+  std::fprintf(stderr, "bench_render: fast settings on one thread...\n");
+  j["one_thread_fast_settings"] = shipped(scenario, one);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
-    std::string scenario_path = std::string(GYMSIM_MODELS_DIR) + "/scenarios/free-grm1-case1.xml";
-    std::string out = std::filesystem::temp_directory_path() / "gymsim_bench_render";
-    double duration = 10;
-    int fps = 60, width = 1280, height = 720;
-    bool variants = false, run_naive = true;
-    int samples = -1, slices = -1, x264_threads = -1, queue = -1;
-    std::string preset, tune = "-";
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--duration") {
-        duration = std::stod(value());
-      } else if (a == "--fps") {
-        fps = std::stoi(value());
-      } else if (a == "--size") {
-        const std::string v = value();
-        if (std::sscanf(v.c_str(), "%dx%d", &width, &height) != 2)
-          throw std::invalid_argument("--size WxH");
-      } else if (a == "--out") {
-        out = value();
-      } else if (a == "--samples") {  // knobs for exploring the shipped settings
-        samples = std::stoi(value());
-      } else if (a == "--slices") {
-        slices = std::stoi(value());
-      } else if (a == "--preset") {
-        preset = value();
-      } else if (a == "--tune") {
-        tune = value();
-      } else if (a == "--x264-threads") {
-        x264_threads = std::stoi(value());
-      } else if (a == "--queue") {
-        queue = std::stoi(value());
-      } else if (a == "--no-naive") {
-        run_naive = false;
-      } else if (a == "--variants") {
-        variants = true;
-      } else if (a == "--help" || a == "-h") {
-        std::puts(
-            "bench_render [SCENARIO.xml] [--duration S] [--fps N] [--size WxH] [--out DIR] "
-            "[--variants]");
-        return 0;
-      } else {
-        scenario_path = a;
-      }
+    const Options o = parse(argc, argv);
+    if (o.help) {
+      std::puts(
+          "bench_render [SCENARIO.xml] [--duration S] [--fps N] [--size WxH] [--out DIR] "
+          "[--variants]");
+      return 0;
     }
-    std::filesystem::create_directories(out);
-    const Scenario scenario = load_scenario(scenario_path);
+    std::filesystem::create_directories(o.out);
+    const Scenario scenario = load_scenario(o.scenario);
     std::fprintf(stderr, "bench_render: %s, %g s at %d fps, %dx%d, files in %s\n",
-                 scenario_path.c_str(), duration, fps, width, height, out.c_str());
-
-    RecordSettings s;
-    s.duration = duration;
-    s.fps = fps;
-    s.render.width = width;
-    s.render.height = height;
-    s.video = out + "/shipped.mp4";
-    if (samples >= 0) s.render.samples = samples;
-    if (slices >= 0) s.render.slices = slices;
-    if (!preset.empty()) s.encoder.preset = preset;
-    if (tune != "-") s.encoder.tune = tune;
-    if (x264_threads >= 0) s.encoder.threads = x264_threads;
-    if (queue >= 0) s.queue = queue;
-
+                 o.scenario.c_str(), o.duration, o.fps, o.width, o.height, o.out.c_str());
+    const RecordSettings s = shipped_settings(o);
     nlohmann::json j;
     j["scenario"] = scenario.name;
-    j["duration"] = duration;
-    j["fps"] = fps;
-    j["size"] = {width, height};
+    j["duration"] = o.duration;
+    j["fps"] = o.fps;
+    j["size"] = {o.width, o.height};
     j["threads"] = std::thread::hardware_concurrency();
     j["shipped_settings"] = {{"samples", s.render.samples},       {"slices", s.render.slices},
                              {"preset", s.encoder.preset},        {"tune", s.encoder.tune},
                              {"x264_threads", s.encoder.threads}, {"queue", s.queue}};
-    if (run_naive) {
+    if (o.naive) {
       std::fprintf(stderr, "bench_render: naive loop...\n");
-      j["naive"] = naive(scenario, duration, fps, width, height, out + "/naive.mp4");
+      j["naive"] = naive(scenario, o.duration, o.fps, o.width, o.height, o.out + "/naive.mp4");
     }
     std::fprintf(stderr, "bench_render: shipped recorder...\n");
     j["shipped"] = shipped(scenario, s);
-    if (variants) {
-      RecordSettings threaded = s;  // MuJoCo's and libx264's defaults, encoder thread
-      threaded.render = RenderSettings{};
-      threaded.render.width = width;
-      threaded.render.height = height;
-      threaded.encoder = EncoderSettings{};
-      threaded.video = out + "/threaded-defaults.mp4";
-      std::fprintf(stderr, "bench_render: default settings with the encoder thread...\n");
-      j["threaded_default_settings"] = shipped(scenario, threaded);
-      RecordSettings one = s;  // the shipped settings, no encoder thread
-      one.queue = 0;
-      one.video = out + "/one-thread-fast.mp4";
-      std::fprintf(stderr, "bench_render: fast settings on one thread...\n");
-      j["one_thread_fast_settings"] = shipped(scenario, one);
-    }
-    if (run_naive)
+    if (o.variants) variants(scenario, o, s, j);
+    if (o.naive)
       j["ratio"] =
           j["naive"]["wall_seconds"].get<double>() / j["shipped"]["wall_seconds"].get<double>();
     std::cout << j.dump(2) << std::endl;

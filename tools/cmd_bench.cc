@@ -12,12 +12,12 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "plugins/controller.h"
-#include "plugins/linearize.h"
-#include "plugins/parallel.h"
-#include "plugins/periodic_orbit.h"
-#include "plugins/run.h"
-#include "plugins/sweep.h"
+#include "plugins/analysis/linearize.h"
+#include "plugins/analysis/periodic_orbit.h"
+#include "plugins/batch/sweep.h"
+#include "plugins/scenario/controller_factory.h"
+#include "plugins/scenario/scenario_run.h"
+#include "plugins/sim/parallel.h"
 #include "tools/commands.h"
 
 namespace gymsim::tools {
@@ -71,108 +71,108 @@ std::function<void()> bare_loop(const Scenario& s, long steps, ModelPtr& m, Data
 // gymsim's loop with the scenario's controller; each round gets a fresh controller,
 // designed before the clock starts
 std::function<void()> controlled_loop(const Scenario& s, int rounds,
-                                      std::vector<std::unique_ptr<Controller>>& controllers) {
+                                      std::vector<Controller>& controllers) {
   for (int i = 0; i < rounds; ++i) controllers.push_back(make_controller(s));
-  return [&s, &controllers, next = size_t{0}]() mutable {
-    NullSink sink;
-    run_scenario(s, *controllers.at(next++), sink);
-  };
+  return
+      [&s, &controllers, next = size_t{0}]() mutable { run_scenario(s, controllers.at(next++)); };
+}
+
+constexpr int kRounds = 3;
+
+// steps per second of bare mj_step and of gymsim's loop (free, DDFC, composite)
+void bench_loops(const std::string& models, double duration, nlohmann::json& j) {
+  const std::string d = fmt::format("run.duration={}", duration);
+  const long steps = static_cast<long>(duration / 0.001);
+  std::fprintf(stderr, "bench: bare mj_step (before any control binding exists)\n");
+  const Scenario free =
+      load_scenario(models + "/scenarios/free-grm1-case1.xml", {d, "run.log_dt=0.01"});
+  const Scenario ddfc = load_scenario(models + "/scenarios/ddfc-grm2.xml", {d, "run.log_dt=0.01"});
+  const Scenario composite =
+      load_scenario(models + "/scenarios/composite-acrobot.xml", {d, "run.log_dt=0.01"});
+  ModelPtr mg, ma;
+  DataPtr dg, da;
+  const std::vector<std::function<void()>> bare = {bare_loop(free, steps, mg, dg),
+                                                   bare_loop(composite, steps, ma, da)};
+  std::vector<double> bare_s, loop_s;
+  const int cpu = sched_getcpu();
+  // bare first: once a binding exists, mjcb_control is set for the whole process
+  pinned(cpu, [&] { bare_s = best_interleaved(kRounds, bare); });
+  std::fprintf(stderr, "bench: gymsim run (free, ddfc, composite), interleaved, on core %d\n", cpu);
+  std::vector<Controller> cf, cd, cc;  // designed unpinned, before the clock
+  const std::vector<std::function<void()>> loops = {controlled_loop(free, kRounds, cf),
+                                                    controlled_loop(ddfc, kRounds, cd),
+                                                    controlled_loop(composite, kRounds, cc)};
+  pinned(cpu, [&] { loop_s = best_interleaved(kRounds, loops); });
+  const double step_count = duration / free.model->opt.timestep;
+  const double bare_gymnast = static_cast<double>(steps) / bare_s[0];
+  const double bare_acrobot = static_cast<double>(steps) / bare_s[1];
+  const double free_rate = step_count / loop_s[0], ddfc_rate = step_count / loop_s[1];
+  const double composite_rate = step_count / loop_s[2];
+  j["steps_per_second"] = {{"bare_mj_step_gymnast", bare_gymnast},
+                           {"bare_mj_step_acrobot", bare_acrobot},
+                           {"run_free", free_rate},
+                           {"run_ddfc", ddfc_rate},
+                           {"run_composite", composite_rate}};
+  j["ratio_run_free_to_bare"] = free_rate / bare_gymnast;
+  j["ratio_run_ddfc_to_bare"] = ddfc_rate / bare_gymnast;
+  j["ratio_run_composite_to_bare"] = composite_rate / bare_acrobot;
+  j["target_run_to_bare"] = ">= 0.8";
+}
+
+// linearize on 1 and 2 threads
+void bench_linearize(const std::string& models, nlohmann::json& j) {
+  std::fprintf(stderr, "bench: linearize, 1 and 2 threads\n");
+  const Scenario robot = load_robot(models + "/gymnast-grm1.xml");
+  ShootOptions shoot;
+  shoot.guess = Eigen::Vector2d(-0.278, 4.383);
+  const PeriodicOrbit orbit = find_symmetric_orbit(robot.model.get(), robot.chain, 7.483, shoot);
+  LinearizeOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const Section section = robot.section();
+  const std::vector<double> t = best_interleaved(
+      5, {[&] { linearize_poincare_map(robot.model.get(), section, orbit.x0, one); },
+          [&] { linearize_poincare_map(robot.model.get(), section, orbit.x0, two); }});
+  j["linearize_seconds"] = {{"threads_1", t[0]}, {"threads_2", t[1]}};
+  j["ratio_linearize_parallel_to_serial"] = t[1] / t[0];
+  j["target_linearize"] = "<= 0.6";
+}
+
+// a sweep of 8 free runs on 1 and 2 threads
+void bench_sweep(const std::string& models, nlohmann::json& j) {
+  std::fprintf(stderr, "bench: sweep of 8 free runs, 1 and 2 threads\n");
+  SweepOptions sweep1;
+  sweep1.axes = {parse_axis("initial.qvel.0=7:8:8")};
+  sweep1.overrides = {"run.duration=10"};
+  sweep1.threads = 1;
+  SweepOptions sweep2 = sweep1;
+  sweep2.threads = 2;
+  const std::string scenario = models + "/scenarios/free-grm1-case1.xml";
+  const std::vector<double> t = best_interleaved(
+      3, {[&] { run_sweep(scenario, sweep1); }, [&] { run_sweep(scenario, sweep2); }});
+  j["sweep_runs_per_second"] = {{"threads_1", 8 / t[0]}, {"threads_2", 8 / t[1]}};
+  j["ratio_sweep_2_to_1_threads"] = t[0] / t[1];
+  j["target_sweep"] = ">= 1.8";
 }
 
 }  // namespace
 
 Command add_bench(CLI::App& app) {
-  struct Args {
-    double duration = 20;
-  };
-  auto args = std::make_shared<Args>();
+  auto duration = std::make_shared<double>(20);
   CLI::App* c = app.add_subcommand("bench", "speed ratios measured in one run, printed as JSON");
-  c->add_option("--duration", args->duration, "simulated seconds per loop measurement")
+  c->add_option("--duration", *duration, "simulated seconds per loop measurement")
       ->capture_default_str();
-  return [args] {
+  auto run = [duration] {
     const std::string models = GYMSIM_MODELS_DIR;
-    const std::string d = fmt::format("run.duration={}", args->duration);
-    const long steps = static_cast<long>(args->duration / 0.001);
     nlohmann::json j;
-    std::fprintf(stderr, "bench: bare mj_step (before any control binding exists)\n");
-    const Scenario free =
-        load_scenario(models + "/scenarios/free-grm1-case1.xml", {d, "run.log_dt=0.01"});
-    const Scenario ddfc =
-        load_scenario(models + "/scenarios/ddfc-grm2.xml", {d, "run.log_dt=0.01"});
-    const bool have_composite =
-        std::filesystem::exists(models + "/scenarios/composite-acrobot.xml");
-    std::optional<Scenario> composite;
-    if (have_composite) {
-      composite.emplace(
-          load_scenario(models + "/scenarios/composite-acrobot.xml", {d, "run.log_dt=0.01"}));
-    }
-    constexpr int kRounds = 3;
-    ModelPtr mg, ma;
-    DataPtr dg, da;
-    std::vector<std::function<void()>> bare = {bare_loop(free, steps, mg, dg)};
-    if (composite) bare.push_back(bare_loop(*composite, steps, ma, da));
-    std::vector<double> bare_s, loop_s;
-    const int cpu = sched_getcpu();
-    // bare first: once a binding exists, mjcb_control is set for the whole process
-    pinned(cpu, [&] { bare_s = best_interleaved(kRounds, bare); });
-    std::fprintf(stderr, "bench: gymsim run (free, ddfc%s), interleaved, on core %d\n",
-                 have_composite ? ", composite" : "", cpu);
-    std::vector<std::unique_ptr<Controller>> cf, cd, cc;  // designed unpinned, before the clock
-    std::vector<std::function<void()>> loops = {controlled_loop(free, kRounds, cf),
-                                                controlled_loop(ddfc, kRounds, cd)};
-    if (composite) loops.push_back(controlled_loop(*composite, kRounds, cc));
-    pinned(cpu, [&] { loop_s = best_interleaved(kRounds, loops); });
-    const double step_count = args->duration / free.model->opt.timestep;
-    const double bare_gymnast = static_cast<double>(steps) / bare_s[0];
-    const double free_rate = step_count / loop_s[0], ddfc_rate = step_count / loop_s[1];
-    j["steps_per_second"] = {
-        {"bare_mj_step_gymnast", bare_gymnast}, {"run_free", free_rate}, {"run_ddfc", ddfc_rate}};
-    j["ratio_run_free_to_bare"] = free_rate / bare_gymnast;
-    j["ratio_run_ddfc_to_bare"] = ddfc_rate / bare_gymnast;
-    if (composite) {
-      const double bare_acrobot = static_cast<double>(steps) / bare_s[1];
-      const double composite_rate = step_count / loop_s[2];
-      j["steps_per_second"]["bare_mj_step_acrobot"] = bare_acrobot;
-      j["steps_per_second"]["run_composite"] = composite_rate;
-      j["ratio_run_composite_to_bare"] = composite_rate / bare_acrobot;
-    }
-    j["target_run_to_bare"] = ">= 0.8";
-
-    std::fprintf(stderr, "bench: linearize, 1 and 2 threads\n");
-    const Scenario robot = load_robot(models + "/gymnast-grm1.xml");
-    ShootOptions shoot;
-    shoot.guess = Eigen::Vector2d(-0.278, 4.383);
-    const PeriodicOrbit orbit = find_symmetric_orbit(robot.model.get(), robot.chain, 7.483, shoot);
-    LinearizeOptions one, two;
-    one.threads = 1;
-    two.threads = 2;
-    const Section section = robot.section();
-    const std::vector<double> lt = best_interleaved(
-        5, {[&] { linearize_poincare_map(robot.model.get(), section, orbit.x0, one); },
-            [&] { linearize_poincare_map(robot.model.get(), section, orbit.x0, two); }});
-    const double t1 = lt[0], t2 = lt[1];
-    j["linearize_seconds"] = {{"threads_1", t1}, {"threads_2", t2}};
-    j["ratio_linearize_parallel_to_serial"] = t2 / t1;
-    j["target_linearize"] = "<= 0.6";
-
-    std::fprintf(stderr, "bench: sweep of 8 free runs, 1 and 2 threads\n");
-    SweepOptions sweep1;
-    sweep1.axes = {parse_axis("initial.qvel.0=7:8:8")};
-    sweep1.overrides = {"run.duration=10"};
-    sweep1.threads = 1;
-    SweepOptions sweep2 = sweep1;
-    sweep2.threads = 2;
-    const std::string scenario = models + "/scenarios/free-grm1-case1.xml";
-    const std::vector<double> st = best_interleaved(
-        3, {[&] { run_sweep(scenario, sweep1); }, [&] { run_sweep(scenario, sweep2); }});
-    const double s1 = st[0], s2 = st[1];
-    j["sweep_runs_per_second"] = {{"threads_1", 8 / s1}, {"threads_2", 8 / s2}};
-    j["ratio_sweep_2_to_1_threads"] = s1 / s2;
-    j["target_sweep"] = ">= 1.8";
+    bench_loops(models, *duration, j);
+    bench_linearize(models, j);
+    bench_sweep(models, j);
     j["cores"] = resolve_threads(0);
     std::cout << j.dump(2) << std::endl;
     return 0;
   };
+  return {run, {}};
 }
 
 }  // namespace gymsim::tools

@@ -1,18 +1,20 @@
 // gymsim genmodel --links "m,I,l,a;..." [--convention gymnast|chain] -o FILE.xml
 #include <cstdio>
+#include <filesystem>
 
-#include "plugins/atomic_file.h"
-#include "plugins/chain.h"
-#include "plugins/model_builder.h"
-#include "plugins/mujoco_handles.h"
+#include "plugins/base/atomic_file.h"
+#include "plugins/mujoco/chain.h"
+#include "plugins/mujoco/model_builder.h"
+#include "plugins/mujoco/mujoco_handles.h"
 #include "tools/commands.h"
 
 namespace gymsim::tools {
 
 Command add_genmodel(CLI::App& app) {
   struct Args {
-    std::string links, convention = "gymnast", out, name, source;
-    double gravity = 9.81;
+    std::string links, out, name;
+    std::string convention = to_string(ChainSpec{}.convention);
+    ChainSpec spec;  // gravity, source; the rest from the arguments below
   };
   auto args = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand("genmodel", "write a robot MJCF from link parameters");
@@ -24,14 +26,13 @@ Command add_genmodel(CLI::App& app) {
       ->capture_default_str();
   c->add_option("-o,--output", args->out, "output MJCF file")->required();
   c->add_option("--name", args->name, "model name (default: the file's stem)");
-  c->add_option("--gravity", args->gravity, "|g| [m/s^2]")->capture_default_str();
-  c->add_option("--source", args->source, "where the numbers come from (written into the file)");
-  return [args] {
-    ChainSpec spec;
+  c->add_option("--gravity", args->spec.gravity, "|g| [m/s^2]")->capture_default_str();
+  c->add_option("--source", args->spec.source,
+                "where the numbers come from (written into the file)");
+  auto run = [args] {
+    ChainSpec spec = args->spec;
     spec.links = parse_links(args->links);
     spec.convention = parse_convention(args->convention);
-    spec.gravity = args->gravity;
-    spec.source = args->source;
     spec.name = args->name.empty() ? std::filesystem::path(args->out).stem().string() : args->name;
     const std::string xml = chain_mjcf(spec);
     // check that MuJoCo compiles it into the chain we meant before writing it
@@ -44,6 +45,7 @@ Command add_genmodel(CLI::App& app) {
                  spec.links.size(), to_string(spec.convention));
     return 0;
   };
+  return {run, {}};
 }
 
 }  // namespace gymsim::tools

@@ -2,10 +2,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "plugins/json_output.h"
-#include "plugins/linearize.h"
-#include "plugins/scenario.h"
-#include "plugins/text.h"
+#include "plugins/analysis/linearize.h"
+#include "plugins/base/json_output.h"
+#include "plugins/base/text.h"
+#include "plugins/scenario/scenario.h"
 #include "tools/commands.h"
 
 namespace gymsim::tools {
@@ -26,8 +26,8 @@ Command add_linearize(CLI::App& app) {
   c->add_option("--threads", args->options.threads, "rollout threads (0: one per core)")
       ->capture_default_str();
   c->add_flag("--variational", args->variational,
-              "also the variational A (mjd_transitionFD) and its difference");
-  return [args] {
+              "also the variational A (per-step transition Jacobians) and its difference");
+  auto run = [args] {
     const Scenario robot = load_scenario(args->model);
     const std::vector<double> s = parse_numbers(args->state);
     const Eigen::VectorXd x =
@@ -55,6 +55,7 @@ Command add_linearize(CLI::App& app) {
     std::cout << j.dump(2) << std::endl;
     return 0;
   };
+  return {run, {}};
 }
 
 }  // namespace gymsim::tools

@@ -5,13 +5,32 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "plugins/atomic_file.h"
-#include "plugins/lyapunov.h"
-#include "plugins/scenario.h"
-#include "plugins/text.h"
+#include "plugins/analysis/lyapunov.h"
+#include "plugins/base/atomic_file.h"
+#include "plugins/base/exit_status.h"
+#include "plugins/base/json_output.h"
+#include "plugins/base/text.h"
+#include "plugins/scenario/scenario.h"
 #include "tools/commands.h"
 
 namespace gymsim::tools {
+namespace {
+
+// t, lambda1..lambda_dim: the estimate at each history time
+std::string history_csv(const LyapunovResult& r, int dim) {
+  std::string text = "t";
+  for (int i = 1; i <= dim; ++i) text += fmt::format(",lambda{}", i);
+  text += "\n";
+  for (size_t k = 0; k < r.history.size(); ++k) {
+    text += fmt::format("{}", r.history_t[k]);
+    for (Eigen::Index i = 0; i < r.history[k].size(); ++i)
+      text += fmt::format(",{}", r.history[k][i]);
+    text += "\n";
+  }
+  return text;
+}
+
+}  // namespace
 
 Command add_lyapunov(CLI::App& app) {
   struct Args {
@@ -31,7 +50,7 @@ Command add_lyapunov(CLI::App& app) {
   c->add_option("--history", args->history,
                 "write the convergence history (t, lambda_1..) to this CSV");
   c->add_option("--png", args->png, "draw the convergence history to this PNG (needs --history)");
-  return [args] {
+  auto run = [args]() -> int {
     const Scenario robot = load_robot(args->model);
     const std::vector<double> s = parse_numbers(args->state);
     const int n = robot.chain.n;
@@ -50,36 +69,28 @@ Command add_lyapunov(CLI::App& app) {
     const LyapunovResult r =
         lyapunov_spectrum(robot.model.get(), x.head(n), x.tail(n), args->options);
     nlohmann::json j;
-    j["spectrum"] = std::vector<double>(r.spectrum.data(), r.spectrum.data() + r.spectrum.size());
+    j["spectrum"] = vector_json(r.spectrum);
     j["per"] = "second";
     j["sum"] = r.spectrum.sum();
     j["elapsed"] = r.elapsed;
-    j["status"] = r.status;
+    j["status"] = to_string(r.status);
     j["method"] = "QR (Benettin 1980) on per-step transition Jacobians";
     if (history) {
-      std::string text = "t";
-      for (int i = 1; i <= 2 * n; ++i) text += fmt::format(",lambda{}", i);
-      text += "\n";
-      for (size_t k = 0; k < r.history.size(); ++k) {
-        text += fmt::format("{}", r.history_t[k]);
-        for (Eigen::Index i = 0; i < r.history[k].size(); ++i)
-          text += fmt::format(",{}", r.history[k][i]);
-        text += "\n";
-      }
-      history->write(text);
+      history->write(history_csv(r, 2 * n));
       history->commit();
       j["history"] = args->history;
       if (!args->png.empty()) {
         std::cout.flush();
         if (run_figure_script(GYMSIM_ANALYSIS_SCRIPT,
                               {"lyapunov", args->history, "-o", args->png, "--quiet"}) != 0)
-          return 1;
+          return kExitError;
         j["png"] = args->png;
       }
     }
     std::cout << j.dump(2) << std::endl;
-    return r.status == "ok" ? 0 : 3;
+    return r.status == RunStatus::ok ? kExitOk : kExitRunNotOk;
   };
+  return {run, {}};
 }
 
 }  // namespace gymsim::tools

@@ -69,21 +69,18 @@ Command add_plot(CLI::App& app) {
   c->add_option("--from", args->from, "start of the time window [s] (default: the run's start)");
   c->add_option("--to", args->to, "end of the time window [s] (default: the run's end)");
   c->add_option("--out", args->out, "output directory (default RUNDIR/figures)");
-  return [args] {
+  auto run = [args] {
     std::error_code ec;
     if (!std::filesystem::is_directory(args->rundir, ec))
       throw std::runtime_error("plot: " + args->rundir + ": no such run directory");
-    const std::string script = GYMSIM_PLOT_SCRIPT;
-    if (!std::filesystem::is_regular_file(script, ec))
-      throw std::runtime_error("plot: the figure script " + script + " is missing");
-    std::vector<std::string> argv = {python(), script, args->rundir};
+    std::vector<std::string> argv = {args->rundir};
     if (args->from) argv.insert(argv.end(), {"--from", fmt::format("{}", *args->from)});
     if (args->to) argv.insert(argv.end(), {"--to", fmt::format("{}", *args->to)});
     if (!args->out.empty()) argv.insert(argv.end(), {"--out", args->out});
-    std::fflush(stdout);
     // the script prints the JSON, or its one-line error
-    return spawn(argv);
+    return run_figure_script(GYMSIM_PLOT_SCRIPT, argv);
   };
+  return {run, {}};
 }
 
 }  // namespace gymsim::tools

@@ -1,9 +1,11 @@
 // gymsim shoot MODEL.xml --qd1 V [--guess A,B]
+#include <cstdio>
 #include <iostream>
 
-#include "plugins/periodic_orbit.h"
-#include "plugins/scenario.h"
-#include "plugins/text.h"
+#include "plugins/analysis/periodic_orbit.h"
+#include "plugins/base/json_output.h"
+#include "plugins/base/text.h"
+#include "plugins/scenario/scenario.h"
 #include "tools/commands.h"
 
 namespace gymsim::tools {
@@ -20,7 +22,7 @@ Command add_shoot(CLI::App& app) {
   c->add_option("--qd1", args->qd1, "qd1 at the handstand [rad/s]")->required();
   c->add_option("--guess", args->guess,
                 "start for qd2..qdn, comma-separated (default: grid search)");
-  return [args] {
+  auto run = [args] {
     const Scenario robot = load_robot(args->model);
     ShootOptions options;
     if (!args->guess.empty()) {
@@ -33,15 +35,15 @@ Command add_shoot(CLI::App& app) {
     std::fprintf(stderr, "shoot: %s, qd1 = %g rad/s, Newton from %s: %d iterations\n",
                  robot.path.c_str(), args->qd1, options.guess ? "the guess" : "grid-search seeds",
                  orbit.iterations);
-    nlohmann::json j;
-    j["x0"] = std::vector<double>(orbit.x0.data(), orbit.x0.data() + orbit.x0.size());
-    j["period"] = orbit.period;
-    j["residual"] = orbit.residual;
-    j["boundary_residual"] = orbit.boundary;
-    j["iterations"] = orbit.iterations;
+    const nlohmann::json j = {{"x0", vector_json(orbit.x0)},
+                              {"period", orbit.period},
+                              {"residual", orbit.residual},
+                              {"boundary_residual", orbit.boundary},
+                              {"iterations", orbit.iterations}};
     std::cout << j.dump(2) << std::endl;
     return 0;
   };
+  return {run, {}};
 }
 
 }  // namespace gymsim::tools

@@ -9,25 +9,95 @@
 #include <memory>
 #include <optional>
 
-#include "plugins/atomic_file.h"
-#include "plugins/mpi_sweep.h"
-#include "plugins/parallel.h"
-#include "plugins/sweep.h"
-#include "plugins/text.h"
+#include "plugins/base/atomic_file.h"
+#include "plugins/base/progress.h"
+#include "plugins/base/text.h"
+#include "plugins/batch/mpi_sweep.h"
+#include "plugins/batch/sweep.h"
+#include "plugins/sim/parallel.h"
 #include "tools/commands.h"
 
 namespace gymsim::tools {
+namespace {
+
+struct Args {
+  std::string scenario, out, shard, png;
+  std::vector<std::string> vary;
+  std::optional<double> duration;
+  SweepOptions options;  // threads, samples, seed, overrides (--set)
+};
+
+// the options from the arguments; under mpirun each rank runs its block of the points
+SweepOptions sweep_options(const Args& args, const MpiSession& mpi) {
+  SweepOptions options = args.options;
+  for (const std::string& v : args.vary) options.axes.push_back(parse_axis(v));
+  if (args.duration) options.overrides.push_back(fmt::format("run.duration={}", *args.duration));
+  if (!args.shard.empty()) {
+    const std::vector<std::string> p = split(args.shard, '/');
+    if (p.size() != 2) throw std::invalid_argument("--shard expects I/N, got '" + args.shard + "'");
+    options.shard_index = static_cast<int>(parse_number(p[0]));
+    options.shard_count = static_cast<int>(parse_number(p[1]));
+  }
+  if (mpi.active()) {
+    if (!args.shard.empty()) throw std::invalid_argument("--shard and mpirun do not go together");
+    options.shard_index = mpi.rank();
+    options.shard_count = mpi.size();
+  }
+  options.validate();
+  return options;
+}
+
+// "sweep: 12/81 runs, 30 s elapsed, ~170 s left" every couple of seconds, and at the end
+std::function<void(long, long)> sweep_progress() {
+  const auto start = std::chrono::steady_clock::now();
+  auto clock = std::make_shared<ProgressClock>();
+  return [start, clock](long done, long total) {
+    if (done < total && !clock->due()) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    progress_line(
+        fmt::format("sweep: {}/{} runs, {:.0f} s elapsed, ~{:.0f} s left", done, total, elapsed,
+                    elapsed / static_cast<double>(done) * static_cast<double>(total - done)));
+  };
+}
+
+int run_sweep_command(const Args& args) {
+  const MpiSession mpi;
+  const SweepOptions options = sweep_options(args, mpi);
+  std::unique_ptr<AtomicFile> out;
+  if (mpi.rank() == 0) out = std::make_unique<AtomicFile>(args.out);
+  const auto [first, last] = shard_range(options.size(), options.shard_index, options.shard_count);
+  const std::string points =
+      options.samples > 0 ? fmt::format("{} random points, seed {}", options.size(), options.seed)
+                          : fmt::format("grid of {}", options.size());
+  const std::string rank = mpi.active() ? fmt::format(" [rank {}/{}]", mpi.rank(), mpi.size()) : "";
+  std::fprintf(stderr, "sweep%s: %s, %ld runs (%s, shard %d/%d), %d thread(s), out %s\n",
+               rank.c_str(), args.scenario.c_str(), last - first, points.c_str(),
+               options.shard_index, options.shard_count, resolve_threads(options.threads),
+               args.out.c_str());
+  const std::vector<SweepRow> rows = run_sweep(args.scenario, options, sweep_progress());
+  progress_done();
+  std::string text;
+  for (const SweepRow& r : rows) text += sweep_csv_row(r);
+  text = mpi.gather(text);
+  if (mpi.rank() != 0) return 0;
+  out->write(sweep_csv_header(options.axes) + text);
+  out->commit();
+  if (!args.png.empty() && run_figure_script(GYMSIM_ANALYSIS_SCRIPT,
+                                             {"basin", args.out, "-o", args.png, "--quiet"}) != 0) {
+    return 1;
+  }
+  const long runs = std::count(text.begin(), text.end(), '\n');
+  std::printf("{\"runs\": %ld, \"ranks\": %d, \"output\": \"%s\"}\n", runs, mpi.size(),
+              args.out.c_str());
+  return 0;
+}
+
+}  // namespace
 
 Command add_sweep(CLI::App& app) {
-  struct Args {
-    std::string scenario, out, shard, png;
-    std::vector<std::string> vary, sets;
-    std::optional<double> duration;
-    int threads = 0;
-    long samples = 0;
-    unsigned long seed = 1;
-  };
   auto args = std::make_shared<Args>();
+  SweepOptions& o = args->options;
   CLI::App* c =
       app.add_subcommand("sweep",
                          "run a scenario over a grid or a random sample of parameters; one CSV "
@@ -36,84 +106,18 @@ Command add_sweep(CLI::App& app) {
   c->add_option("--vary", args->vary,
                 "NAME=LO:HI:N, N values from LO to HI; with --samples NAME=LO:HI (repeatable)")
       ->required();
-  c->add_option("--samples", args->samples,
+  c->add_option("--samples", o.samples,
                 "run M random points, each --vary uniform on [LO, HI], instead of the grid");
-  c->add_option("--seed", args->seed, "seed of the random points")->capture_default_str();
+  c->add_option("--seed", o.seed, "seed of the random points")->capture_default_str();
   c->add_option("--duration", args->duration, "simulated time of each run [s] (run.duration)");
-  c->add_option("--set", args->sets, "override a parameter for every run, name=value (repeatable)");
-  c->add_option("--threads", args->threads, "worker threads (0: one per core)")
-      ->capture_default_str();
+  c->add_option("--set", o.overrides,
+                "override a parameter for every run, name=value (repeatable)");
+  c->add_option("--threads", o.threads, "worker threads (0: one per core)")->capture_default_str();
   c->add_option("--shard", args->shard, "run only block I of N of the grid, as I/N");
   c->add_option("-o,--output", args->out, "output CSV")->required();
   c->add_option("--png", args->png,
                 "also draw the basin of attraction (one or two --vary) to this PNG");
-  return [args] {
-    SweepOptions options;
-    for (const std::string& v : args->vary) options.axes.push_back(parse_axis(v));
-    options.overrides = args->sets;
-    if (args->duration)
-      options.overrides.push_back(fmt::format("run.duration={}", *args->duration));
-    options.threads = args->threads;
-    options.samples = args->samples;
-    options.seed = args->seed;
-    if (!args->shard.empty()) {
-      const std::vector<std::string> p = split(args->shard, '/');
-      if (p.size() != 2)
-        throw std::invalid_argument("--shard expects I/N, got '" + args->shard + "'");
-      options.shard_index = static_cast<int>(parse_number(p[0]));
-      options.shard_count = static_cast<int>(parse_number(p[1]));
-    }
-    // under mpirun each rank runs its block of the grid; rank 0 writes the CSV
-    const MpiSession mpi;
-    if (mpi.active()) {
-      if (!args->shard.empty())
-        throw std::invalid_argument("--shard and mpirun do not go together");
-      options.shard_index = mpi.rank();
-      options.shard_count = mpi.size();
-    }
-    options.validate();
-    std::unique_ptr<AtomicFile> out;
-    if (mpi.rank() == 0) out = std::make_unique<AtomicFile>(args->out);
-    const auto [first, last] =
-        shard_range(options.size(), options.shard_index, options.shard_count);
-    const std::string points =
-        options.samples > 0 ? fmt::format("{} random points, seed {}", options.size(), options.seed)
-                            : fmt::format("grid of {}", options.size());
-    const std::string rank =
-        mpi.active() ? fmt::format(" [rank {}/{}]", mpi.rank(), mpi.size()) : "";
-    std::fprintf(stderr, "sweep%s: %s, %ld runs (%s, shard %d/%d), %d thread(s), out %s\n",
-                 rank.c_str(), args->scenario.c_str(), last - first, points.c_str(),
-                 options.shard_index, options.shard_count, resolve_threads(options.threads),
-                 args->out.c_str());
-    const auto start = std::chrono::steady_clock::now();
-    auto last_report = start;
-    const std::vector<SweepRow> rows =
-        run_sweep(args->scenario, options, [&](long done, long total) {
-          const auto now = std::chrono::steady_clock::now();
-          if (done < total && now - last_report < std::chrono::seconds(2)) return;
-          last_report = now;
-          const double elapsed = std::chrono::duration<double>(now - start).count();
-          progress_line(fmt::format(
-              "sweep: {}/{} runs, {:.0f} s elapsed, ~{:.0f} s left", done, total, elapsed,
-              elapsed / static_cast<double>(done) * static_cast<double>(total - done)));
-        });
-    progress_done();
-    std::string text;
-    for (const SweepRow& r : rows) text += sweep_csv_row(r);
-    text = mpi.gather(text);
-    if (mpi.rank() != 0) return 0;
-    out->write(sweep_csv_header(options.axes) + text);
-    out->commit();
-    if (!args->png.empty() &&
-        run_figure_script(GYMSIM_ANALYSIS_SCRIPT,
-                          {"basin", args->out, "-o", args->png, "--quiet"}) != 0) {
-      return 1;
-    }
-    const long runs = std::count(text.begin(), text.end(), '\n');
-    std::printf("{\"runs\": %ld, \"ranks\": %d, \"output\": \"%s\"}\n", runs, mpi.size(),
-                args->out.c_str());
-    return 0;
-  };
+  return {[args] { return run_sweep_command(*args); }, {{"overrides", "--set"}}};
 }
 
 }  // namespace gymsim::tools

@@ -1,13 +1,28 @@
-// The `gymsim` subcommands. Each adds itself to the CLI11 app and returns the
-// function that runs it once the arguments are parsed (returning the exit code).
+// The `gymsim` subcommands. Each adds itself to the CLI11 app and returns the function that runs
+// it once the arguments are parsed (returning the exit status), with the flags of the library's
+// fields whose names differ from their flags.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "plugins/base/progress.h"
+#include "plugins/scenario/scenario.h"
+#include "plugins/sim/closed_loop.h"
 
 namespace gymsim::tools {
 
-using Command = std::function<int()>;
+struct Command {
+  std::function<int()> run;
+  // field => flag, for the fields an error may name ("video" => "-o"); any other field `f`
+  // is the flag --f (underscores as dashes) when the subcommand has it
+  std::map<std::string, std::string> flags;
+};
 
 Command add_run(CLI::App& app);
 Command add_shoot(CLI::App& app);
@@ -20,12 +35,30 @@ Command add_render(CLI::App& app);  // render and stick: tools/cmd_render.cc
 Command add_stick(CLI::App& app);
 Command add_plot(CLI::App& app);
 
-// Runs a matplotlib script of tools/ with python3 ($GYMSIM_PYTHON overrides);
-// its exit status. Throws when python3 cannot be started.
-int run_figure_script(const std::string& script, const std::vector<std::string>& args);
+// The scenario arguments of run, render and stick: the file, --set K=V..., --duration S.
+struct ScenarioArgs {
+  std::string path;
+  std::vector<std::string> sets;
+  std::optional<double> duration;
 
-// one-line progress on stderr, overwritten in place when stderr is a terminal
+  void add_to(CLI::App* c);
+  Scenario load() const;  // with --duration as run.duration
+};
+
+// The run's summary on stdout; the exit status: kExitRunNotOk (with one line on stderr) when
+// the run did not end ok.
+int report_run(const nlohmann::json& summary, const RunResult& result, const char* command);
+
+// One-line progress on stderr, overwritten in place when stderr is a terminal.
 void progress_line(const std::string& text);
 void progress_done();
+// "WHAT: t = .. / .. s (..%), N sections"
+Progress progress_for(const char* what);
+// each line of news on stderr, as it comes
+Notify notes_to_stderr();
+
+// Runs a matplotlib script of tools/ with python3 ($GYMSIM_PYTHON overrides); its exit
+// status. Throws when python3 cannot be started.
+int run_figure_script(const std::string& script, const std::vector<std::string>& args);
 
 }  // namespace gymsim::tools

@@ -1,29 +1,42 @@
 // gymsim: simulation and control of underactuated link chains on MuJoCo.
-// Parses the command line, runs one subcommand, turns every error into one line
-// on stderr and a non-zero exit.
-#include <unistd.h>
+// Parses the command line, runs one subcommand, turns every error into one line on stderr and a
+// non-zero exit, naming the flags where the library names its fields.
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <regex>
 #include <string>
 
+#include "plugins/base/exit_status.h"
 #include "tools/commands.h"
 
-namespace gymsim::tools {
+namespace {
 
-void progress_line(const std::string& text) {
-  if (isatty(fileno(stderr))) {
-    std::fprintf(stderr, "\r%s\033[K", text.c_str());
-  } else {
-    std::fprintf(stderr, "%s\n", text.c_str());
+using gymsim::tools::Command;
+
+// each `field` of a library message as the flag the subcommand has for it
+std::string with_flags(const std::string& message, const CLI::App& sub, const Command& command) {
+  static const std::regex quoted("`([A-Za-z0-9_.]+)`");
+  std::string out;
+  auto last = message.cbegin();
+  for (std::sregex_iterator it(message.begin(), message.end(), quoted), end; it != end; ++it) {
+    out.append(last, message.cbegin() + it->position());
+    const std::string field = (*it)[1];
+    std::string flag = "--" + field;
+    for (char& c : flag) c = c == '_' ? '-' : c;
+    const auto named = command.flags.find(field);
+    if (named != command.flags.end()) {
+      out += named->second;
+    } else {
+      out += sub.get_option_no_throw(flag) ? flag : field;
+    }
+    last = message.cbegin() + it->position() + it->length();
   }
+  out.append(last, message.cend());
+  return out;
 }
 
-void progress_done() {
-  if (isatty(fileno(stderr))) std::fprintf(stderr, "\n");
-}
-
-}  // namespace gymsim::tools
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace gymsim::tools;
@@ -31,21 +44,12 @@ int main(int argc, char** argv) {
                "gymsim"};
   app.require_subcommand(1);
   std::map<CLI::App*, Command> commands;
-  auto add = [&](Command (*adder)(CLI::App&)) {
+  for (Command (*adder)(CLI::App&) : {add_run, add_shoot, add_genmodel, add_linearize, add_lyapunov,
+                                      add_sweep, add_bench, add_render, add_stick, add_plot}) {
     const size_t before = app.get_subcommands({}).size();
     Command c = adder(app);
     commands[app.get_subcommands({}).at(before)] = std::move(c);
-  };
-  add(add_run);
-  add(add_shoot);
-  add(add_genmodel);
-  add(add_linearize);
-  add(add_lyapunov);
-  add(add_sweep);
-  add(add_bench);
-  add(add_render);
-  add(add_stick);
-  add(add_plot);
+  }
 
   try {
     app.parse(argc, argv);
@@ -55,15 +59,16 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "gymsim: %s (see gymsim --help)\n", e.what());
-    return 2;
+    return gymsim::kExitUsage;
   }
-  try {
-    for (auto& [sub, run] : commands) {
-      if (sub->parsed()) return run();
+  for (auto& [sub, command] : commands) {
+    if (!sub->parsed()) continue;
+    try {
+      return command.run();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gymsim: %s\n", with_flags(e.what(), *sub, command).c_str());
+      return gymsim::kExitError;
     }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "gymsim: %s\n", e.what());
-    return 1;
   }
-  return 2;
+  return gymsim::kExitUsage;
 }

@@ -1,0 +1,199 @@
+#include "plugins/analysis/linearize.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "plugins/sim/parallel.h"
+#include "plugins/sim/poincare_map.h"
+
+namespace gymsim {
+
+Eigen::VectorXd SectionCoordinates::to_z(const Eigen::VectorXd& x) const {
+  if (full) return x;
+  Eigen::VectorXd z(size());
+  for (int i = 0, k = 0; i < 2 * n; ++i) {
+    if (i != section.joint) z[k++] = x[i];
+  }
+  return z;
+}
+
+Eigen::VectorXd SectionCoordinates::to_x(const Eigen::VectorXd& z) const {
+  if (full) return z;
+  Eigen::VectorXd x(2 * n);
+  for (int i = 0, k = 0; i < 2 * n; ++i) x[i] = i == section.joint ? section.level : z[k++];
+  return x;
+}
+
+std::vector<std::string> SectionCoordinates::names() const {
+  std::vector<std::string> out;
+  for (int i = 0; i < 2 * n; ++i) {
+    if (!full && i == section.joint) continue;
+    out.push_back(i < n ? fmt::format("q{}", i + 1) : fmt::format("qd{}", i - n + 1));
+  }
+  return out;
+}
+
+namespace {
+
+void check_on_section(const Section& section, const Eigen::VectorXd& x, int n) {
+  if (x.size() != 2 * n) {
+    throw std::invalid_argument(
+        fmt::format("the state needs {} values (q, qd), got {}", 2 * n, x.size()));
+  }
+  if (!x.allFinite()) throw std::invalid_argument("the state has a non-finite entry");
+  const double off = std::remainder(x[section.joint] - section.level, 2 * M_PI);
+  if (std::abs(off) > 1e-9) {
+    throw std::invalid_argument(
+        fmt::format("the state is not on the section (q{} = {}, level {} mod 2 pi)",
+                    section.joint + 1, x[section.joint], section.level));
+  }
+}
+
+}  // namespace
+
+Eigen::MatrixXd step_transition_jacobian(mjModel* m, mjData* d, const Eigen::VectorXd& qpos,
+                                         const Eigen::VectorXd& qvel, double h, double eps) {
+  const int n = m->nq;
+  const double dt = m->opt.timestep;
+  m->opt.timestep = h;
+  Eigen::MatrixXd J(2 * n, 2 * n);
+  Eigen::VectorXd plus(2 * n), minus(2 * n);
+  for (int c = 0; c < 2 * n; ++c) {
+    for (int sign : {1, -1}) {
+      Eigen::Map<Eigen::VectorXd>(d->qpos, n) = qpos;
+      Eigen::Map<Eigen::VectorXd>(d->qvel, n) = qvel;
+      Eigen::Map<Eigen::VectorXd>(d->ctrl, m->nu).setZero();
+      (c < n ? d->qpos[c] : d->qvel[c - n]) += sign * eps;
+      mj_step(m, d);
+      Eigen::VectorXd& out = sign > 0 ? plus : minus;
+      out << Eigen::Map<const Eigen::VectorXd>(d->qpos, n),
+          Eigen::Map<const Eigen::VectorXd>(d->qvel, n);
+    }
+    J.col(c) = (plus - minus) / (2 * eps);
+  }
+  m->opt.timestep = dt;
+  return J;
+}
+
+PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& section,
+                                             const Eigen::VectorXd& x,
+                                             const LinearizeOptions& opt) {
+  const int n = m->nq, nu = m->nu;
+  check_on_section(section, x, n);
+  if (!(opt.tau >= 0) || !(opt.state_step > 0) || !(opt.input_step > 0)) {
+    throw std::invalid_argument("linearize: tau must be >= 0 and the steps > 0");
+  }
+  PoincareLinearization lin;
+  lin.coords = SectionCoordinates{n, section, opt.full};
+  lin.x = x;
+  const int nz = lin.coords.size();
+  const Eigen::VectorXd z0 = lin.coords.to_z(x);
+
+  // rollouts: 0 the nominal image, then +/- for each state and each input column
+  const long count = 1 + 2 * (nz + nu);
+  std::vector<Eigen::VectorXd> images(count);
+  std::vector<double> times(count);
+  std::vector<double> steps(nz + nu);
+  for (int i = 0; i < nz; ++i) steps[i] = opt.state_step * std::max(1.0, std::abs(z0[i]));
+  for (int j = 0; j < nu; ++j) steps[nz + j] = opt.input_step;
+  // a start perturbed off the section (full coordinates) must not count the
+  // crossing it makes right away
+  PoincareMapOptions map_options;
+  map_options.max_time = opt.max_time;
+
+  parallel_for(
+      count, opt.threads, [&] { return std::make_unique<Simulator>(m, section); },
+      [&](long r, std::unique_ptr<Simulator>& sim) {
+        Eigen::VectorXd z = z0;
+        Eigen::VectorXd u = Eigen::VectorXd::Zero(nu);
+        if (r > 0) {
+          const long c = (r - 1) / 2;
+          const double sign = (r - 1) % 2 == 0 ? 1.0 : -1.0;
+          if (c < nz) {
+            z[c] += sign * steps[c];
+          } else {
+            u[c - nz] += sign * steps[c];
+          }
+        }
+        Eigen::VectorXd start = opt.full ? z : lin.coords.to_x(z);
+        PoincareMapOptions o = map_options;
+        o.min_time = 0.01;  // the first crossing is at least this far away for any real swing
+        auto image = poincare_map(*sim, start.head(n), start.tail(n), u, opt.tau, o);
+        if (!image)
+          throw std::runtime_error(
+              fmt::format("linearize: rollout {} did not return to the section", r));
+        Eigen::VectorXd xi(2 * n);
+        xi << image->x.qpos, image->x.qvel;
+        images[r] = xi;
+        times[r] = image->time;
+      });
+
+  lin.image = images[0];
+  lin.return_time = times[0];
+  lin.A.resize(nz, nz);
+  lin.B.resize(nz, nu);
+  for (int c = 0; c < nz + nu; ++c) {
+    const Eigen::VectorXd d =
+        (lin.coords.to_z(images[1 + 2 * c]) - lin.coords.to_z(images[2 + 2 * c])) / (2 * steps[c]);
+    if (c < nz) {
+      lin.A.col(c) = d;
+    } else {
+      lin.B.col(c - nz) = d;
+    }
+  }
+  return lin;
+}
+
+Eigen::MatrixXd variational_poincare_jacobian(const mjModel* m, const Section& section,
+                                              const Eigen::VectorXd& x,
+                                              const LinearizeOptions& opt) {
+  const int n = m->nq;
+  check_on_section(section, x, n);
+  // the per-step Jacobians need a model whose timestep can be set to each step's length
+  ModelPtr fd_model = copy_model(m);
+  DataPtr fd_data = make_data(fd_model.get());
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(2 * n, 2 * n);
+
+  Simulator sim(m, section);
+  PoincareMapOptions o;
+  o.max_time = opt.max_time;
+  o.min_time = 0.01;
+  o.after_step = [&](const Simulator& s) {
+    const Simulator::StepRecord step = s.last_step();
+    phi = step_transition_jacobian(fd_model.get(), fd_data.get(), step.qpos0, step.qvel0, step.h) *
+          phi;
+  };
+  const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(m->nu);
+  auto image = poincare_map(sim, x.head(n), x.tail(n), u0, opt.tau, o);
+  if (!image)
+    throw std::runtime_error("variational Jacobian: the orbit did not return to the section");
+
+  // f = xdot at the image; correct for the return time (the image stays on g = q_j - level = 0)
+  fd_model->opt.timestep = m->opt.timestep;
+  Eigen::Map<Eigen::VectorXd>(fd_data->qpos, n) = image->x.qpos;
+  Eigen::Map<Eigen::VectorXd>(fd_data->qvel, n) = image->x.qvel;
+  Eigen::Map<Eigen::VectorXd>(fd_data->ctrl, m->nu).setZero();
+  mj_forward(fd_model.get(), fd_data.get());
+  Eigen::VectorXd f(2 * n);
+  f << image->x.qvel, Eigen::Map<const Eigen::VectorXd>(fd_data->qacc, n);
+  const int j = section.joint;
+  const Eigen::MatrixXd dP = phi - f * phi.row(j) / f[j];
+
+  const SectionCoordinates coords{n, section, opt.full};
+  if (opt.full) return dP;
+  Eigen::MatrixXd A(coords.size(), coords.size());
+  for (int r = 0, rr = 0; r < 2 * n; ++r) {
+    if (r == j) continue;
+    for (int c = 0, cc = 0; c < 2 * n; ++c) {
+      if (c == j) continue;
+      A(rr, cc++) = dP(r, c);
+    }
+    ++rr;
+  }
+  return A;
+}
+
+}  // namespace gymsim

@@ -1,0 +1,82 @@
+// Jacobians of the Poincaré map with pulse input (paper 1, eq. 16):
+//   x(k+1) - xbar = A (x(k) - xbar) + B u(k),   A = dP/dx,  B = dP/du0,
+// with u0 held for tau after each crossing (eq. 23).
+//
+// Section coordinates. On the section the section joint's angle is fixed
+// (q1 = level), so gymsim's section coordinates are the other 2n-1 components
+// z = (q2..qn, qd1..qdn) (for section.joint = 0). `full` keeps q1 as the paper
+// does; its row of A is then zero (eigenvalue 0, DESIGN.md fact 2).
+//
+// Two independent routes for A:
+//  * finite differences: central differences of rollouts of P, one column per
+//    pair, in parallel (one Simulator, so one mjData, per thread; bit-identical
+//    to the serial result). Step rule: h = state_step * max(1, |x_i|) for a
+//    state, input_step for an input. The located crossing is accurate to
+//    ~1e-14, so the rounding error of a column is ~1e-14 / h ~ 1e-9 and the
+//    truncation error ~h^2 |P'''| ~ 1e-10: both far below the 1e-5 that a
+//    halving of the steps is allowed to change.
+//  * variational: the product Phi of per-step transition Jacobians along the
+//    orbit, the last factor taken over the fractional step that ends on the
+//    crossing, then corrected for the variable return time:
+//    dP/dx0 = (I - f e_j^T / f_j) Phi, f = xdot at the image.
+//    Each factor is a centred difference of one mj_step (step_transition_jacobian).
+//    MuJoCo 2.2.2's mjd_transitionFD is not used: under RK4 its velocity
+//    columns differ from the derivative of mj_step by ~6e-5 per 1 ms step
+//    (1% of their off-identity part; it agrees exactly under Euler), which
+//    compounds to ~1e-2 over a revolution. tests/linearize_test.cc shows it.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+
+#include "plugins/sim/simulator.h"
+
+namespace gymsim {
+
+struct LinearizeOptions {
+  double tau = 0.005;        // pulse length [s] (paper 1, sec. 5: 5 ms)
+  double state_step = 1e-5;  // finite-difference step for states (relative for |x| > 1)
+  double input_step = 0.1;   // finite-difference step for inputs [N m]
+  bool full = false;         // keep the section joint's angle (the paper's 2n coordinates)
+  int threads = 0;           // rollout threads (0: one per core)
+  double max_time = 20;      // a rollout without a crossing by then fails [s]
+};
+
+// maps between full states x = (q, qd) and section coordinates z
+struct SectionCoordinates {
+  int n = 0;
+  Section section;
+  bool full = false;
+  int size() const { return full ? 2 * n : 2 * n - 1; }
+  Eigen::VectorXd to_z(const Eigen::VectorXd& x) const;
+  Eigen::VectorXd to_x(const Eigen::VectorXd& z) const;  // section joint set to the level
+  std::vector<std::string> names() const;                // "q2", ..., "qd1", ...
+};
+
+struct PoincareLinearization {
+  SectionCoordinates coords;
+  Eigen::VectorXd x;      // the state linearized at, (q, qd)
+  Eigen::VectorXd image;  // P(x, 0) as a full state
+  double return_time = 0;
+  Eigen::MatrixXd A, B;  // in section coordinates
+};
+
+// A and B by central finite differences. x must lie on the section.
+// Throws std::runtime_error when a rollout does not return.
+PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& section,
+                                             const Eigen::VectorXd& x,
+                                             const LinearizeOptions& options = {});
+
+// d x(t+h) / d (qpos, qvel)(t) for one mj_step of length h with zero input, by
+// centred differences (error ~ eps^2 |x'''| + 1e-16 / eps ~ 1e-10 for eps = 1e-6).
+// Uses (and clobbers) d; restores m->opt.timestep.
+Eigen::MatrixXd step_transition_jacobian(mjModel* m, mjData* d, const Eigen::VectorXd& qpos,
+                                         const Eigen::VectorXd& qvel, double h, double eps = 1e-6);
+
+// A by the variational route (see above), in the same coordinates.
+Eigen::MatrixXd variational_poincare_jacobian(const mjModel* m, const Section& section,
+                                              const Eigen::VectorXd& x,
+                                              const LinearizeOptions& options = {});
+
+}  // namespace gymsim

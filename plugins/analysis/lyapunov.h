@@ -1,0 +1,69 @@
+// Lyapunov spectrum by the standard QR method (Benettin et al. 1980; Geist,
+// Parlitz, Lauterborn 1990) on the tangent dynamics of the simulated flow.
+//
+//   lyapunov_spectrum(m, x0, duration) -> spectrum [1/s], sorted from largest to smallest
+//
+// The tangent map of each step is its transition Jacobian (centred differences of
+// one mj_step, step_transition_jacobian in plugins/linearize.h; MuJoCo 2.2.2's
+// mjd_transitionFD is off under RK4). An orthonormal frame Q is pushed through
+// every step and re-orthonormalised by QR; the logs of |R_jj| are summed and
+// divided by the simulated time actually elapsed. Exponents are per second of
+// simulated time, not per iterate of a map.
+//
+// Options (LyapunovOptions):
+//   duration = 100: simulated time [s]
+//   transient = 0: time run first without accumulating [s]
+//   history_every = 1: seconds between convergence-history rows
+// Caveats: for a conservative system the exact spectrum sums to zero in +/-
+// pairs, with two zeros (the flow direction and the energy); the finite-time
+// estimate approaches that like ~1/T.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "plugins/sim/closed_loop.h"
+
+namespace gymsim {
+
+// The reusable core: feed it tangent maps, read the spectrum. Eigen only.
+class LyapunovAccumulator {
+ public:
+  explicit LyapunovAccumulator(int dimension);
+  // Q <- qr(J Q); sums log |R_jj|; dt is the time the map J spans [s].
+  void add(const Eigen::MatrixXd& J, double dt);
+  // sum log|R_jj| / elapsed, in the order of the frame (largest first, for a
+  // generic start)
+  Eigen::VectorXd spectrum() const;
+  double elapsed() const { return elapsed_; }
+
+ private:
+  Eigen::MatrixXd Q_;
+  Eigen::VectorXd sums_;
+  double elapsed_ = 0;
+};
+
+struct LyapunovOptions {
+  double duration = 100;
+  double transient = 0;
+  double history_every = 1;
+
+  void validate() const;  // throws std::invalid_argument
+};
+
+struct LyapunovResult {
+  Eigen::VectorXd spectrum;              // [1/s], largest first
+  std::vector<double> history_t;         // [s]
+  std::vector<Eigen::VectorXd> history;  // spectrum estimate at history_t
+  double elapsed = 0;                    // simulated time accumulated [s]
+  RunStatus status = RunStatus::ok;      // ok or diverged
+};
+
+// Free motion (zero input) from (qpos, qvel). A diverging integration returns
+// status "diverged" and NaN exponents rather than throwing.
+LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& qpos,
+                                 const Eigen::VectorXd& qvel, const LyapunovOptions& options = {});
+
+}  // namespace gymsim

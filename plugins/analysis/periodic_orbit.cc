@@ -1,0 +1,160 @@
+#include "plugins/analysis/periodic_orbit.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "plugins/base/field_error.h"
+#include "plugins/sim/poincare_map.h"
+
+namespace gymsim {
+namespace {
+
+PoincareMapOptions within(double max_time) {
+  PoincareMapOptions o;
+  o.max_time = max_time;
+  return o;
+}
+
+class HalfRevolution {
+ public:
+  HalfRevolution(const mjModel* m, const ChainInfo& chain, double qd1, double max_time)
+      : n_(chain.n),
+        qd1_(qd1),
+        top_(chain.top_angle),
+        max_time_(max_time),
+        sim_(m, Section{0, chain.top_angle + M_PI, qd1 > 0 ? 1 : -1}) {}
+
+  Eigen::VectorXd start(const Eigen::VectorXd& z) const {
+    Eigen::VectorXd x(2 * n_);
+    x.setZero();
+    x[0] = top_;
+    x[n_] = qd1_;
+    x.tail(n_ - 1) = z;
+    return x;
+  }
+
+  // F(z) = (q2..qn) at the bottom; NaN when the bottom is not reached
+  Eigen::VectorXd operator()(const Eigen::VectorXd& z) {
+    const Eigen::VectorXd x = start(z);
+    auto image = poincare_map(sim_, x.head(n_), x.tail(n_), {}, 0, within(max_time_));
+    if (!image) return Eigen::VectorXd::Constant(n_ - 1, std::numeric_limits<double>::quiet_NaN());
+    return image->x.qpos.tail(n_ - 1);
+  }
+
+ private:
+  int n_;
+  double qd1_, top_, max_time_;
+  Simulator sim_;
+};
+
+double size_of(const Eigen::VectorXd& f) {
+  return f.allFinite() ? f.cwiseAbs().maxCoeff() : INFINITY;
+}
+
+}  // namespace
+
+PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, double qd1,
+                                   const ShootOptions& opt) {
+  if (!std::isfinite(qd1) || qd1 == 0) throw FieldError("qd1", "must be a finite, non-zero rate");
+  const int n = chain.n;
+  const int dim = n - 1;
+  HalfRevolution F(m, chain, qd1, opt.max_time);
+
+  // seeds: the guess, or a grid ordered by |F|
+  std::vector<std::pair<double, Eigen::VectorXd>> seeds;
+  if (opt.guess) {
+    if (opt.guess->size() != dim) {
+      throw FieldError(
+          "guess", fmt::format("needs {} values (qd2..qd{}), got {}", dim, n, opt.guess->size()));
+    }
+    seeds.emplace_back(0.0, *opt.guess);
+  } else {
+    const int per_axis = std::max(3, static_cast<int>(std::floor(std::pow(441.0, 1.0 / dim))));
+    long total = 1;
+    for (int i = 0; i < dim; ++i) total *= per_axis;
+    for (long idx = 0; idx < total; ++idx) {
+      Eigen::VectorXd z(dim);
+      long r = idx;
+      for (int i = 0; i < dim; ++i, r /= per_axis) {
+        z[i] = -opt.search_range +
+               2 * opt.search_range * static_cast<double>(r % per_axis) / (per_axis - 1);
+      }
+      const double f = size_of(F(z));
+      if (std::isfinite(f)) seeds.emplace_back(f, z);
+    }
+    std::sort(seeds.begin(), seeds.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    if (static_cast<int>(seeds.size()) > opt.max_seeds) seeds.resize(opt.max_seeds);
+  }
+
+  double best = INFINITY;
+  for (const auto& seed : seeds) {
+    Eigen::VectorXd z = seed.second;
+    Eigen::VectorXd f = F(z);
+    double fz = size_of(f);
+    int it = 0;
+    for (; it < opt.max_iterations && std::isfinite(fz) && fz > opt.tolerance; ++it) {
+      // central-difference Jacobian, step ~ 1e-6 relative
+      Eigen::MatrixXd J(dim, dim);
+      for (int i = 0; i < dim; ++i) {
+        const double h = 1e-6 * std::max(1.0, std::abs(z[i]));
+        Eigen::VectorXd zp = z, zm = z;
+        zp[i] += h;
+        zm[i] -= h;
+        J.col(i) = (F(zp) - F(zm)) / (2 * h);
+      }
+      if (!J.allFinite()) break;
+      const Eigen::VectorXd step = J.colPivHouseholderQr().solve(-f);
+      // backtracking: accept the first fraction that reduces |F|
+      double lambda = 1;
+      bool improved = false;
+      for (int b = 0; b < 12; ++b, lambda /= 2) {
+        const Eigen::VectorXd zt = z + lambda * step;
+        const Eigen::VectorXd ft = F(zt);
+        if (size_of(ft) < fz) {
+          z = zt;
+          f = ft;
+          fz = size_of(ft);
+          improved = true;
+          break;
+        }
+      }
+      if (!improved) break;
+    }
+    best = std::min(best, fz);
+    if (fz > opt.tolerance) continue;
+
+    PeriodicOrbit orbit;
+    orbit.x0 = F.start(z);
+    orbit.boundary = fz;
+    orbit.iterations = it;
+    // one full revolution, handstand to handstand
+    Simulator full(m, Section{0, chain.top_angle, qd1 > 0 ? 1 : -1});
+    auto image =
+        poincare_map(full, orbit.x0.head(n), orbit.x0.tail(n), {}, 0, within(2 * opt.max_time));
+    if (!image) continue;
+    Eigen::VectorXd x1(2 * n);
+    x1 << image->x.qpos, image->x.qvel;
+    orbit.period = image->time;
+    orbit.residual = (x1 - orbit.x0).norm();
+    return orbit;
+  }
+  if (opt.guess) {
+    throw std::runtime_error(fmt::format(
+        "no symmetric periodic orbit for qd1 = {} near `guess` = ({}) (best |q2..qn| at the "
+        "bottom: {:.3g})",
+        qd1, fmt::join(*opt.guess, ", "), best));
+  }
+  throw std::runtime_error(fmt::format(
+      "no symmetric periodic orbit for qd1 = {} from a grid of qd2..qd{} in [-{}, {}] (best "
+      "|q2..qn| at the bottom: {:.3g}); try `guess`",
+      qd1, n, opt.search_range, opt.search_range, best));
+}
+
+}  // namespace gymsim

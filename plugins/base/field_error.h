@@ -1,0 +1,29 @@
+// Errors that name what is at fault in the library's own terms.
+//
+// A message names a field of the library (a settings member, an argument) in backquotes:
+// "`fps` must be in [1, 1000]", "`vary` x: NAME=LO:HI needs `samples` M". The library never
+// names a command-line flag; the command line replaces each quoted field by its flag when it
+// prints the message ("--fps must be in [1, 1000]"). A FieldError is such an error about one
+// field: what() is "`FIELD` MESSAGE".
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace gymsim {
+
+class FieldError : public std::invalid_argument {
+ public:
+  FieldError(std::string field, std::string message)
+      : std::invalid_argument("`" + field + "` " + message),
+        field_(std::move(field)),
+        message_(std::move(message)) {}
+
+  const std::string& field() const { return field_; }
+  const std::string& message() const { return message_; }  // what() without the field
+
+ private:
+  std::string field_, message_;
+};
+
+}  // namespace gymsim

@@ -1,0 +1,162 @@
+#include "plugins/control/composite_design.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "plugins/control/composite_internal.h"
+
+namespace gymsim {
+namespace {
+
+constexpr double kJacobianStep = 1e-6;
+
+}  // namespace
+
+Eigen::VectorXd angle_error(const Eigen::VectorXd& q, const Eigen::VectorXd& target) {
+  Eigen::VectorXd e(q.size());
+  for (Eigen::Index i = 0; i < q.size(); ++i) e[i] = std::remainder(q[i] - target[i], 2 * M_PI);
+  return e;
+}
+
+std::vector<Eigen::VectorXd> CompositeSettings::joint_targets(int n) const {
+  const Eigen::Index size = targets.size(), per = n - 1;
+  if (size % per != 0) {
+    throw std::invalid_argument(fmt::format(
+        "composite.targets needs q2..q{} of each target: a multiple of {} values, got {}", n, per,
+        size));
+  }
+  std::vector<Eigen::VectorXd> out;
+  for (Eigen::Index i = 0; i < size; i += per) out.push_back(targets.segment(i, per));
+  return out;
+}
+
+void CompositeSettings::validate(int n) const {
+  joint_targets(n);
+  law.validate(n);
+}
+
+CompositeTarget make_composite_target(CompositeCoordinates& coords, int center,
+                                      const Eigen::VectorXd& joint_angles) {
+  CompositeTarget t;
+  t.q = coords.balanced_posture(joint_angles);
+  t.p = coords.p(t.q, center);
+  t.sigma_d = coords.evaluate(t.q, Eigen::VectorXd::Zero(coords.n())).sigma_d;
+  return t;
+}
+
+CompositeInputs composite_inputs(CompositeCoordinates& coords, int center,
+                                 const CompositeTarget& target, const Eigen::VectorXd& q,
+                                 const Eigen::VectorXd& qd, CompositeValues* values,
+                                 const mjData* stages) {
+  CompositeInputs in;
+  // q1 and the slow joints are compared with the target modulo 2 pi; the centre joint is not:
+  // p is not 2 pi-periodic in q_c (the integral of d1c/d11 over a turn is not a multiple of
+  // 2 pi), so wrapping it would make xi1 jump where q_c passes q_c* + pi, which the Acrobot's
+  // transient from (0.4, 2.0) does
+  in.q_err = angle_error(q, target.q);
+  in.q_err[center] = q[center] - target.q[center];
+  const Eigen::VectorXd qw = target.q + in.q_err;  // the copy of q the law works with
+  CompositeValues v =
+      stages ? coords.evaluate(*stages, qw, center) : coords.evaluate(qw, qd, center);
+  in.xi = Eigen::Vector4d(v.p - target.p, v.sigma, v.sigma_d - target.sigma_d, v.sigma_dd);
+  in.qd = qd;
+  in.h_scale = coords.h_scale();
+  if (values) {
+    in.M = v.M;
+    in.bias = v.bias;
+    in.h = v.h;
+    *values = std::move(v);
+  } else {  // the run loop's case: no copies
+    in.M = std::move(v.M);
+    in.bias = std::move(v.bias);
+    in.h = std::move(v.h);
+  }
+  return in;
+}
+
+Eigen::VectorXd composite_qdd(const CompositeValues& v, const Eigen::VectorXd& tau) {
+  Eigen::VectorXd f = -v.bias;
+  f.tail(tau.size()) += tau;
+  return v.M.ldlt().solve(f);
+}
+
+namespace internal {
+
+Eigen::MatrixXd composite_closed_loop_jacobian(
+    CompositeCoordinates& coords, const CompositeParams& params, const CompositeTarget& target,
+    const std::function<void(CompositeInputs&)>& xi_map) {
+  const int n = coords.n();
+  CompositeParams p = params;
+  p.u_max = 0;
+  auto field = [&](const Eigen::VectorXd& x) {
+    CompositeValues v;
+    CompositeInputs in = composite_inputs(coords, p.center, target, x.head(n), x.tail(n), &v);
+    if (xi_map) xi_map(in);
+    const CompositeOutput out = composite_step(p, in);
+    if (out.singular) throw std::invalid_argument("composite: the target is a singular point");
+    Eigen::VectorXd f(2 * n);
+    f << x.tail(n), composite_qdd(v, out.tau);
+    return f;
+  };
+  Eigen::VectorXd x0(2 * n);
+  x0 << target.q, Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd J(2 * n, 2 * n);
+  for (int j = 0; j < 2 * n; ++j) {
+    Eigen::VectorXd a = x0, b = x0;
+    a[j] += kJacobianStep;
+    b[j] -= kJacobianStep;
+    J.col(j) = (field(a) - field(b)) / (2 * kJacobianStep);
+  }
+  return J;
+}
+
+}  // namespace internal
+
+Eigen::MatrixXd composite_closed_loop_jacobian(CompositeCoordinates& coords,
+                                               const CompositeParams& params,
+                                               const CompositeTarget& target) {
+  return internal::composite_closed_loop_jacobian(coords, params, target, {});
+}
+
+size_t CompositeDesign::stage_at(double t) const {
+  if (stages.size() <= 1 || !(t >= 0)) return 0;
+  const double k = std::floor(t / settings.hold + 1e-9);
+  return std::min(stages.size() - 1, static_cast<size_t>(std::max(0.0, k)));
+}
+
+CompositeDesign design_composite(CompositeCoordinates& coords, const CompositeSettings& settings) {
+  const int n = coords.n();
+  settings.validate(n);
+  CompositeDesign d;
+  d.settings = settings;
+  std::vector<Eigen::VectorXd> joints = settings.joint_targets(n);
+  if (joints.empty()) joints.push_back(Eigen::VectorXd::Zero(n - 1));
+  for (const Eigen::VectorXd& j : joints) {
+    CompositeStage stage;
+    stage.target = make_composite_target(coords, settings.law.center, j);
+    // the linearised closed loop at the target must be stable
+    const Eigen::MatrixXd J = composite_closed_loop_jacobian(coords, settings.law, stage.target);
+    stage.linearized = Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();
+    const double d11 = coords.evaluate(stage.target.q, Eigen::VectorXd::Zero(n)).M(0, 0);
+    stage.predicted = composite_predicted_poles(settings.law, n, d11);
+    const double worst = stage.linearized.real().maxCoeff();
+    if (!(worst < 0)) {
+      throw std::invalid_argument(fmt::format(
+          "composite: the closed loop linearised at the target ({}) is not stable (largest real "
+          "part {:.4g}); increase composite.theta or lower K1 (Theorem 1 needs theta^4 K2 (K3 "
+          "K4 - K2) > K4^2 K1/d11, d11 = {:.4g})",
+          fmt::join(stage.target.q, ", "), worst, d11));
+    }
+    d.stages.push_back(std::move(stage));
+  }
+  return d;
+}
+
+}  // namespace gymsim

@@ -1,0 +1,90 @@
+// Composite control's start-up (paper 2, §4–5): the targets, the law's inputs at a state, and
+// the closed loop linearised at every target, which must be stable.
+//
+// Targets: a sequence of inverted postures (`targets`: q2..qn of each, flattened), q1 of each
+// computed so the centre of mass is straight above the pivot; target i is active on
+// [i hold, (i+1) hold) and the last one for ever (paper 2, Fig. 12). None given: the straight
+// posture at the model's top angle (ChainInfo::top_angle: 0 for the chain convention, −π for
+// the gymnast's handstand). q1 and the slow joints are compared with their targets modulo 2π
+// (so q1 = π and q1 = −π are one handstand); the centre joint is not, because p is not
+// 2π-periodic in q_c and wrapping it would make ξ1 jump (the Acrobot's transient from
+// (0.4, 2.0) swings q2 through π and up to 7.9 rad before it comes back to 0).
+//
+// The start-up check (std::invalid_argument): the closed loop linearised at every target,
+// computed numerically (central differences of (q, q̇) => (q̇, q̈) without the hold), must be
+// stable; its eigenvalues are kept next to the predicted ones (composite_predicted_poles).
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "controllers/composite_law.h"
+#include "plugins/control/composite_coordinates.h"
+
+namespace gymsim {
+
+// The settings of a composite-control run (the scenario parameters composite.*).
+struct CompositeSettings {
+  CompositeParams law;      // the gains and options of eq. (33) and Theorem 2
+  Eigen::VectorXd targets;  // targets = none: q2..qn of each target, flattened [rad]
+  double hold = 30;         // hold = 30: seconds each target is held before the next [s]
+
+  // the targets one posture each (q2..qn); throws std::invalid_argument unless the flattened
+  // list holds whole postures of a chain of n links
+  std::vector<Eigen::VectorXd> joint_targets(int n) const;
+  void validate(int n) const;  // throws std::invalid_argument naming the parameter
+};
+
+// q − target, each component wrapped to [−π, π] [rad]
+Eigen::VectorXd angle_error(const Eigen::VectorXd& q, const Eigen::VectorXd& target);
+
+// One target posture and its constants.
+struct CompositeTarget {
+  Eigen::VectorXd q;   // full posture, centre of mass over the pivot [rad]
+  double p = 0;        // p(q*) [rad]
+  double sigma_d = 0;  // σ̇(q*) = −G1(q*) (0 up to rounding) [N m]
+};
+
+CompositeTarget make_composite_target(CompositeCoordinates& coords, int center,
+                                      const Eigen::VectorXd& joint_angles);
+
+// The law's inputs at (q, q̇) for a target; q is mapped to the copy nearest the target first.
+// With `stages` (MuJoCo's position and velocity stages at this q, q̇: Simulator::begin_step)
+// the coordinates are read from them, else computed on coords' own mjData; `values`, if
+// given, receives them.
+CompositeInputs composite_inputs(CompositeCoordinates& coords, int center,
+                                 const CompositeTarget& target, const Eigen::VectorXd& q,
+                                 const Eigen::VectorXd& qd, CompositeValues* values = nullptr,
+                                 const mjData* stages = nullptr);
+
+// q̈ = M⁻¹((0, τ) − bias) for joint torques τ of q2..qn.
+Eigen::VectorXd composite_qdd(const CompositeValues& v, const Eigen::VectorXd& tau);
+
+// Jacobian of the continuous closed loop (q, q̇) => (q̇, q̈) at the target (2n x 2n), by
+// central differences (step 1e-6; without torque limits).
+Eigen::MatrixXd composite_closed_loop_jacobian(CompositeCoordinates& coords,
+                                               const CompositeParams& params,
+                                               const CompositeTarget& target);
+
+// A target with its linearised closed loop.
+struct CompositeStage {
+  CompositeTarget target;
+  Eigen::VectorXcd predicted;   // composite_predicted_poles at the target [1/s]
+  Eigen::VectorXcd linearized;  // eig of composite_closed_loop_jacobian [1/s]
+};
+
+struct CompositeDesign {
+  CompositeSettings settings;
+  std::vector<CompositeStage> stages;  // one per target, in order
+
+  // the index of the target active at time t
+  size_t stage_at(double t) const;
+};
+
+// Validates the settings and checks every target's linearised loop; throws
+// std::invalid_argument naming what to change when one is not stable.
+CompositeDesign design_composite(CompositeCoordinates& coords, const CompositeSettings& settings);
+
+}  // namespace gymsim

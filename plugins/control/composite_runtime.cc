@@ -1,0 +1,160 @@
+#include "plugins/control/composite_runtime.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <cmath>
+
+#include "plugins/base/json_output.h"
+
+namespace gymsim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kConvergeTol = 1e-2;  // |q - q*|, |qd| below this at the end: converged
+constexpr double kFineTol = 1e-6;      // the finer settle time reported beside it
+
+}  // namespace
+
+CompositeRuntime::CompositeRuntime(const mjModel* m, const CompositeSettings& settings)
+    : coords_(m),
+      design_(design_composite(coords_, settings)),
+      actuator_(coords_.chain().actuator),
+      nu_(m->nu) {}
+
+void CompositeRuntime::at_step(const StepState& state, StepCommand& out) {
+  const CompositeParams& law = design_.settings.law;
+  const Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
+  const size_t stage = design_.stage_at(state.t);
+  const CompositeInputs in = composite_inputs(coords_, law.center, design_.stages[stage].target,
+                                              qpos, qvel, nullptr, &state.stages);
+  const CompositeOutput o = composite_step(law, in);
+  out.u.setZero(nu_);
+  out.stop.clear();
+  out.log.resize(kCompositeLogSize);
+  out.log << static_cast<double>(stage), kNaN, o.h_ratio, o.singular ? 1 : 0, o.saturated ? 1 : 0;
+  if (o.singular && law.on_singular == CompositeParams::OnSingular::stop) {
+    out.stop = fmt::format(
+        "composite: singular point at t = {:.6g} s: |h_c|/h_scale = {:.3g} < "
+        "composite.singular_tol = {:.3g} (the centre joint cannot move sigma'''), q = ({})",
+        state.t, o.h_ratio, law.singular_tol, fmt::join(qpos, ", "));
+    return;
+  }
+  for (size_t j = 1; j < actuator_.size(); ++j) out.u[actuator_[j]] = o.tau[j - 1];
+  out.log[kCompositeError] = std::max(in.q_err.cwiseAbs().maxCoeff(), qvel.cwiseAbs().maxCoeff());
+}
+
+void CompositeReport::SettleClock::sample(double t, double err) {
+  if (!(err < tol)) {
+    since = kNaN;
+  } else if (!std::isfinite(since)) {
+    since = t;
+  }
+}
+
+CompositeReport::CompositeReport(const CompositeDesign& design, const ChainInfo& chain)
+    : design_(design),
+      actuator_(chain.actuator),
+      stages_(design.stages.size(), Stage{false, 0, 0, {kConvergeTol}, {kFineTol}}),
+      max_u_joint_(Eigen::VectorXd::Zero(chain.n - 1)) {}
+
+void CompositeReport::law_output(const StepState& state, const StepCommand& command) {
+  const Eigen::VectorXd& log = command.log;
+  const double t = state.t;
+  last_t_ = t;
+  Stage& stage = stages_[static_cast<size_t>(log[kCompositeStage])];
+  if (!stage.started) {
+    stage.started = true;
+    stage.from = t;
+  }
+  min_h_ratio_ = std::min(min_h_ratio_, log[kCompositeHRatio]);
+  if (log[kCompositeSingular] != 0) {
+    ++singular_steps_;
+    if (!singular_) {
+      singular_ = true;
+      singular_time_ = t;
+      singular_state_.resize(2 * state.qpos.size());
+      singular_state_ << state.qpos, state.qvel;
+      singular_ratio_ = log[kCompositeHRatio];
+    }
+    if (!command.stop.empty()) {
+      stopped_ = true;
+      return;
+    }
+  }
+  saturated_steps_ += log[kCompositeSaturated] != 0 ? 1 : 0;
+  Eigen::VectorXd tau(max_u_joint_.size());
+  for (Eigen::Index j = 0; j < tau.size(); ++j) tau[j] = command.u[actuator_[j + 1]];
+  max_u_joint_ = max_u_joint_.cwiseMax(tau.cwiseAbs());
+  stage.max_u = std::max(stage.max_u, tau.cwiseAbs().maxCoeff());
+  stage.coarse.sample(t, log[kCompositeError]);
+  stage.fine.sample(t, log[kCompositeError]);
+}
+
+void CompositeReport::end(RunResult& r) {
+  r.controller = summary();
+  r.singular = singular_;
+  // the law's own criterion at the final state, every joint modulo 2 pi
+  const size_t now = design_.stage_at(last_t_);
+  const Eigen::Index n = r.final_state.size() / 2;
+  const Eigen::VectorXd q = r.final_state.head(n), qd = r.final_state.tail(n);
+  const double err = std::max(angle_error(q, design_.stages[now].target.q).cwiseAbs().maxCoeff(),
+                              qd.cwiseAbs().maxCoeff());
+  r.converged = r.status == RunStatus::ok && !stopped_ && err < kConvergeTol;
+  const double since = stages_[now].coarse.since;  // |q - q*|, |qd| < 1e-2 from then on
+  r.t_converged = r.converged && std::isfinite(since) ? since : -1;
+}
+
+nlohmann::json CompositeReport::summary() const {
+  const CompositeParams& law = design_.settings.law;
+  nlohmann::json j;
+  j["law"] = "composite control, paper 2 eq. (33), Theorem 2";
+  j["theta"] = law.theta;
+  j["k"] = vector_json(law.k);
+  j["center_joint"] = law.center;
+  j["k_slow"] = vector_json(law.k_slow);
+  j["u_max"] = law.u_max;
+  j["singular_tol"] = law.singular_tol;
+  j["on_singular"] = to_string(law.on_singular);
+  j["hold"] = design_.settings.hold;
+  j["converge_tol"] = kConvergeTol;
+  nlohmann::json targets = nlohmann::json::array();
+  for (size_t i = 0; i < stages_.size(); ++i) {
+    const CompositeStage& design = design_.stages[i];
+    const Stage& s = stages_[i];
+    targets.push_back({{"q", vector_json(design.target.q)},
+                       {"p", design.target.p},
+                       {"from", s.started ? nlohmann::json(s.from) : nlohmann::json()},
+                       {"settle_time_1e-2", number_or_null(s.coarse.since)},
+                       {"settle_time_1e-6", number_or_null(s.fine.since)},
+                       {"max_abs_u", s.max_u},
+                       {"predicted_poles", spectrum_json(design.predicted)},
+                       {"linearized_poles", spectrum_json(design.linearized)}});
+  }
+  j["targets"] = targets;
+  j["max_abs_u"] = max_u_joint_.size() ? max_u_joint_.maxCoeff() : 0.0;
+  j["max_abs_u_joint"] = vector_json(max_u_joint_);
+  j["min_h_ratio"] = number_or_null(min_h_ratio_);
+  j["singular"] = singular_;
+  if (singular_) {
+    j["singular_time"] = singular_time_;
+    j["singular_state"] = vector_json(singular_state_);
+    j["singular_h_ratio"] = singular_ratio_;
+  }
+  j["singular_steps"] = singular_steps_;
+  j["saturated_steps"] = saturated_steps_;
+  return j;
+}
+
+Controller make_composite_controller(const mjModel* m, const ChainInfo& chain,
+                                     const CompositeSettings& settings) {
+  settings.validate(chain.n);
+  auto law = std::make_unique<CompositeRuntime>(m, settings);
+  Controller c;
+  c.kind = ControllerKind::composite;
+  c.report = std::make_unique<CompositeReport>(law->design(), chain);
+  c.step_law = std::move(law);
+  return c;
+}
+
+}  // namespace gymsim

@@ -1,0 +1,91 @@
+// Composite control in a run (paper 2, §4–5): the law of controllers/composite_law.h fed with the
+// coordinates of control/composite_coordinates.h, sampled at every step (zero-order hold at the
+// model's timestep, 1 kHz for the shipped models), and its report.
+//
+// The law answers each step with the joint torques, or asks the loop to stop at a singular
+// point (composite.on_singular = stop). Its log (CompositeLog) says what it saw; the report
+// turns that into the summary keys: the gains, the targets (each with its settle times for
+// 1e-2 and 1e-6: the first sample after which |q − q*|∞ and |q̇|∞ stayed below), predicted and
+// linearised poles, max_abs_u (and per joint), min_h_ratio, singular (and singular_time,
+// singular_state, singular_h_ratio), singular_steps, saturated_steps. The law's own criterion,
+// which the report writes into the run's result: |q − q*|∞ < 1e-2 and |q̇|∞ < 1e-2 at the end
+// (every joint modulo 2π), q* the target active then.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "plugins/control/composite_coordinates.h"
+#include "plugins/control/composite_design.h"
+#include "plugins/control/controller.h"
+#include "plugins/sim/closed_loop.h"
+#include "plugins/sim/control_law.h"
+
+namespace gymsim {
+
+// The entries of the law's StepCommand::log.
+enum CompositeLog : int {
+  kCompositeStage,  // index of the active target
+  kCompositeError,  // max(|q − q*|∞ (centre joint unwrapped), |q̇|∞) [rad, rad/s]; NaN if stopped
+  kCompositeHRatio,     // |h_c| / h_scale
+  kCompositeSingular,   // 1: a singular point
+  kCompositeSaturated,  // 1: a torque was clipped to ±u_max
+  kCompositeLogSize,
+};
+
+class CompositeRuntime final : public StepLaw {
+ public:
+  // Copies the model; designs (design_composite) with its own coordinates.
+  CompositeRuntime(const mjModel* m, const CompositeSettings& settings);
+
+  void at_step(const StepState& state, StepCommand& out) override;
+  const CompositeDesign& design() const { return design_; }
+
+ private:
+  CompositeCoordinates coords_;
+  CompositeDesign design_;
+  std::vector<int> actuator_;  // actuator of joint i (-1 for q1)
+  int nu_;
+};
+
+class CompositeReport final : public RunObserver {
+ public:
+  CompositeReport(const CompositeDesign& design, const ChainInfo& chain);
+  void law_output(const StepState& state, const StepCommand& command) override;
+  void end(RunResult& result) override;
+
+ private:
+  // the first sample after which err stayed below tol (NaN while it is not below)
+  struct SettleClock {
+    double tol;
+    double since = std::numeric_limits<double>::quiet_NaN();
+    void sample(double t, double err);
+  };
+  struct Stage {
+    bool started = false;
+    double from = 0, max_u = 0;  // [s], [N m]
+    SettleClock coarse, fine;
+  };
+  nlohmann::json summary() const;
+
+  CompositeDesign design_;
+  std::vector<int> actuator_;
+  std::vector<Stage> stages_;
+  Eigen::VectorXd max_u_joint_;  // [N m] (n − 1)
+  double last_t_ = 0;
+  double min_h_ratio_ = std::numeric_limits<double>::infinity();
+  bool singular_ = false, stopped_ = false;
+  double singular_time_ = 0, singular_ratio_ = 0;
+  Eigen::VectorXd singular_state_;
+  long singular_steps_ = 0, saturated_steps_ = 0;
+};
+
+// The law and its report; throws std::invalid_argument on bad settings or an unstable target.
+Controller make_composite_controller(const mjModel* m, const ChainInfo& chain,
+                                     const CompositeSettings& settings);
+
+}  // namespace gymsim

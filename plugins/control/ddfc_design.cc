@@ -1,0 +1,230 @@
+#include "plugins/control/ddfc_design.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <stdexcept>
+
+#include "controllers/lqr.h"
+#include "controllers/pole_placement.h"
+#include "plugins/base/json_output.h"
+
+namespace gymsim {
+
+const char* to_string(DdfcDesignKind kind) {
+  switch (kind) {
+    case DdfcDesignKind::paper:
+      return "paper";
+    case DdfcDesignKind::projected:
+      return "projected";
+    case DdfcDesignKind::automatic:
+      return "auto";
+  }
+  return "?";
+}
+
+const char* to_string(DdfcGains gains) {
+  switch (gains) {
+    case DdfcGains::poles:
+      return "poles";
+    case DdfcGains::radial:
+      return "radial";
+    case DdfcGains::lqr:
+      return "lqr";
+  }
+  return "?";
+}
+
+namespace {
+
+// the compensator acting on all section coordinates z: y = mu P (z - z_prev)
+DdfcCompensator lifted(const DdfcCompensator& c, const Eigen::MatrixXd& P) {
+  return {c.Ahat, c.Bhat * P, c.Chat, c.Dhat * P, c.mu};
+}
+
+void finish_spectrum(DdfcDesign& d) {
+  d.spectrum = ddfc_spectrum(d.A, d.B, d.compensator);
+  d.spectral_radius = d.spectrum.cwiseAbs().maxCoeff();
+  d.schur = d.spectral_radius < 1;
+  d.spectrum_section = ddfc_spectrum(d.lin.A, d.lin.B, lifted(d.compensator, d.projection));
+}
+
+void design_paper(DdfcDesign& d) {
+  const DdfcSettings& s = d.settings;
+  d.A = d.lin.A;
+  d.B = d.lin.B;
+  d.projection = Eigen::MatrixXd::Identity(d.A.rows(), d.A.rows());
+  if (s.poles.size() != d.A.rows()) {
+    throw std::invalid_argument(
+        fmt::format("ddfc.design = paper needs {} poles (ddfc.poles: {} re,im pairs), got {}",
+                    d.A.rows(), d.A.rows(), s.poles.size()));
+  }
+  // Khat places Theorem 1's matrix; the q1 mode (eigenvalue 0) is uncontrollable
+  PolePlacementOptions o;
+  o.allow_uncontrollable = true;
+  PolePlacementReport report;
+  Eigen::MatrixXd Khat;
+  try {
+    Khat = place_poles(d.A, d.B, s.poles, o, &report);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format(
+        "ddfc.design=paper cannot place these poles: in the paper's {} coordinates the q1 mode "
+        "(eigenvalue 0, a zero row of A) is uncontrollable, so only {} modes can move, and "
+        "conjugate "
+        "pairs alone cannot fill an odd number; list a real pole too, or use ddfc.design=projected "
+        "({})",
+        d.A.rows(), d.A.rows() - 1, e.what()));
+  }
+  if (report.num_uncontrollable > 0) {
+    d.notes.push_back(
+        fmt::format("{} mode(s) uncontrollable and left in place (the q1 row of A is zero); "
+                    "{} requested pole(s) unused",
+                    report.num_uncontrollable, report.unassigned.size()));
+  }
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(d.A.rows(), d.A.rows());
+  d.K = Khat * (I - d.A) * (I - s.mu * d.A).inverse();  // eq. (37)
+  d.compensator = ddfc_paper(d.A, d.B, d.K, s.mu);      // eq. (27)
+  d.notes.push_back(
+      fmt::format("paper design: eq. (27), (37) in the 2n coordinates; cond(I - A) = {:.3g}",
+                  (I - d.A).jacobiSvd().singularValues()(0) /
+                      (I - d.A).jacobiSvd().singularValues().tail(1)(0)));
+}
+
+// the open-loop multipliers moved radially to |z| = radius: the requested decay rate with the
+// least change of the spectrum, hence small gains
+void radial_gains(DdfcDesign& d) {
+  const double radius = d.settings.radius;
+  const Eigen::VectorXcd open = Eigen::EigenSolver<Eigen::MatrixXd>(d.A, false).eigenvalues();
+  Eigen::VectorXcd poles = open;
+  for (Eigen::Index i = 0; i < open.size(); ++i) {
+    if (std::abs(open[i]) > radius) poles[i] = open[i] * (radius / std::abs(open[i]));
+  }
+  d.K = place_poles(d.A, d.B, poles);
+  d.notes.push_back(
+      fmt::format("gains by pole placement (SLICOT SB01BD), the open-loop multipliers "
+                  "moved radially to modulus {}",
+                  radius));
+}
+
+void lqr_gains(DdfcDesign& d) {
+  const DdfcSettings& s = d.settings;
+  const Eigen::Index dim = d.A.rows();
+  const LqrResult lqr = discrete_lqr(d.A, d.B, s.lqr_q * Eigen::MatrixXd::Identity(dim, dim),
+                                     s.lqr_r * Eigen::MatrixXd::Identity(d.B.cols(), d.B.cols()));
+  d.K = lqr.K;
+  d.notes.push_back(fmt::format("gains by discrete LQR, Q = {} I, R = {} I: spectral radius {:.4f}",
+                                s.lqr_q, s.lqr_r, lqr.spectral_radius));
+}
+
+// the first design-size poles of ddfc.poles, placed
+void placed_gains(DdfcDesign& d) {
+  const Eigen::VectorXcd& requested = d.settings.poles;
+  const Eigen::Index dim = d.A.rows();
+  if (requested.size() < dim) {
+    throw std::invalid_argument(
+        fmt::format("ddfc.design = projected needs {} poles, got {}", dim, requested.size()));
+  }
+  Eigen::VectorXcd poles = requested.head(dim);
+  if (requested.size() > dim) {
+    // keep conjugate pairs whole: a cut through a pair moves the cut one back
+    if (std::abs(poles[dim - 1].imag()) > 0 &&
+        std::abs(poles[dim - 1] - std::conj(requested[dim])) < 1e-12) {
+      throw std::invalid_argument("ddfc.poles: the first design-size poles split a conjugate pair");
+    }
+    d.notes.push_back(
+        fmt::format("using the first {} of the {} requested poles", dim, requested.size()));
+  }
+  d.K = place_poles(d.A, d.B, poles);
+  d.notes.push_back("gains by pole placement (SLICOT SB01BD)");
+}
+
+// gains (ddfc.gains) and the corrected compensator on the split system already in d.A, d.B
+void design_gains(DdfcDesign& d) {
+  switch (d.settings.gains) {
+    case DdfcGains::radial:
+      radial_gains(d);
+      break;
+    case DdfcGains::lqr:
+      lqr_gains(d);
+      break;
+    case DdfcGains::poles:
+      placed_gains(d);
+      break;
+  }
+  d.compensator = ddfc_general(d.A, d.B, d.K, d.settings.mu);
+}
+
+void design_projected(DdfcDesign& d) {
+  const FamilySplit split = split_family_mode(d.lin.A, d.lin.B, 1.0);
+  d.family_eigenvalue = split.eigenvalue;
+  d.A = split.Ar;
+  d.B = split.Br;
+  d.projection = split.Wt;
+  d.notes.push_back(
+      fmt::format("family eigenvalue {:.9f} split off (condition {:.3g}); design on {} coordinates",
+                  split.eigenvalue, split.condition, d.A.rows()));
+  design_gains(d);
+}
+
+}  // namespace
+
+nlohmann::json DdfcDesign::to_json() const {
+  nlohmann::json j;
+  const bool paper = settings.design == DdfcDesignKind::paper;
+  j["design"] = to_string(settings.design);
+  j["gains"] = to_string(paper ? DdfcGains::poles : settings.gains);
+  j["mu"] = settings.mu;
+  j["epsilon"] = settings.epsilon;
+  j["tau"] = settings.tau;
+  j["orbit"] = {
+      {"x0", vector_json(orbit.x0)}, {"period", orbit.period}, {"residual", orbit.residual}};
+  j["coordinates"] = lin.coords.names();
+  j["open_loop_eigenvalues"] = eigenvalues_json(lin.A);
+  j["K"] = matrix_json(K);
+  j["closed_loop_spectrum"] = spectrum_json(spectrum);
+  j["closed_loop_spectrum_section"] = spectrum_json(spectrum_section);
+  j["spectral_radius"] = spectral_radius;
+  j["schur"] = schur;
+  j["notes"] = notes;
+  return j;
+}
+
+DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,
+                       const DdfcSettings& s) {
+  if (std::abs(s.mu) != 1) throw std::invalid_argument("ddfc.mu must be 1 or -1");
+  if (section.joint != 0 ||
+      std::abs(std::remainder(section.level - chain.top_angle, 2 * M_PI)) > 1e-12) {
+    throw std::invalid_argument(
+        "ddfc needs the section at the handstand (section.joint = 0, section.level = top)");
+  }
+  DdfcDesign d;
+  d.settings = s;
+  ShootOptions shoot;
+  shoot.guess = s.orbit_guess;
+  d.orbit = find_symmetric_orbit(m, chain, s.orbit_qd1, shoot);
+  LinearizeOptions lo;
+  lo.tau = s.tau;
+  lo.full = s.design == DdfcDesignKind::paper;
+  d.lin = linearize_poincare_map(m, section, d.orbit.x0, lo);
+  if (lo.full) {
+    design_paper(d);
+  } else {
+    design_projected(d);
+  }
+  finish_spectrum(d);
+  return d;
+}
+
+DdfcDesign with_gains(const DdfcDesign& base, const DdfcSettings& settings) {
+  if (base.settings.design == DdfcDesignKind::paper)
+    throw std::logic_error("with_gains: the base design must be a projected one");
+  DdfcDesign d = base;
+  d.settings = settings;
+  d.notes = {base.notes.front()};  // the family split
+  design_gains(d);
+  finish_spectrum(d);
+  return d;
+}
+
+}  // namespace gymsim

@@ -1,0 +1,83 @@
+// The DDFC design made at start-up from the model (paper 1, sec. 4-5).
+//
+// The periodic orbit by shooting (the design point is computed, not typed in), A and B of the
+// Poincaré map with tau-long pulses by finite differences, then one of two designs:
+//   paper      eq. (27) and (37) as printed, in the paper's 2n coordinates. With q1 kept, A
+//              has the eigenvalue 0 (uncontrollable) and the family eigenvalue 1, which a law
+//              fed by x(k) - x(k-1) cannot move (docs/ddfc.md): placement can use only 2n-1
+//              poles and A_c keeps an eigenvalue 1, so the runtime refuses it unless forced.
+//   projected  2n-1 section coordinates (q1 dropped), the family direction split off
+//              (controllers/ddfc.h, split_family_mode), gains on the 2n-2 dimensional rest by
+//              pole placement (the first 2n-2 of the poles), by moving the open-loop
+//              multipliers radially to `radius`, or by discrete LQR, and the corrected
+//              compensator ddfc_general, whose eig(A_c) = eig(Ar + Br K) U {0}. The run
+//              settles on a nearby member of the family.
+// A third, `automatic` (control/ddfc_auto_design.h), tries projected candidates on the
+// nonlinear closed loop. Every design computes eig(A_c) of eq. (25)-(26) directly and reports
+// it.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controllers/ddfc.h"
+#include "plugins/analysis/linearize.h"
+#include "plugins/analysis/periodic_orbit.h"
+#include "plugins/mujoco/chain.h"
+
+namespace gymsim {
+
+enum class DdfcDesignKind { paper, projected, automatic };
+enum class DdfcGains { poles, radial, lqr };
+const char* to_string(DdfcDesignKind kind);  // "paper", "projected", "auto"
+const char* to_string(DdfcGains gains);      // "poles", "radial", "lqr"
+
+// The design's settings (the scenario parameters ddfc.*).
+struct DdfcSettings {
+  DdfcDesignKind design = DdfcDesignKind::projected;  // design = projected
+  DdfcGains gains = DdfcGains::poles;                 // gains = poles: of the projected design
+  double mu = 1;                   // mu = 1: sign of the delayed difference, +1 or -1
+  double epsilon = 1;              // epsilon = 1: capture radius on |x(k) - x(k-1)|
+  double tau = 0.005;              // tau = 0.005: pulse length [s]
+  double u_max = 0;                // u_max = 0: input limit [N m] (0: none)
+  double lqr_q = 1, lqr_r = 1e-6;  // lqr_q = 1, lqr_r = 1e-6: LQR weights Q = q I, R = r I
+  double radius = 0.8;             // radius = 0.8: radial gains, modulus of the multipliers
+  Eigen::VectorXcd poles;          // poles = none: requested poles (none for lqr, radial)
+  double orbit_qd1 = 0;            // orbit_qd1 = 0: qd1 of the design orbit at the handstand
+  std::optional<Eigen::VectorXd> orbit_guess;  // orbit_guess = none: shooting start, qd2..qdn
+  bool force = false;                          // force = false: run a design whose A_c is not Schur
+};
+
+struct DdfcDesign {
+  DdfcSettings settings;
+  PeriodicOrbit orbit;
+  PoincareLinearization lin;  // A, B in the design's section coordinates
+  Eigen::MatrixXd A, B;       // what the gains are designed on
+  Eigen::MatrixXd K;          // the gain (u = K x in the design coordinates)
+  DdfcCompensator compensator;
+  Eigen::MatrixXd projection;         // y = mu * projection * (z(k) - z(k-1))
+  Eigen::VectorXcd spectrum;          // eig(A_c) of the design system
+  Eigen::VectorXcd spectrum_section;  // eig(A_c) on all section coordinates (projected: + family 1)
+  double spectral_radius = 0;
+  bool schur = false;
+  double family_eigenvalue = 0;    // projected: the eigenvalue split off
+  std::vector<std::string> notes;  // what was chosen and why
+
+  nlohmann::json to_json() const;
+};
+
+// The paper or projected design (settings.design = automatic is refused: ddfc_auto_design.h).
+// Throws std::invalid_argument / std::runtime_error with a one-line reason.
+DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,
+                       const DdfcSettings& settings);
+
+// A projected design with other gains on the same orbit and A, B (`base` must be projected):
+// settings.gains, radius, lqr_q, lqr_r, poles, mu, epsilon, u_max and force from `settings`.
+DdfcDesign with_gains(const DdfcDesign& base, const DdfcSettings& settings);
+
+}  // namespace gymsim

@@ -1,0 +1,106 @@
+#include "plugins/render/motion_sampler.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "plugins/base/field_error.h"
+
+namespace gymsim {
+namespace {
+
+void copy_step_state(const MotionStep& step, bool end, MotionState& out) {
+  out.t = end ? step.t1 : step.t0;
+  out.qpos = end ? step.qpos1 : step.qpos0;
+  out.qvel = end ? step.qvel1 : step.qvel0;
+  out.revolutions = end ? step.revolutions1 : step.revolutions0;
+}
+
+}  // namespace
+
+RunResult simulate_steps(const Scenario& scenario, Controller& controller, double duration,
+                         const std::function<void(const MotionStep&)>& on_step,
+                         const Progress& progress) {
+  // an observer that watches the steps and keeps nothing else
+  class StepWatcher final : public RunObserver {
+   public:
+    explicit StepWatcher(const std::function<void(const MotionStep&)>& f) : f_(f) {}
+    void step(const MotionStep& step) override { f_(step); }
+
+   private:
+    const std::function<void(const MotionStep&)>& f_;
+  } watcher(on_step);
+  RunSpec spec = scenario.run_spec();  // run.converge_tol as the scenario sets it
+  spec.settings.duration = duration;
+  spec.settings.log_dt = duration;  // no trajectory samples are kept
+  return run_closed_loop(spec, controller.law(), controller.observers({&watcher}), progress);
+}
+
+StepInterpolant::StepInterpolant(const Scenario& scenario)
+    : sim_(scenario.model.get(), [&] {
+        Section s = scenario.section();
+        s.enabled = false;  // a partial step never ends early on the section
+        return s;
+      }()) {}
+
+void StepInterpolant::state_at(const MotionStep& step, double t, MotionState& out) {
+  if (!(t >= step.t0 && t <= step.t1)) throw std::logic_error("state_at: t is outside the step");
+  if (t == step.t0 || t == step.t1) {
+    copy_step_state(step, t == step.t1, out);
+  } else {
+    sim_.set_state(step.t0, step.qpos0, step.qvel0);
+    sim_.set_ctrl(step.u);
+    if (sim_.step(t) == StepStatus::diverged) throw std::runtime_error(sim_.divergence());
+    out.t = t;
+    out.qpos = sim_.qpos();
+    out.qvel = sim_.qvel();
+    out.revolutions = step.revolutions0;
+  }
+  out.u = step.u;
+  // the crossing at t1 belongs to the state at t1 only
+  out.sections = step.sections - (step.crossed && t < step.t1 ? 1 : 0);
+  out.active = step.active;
+  out.last_hold = step.last_hold;
+  out.last_hold_t = step.last_hold_t;
+}
+
+RunResult simulate_at(const Scenario& scenario, Controller& controller, double duration,
+                      const std::vector<double>& times,
+                      const std::function<void(size_t, const MotionState&)>& at,
+                      const Progress& progress) {
+  for (size_t i = 0; i < times.size(); ++i) {
+    if (!(times[i] >= 0 && times[i] <= duration) || (i && times[i] < times[i - 1]))
+      throw std::invalid_argument("simulate_at: times must ascend within [0, duration]");
+  }
+  StepInterpolant interpolant(scenario);
+  MotionState state;
+  size_t next = 0;
+  // times at the start
+  for (; next < times.size() && times[next] <= 0; ++next) {
+    state.t = 0;
+    state.qpos = scenario.initial_qpos();
+    state.qvel = scenario.initial_qvel();
+    state.u = Eigen::VectorXd::Zero(scenario.model->nu);
+    at(next, state);
+  }
+  return simulate_steps(
+      scenario, controller, duration,
+      [&](const MotionStep& step) {
+        for (; next < times.size() && times[next] <= step.t1; ++next) {
+          interpolant.state_at(step, times[next], state);
+          at(next, state);
+        }
+      },
+      progress);
+}
+
+std::vector<double> frame_times(double from, double duration, int fps) {
+  if (fps <= 0) throw FieldError("fps", "must be positive");
+  const double eps = 1e-9;  // k / fps within a nanosecond of a bound counts as on it
+  const long k0 = static_cast<long>(std::ceil(from * fps - eps));
+  const long k1 = static_cast<long>(std::ceil(duration * fps - eps));
+  std::vector<double> t;
+  for (long k = std::max(0L, k0); k < k1; ++k) t.push_back(static_cast<double>(k) / fps);
+  return t;
+}
+
+}  // namespace gymsim

@@ -1,0 +1,217 @@
+#include "plugins/render/offscreen_renderer.h"
+
+#include <GL/osmesa.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "plugins/base/field_error.h"
+#include "plugins/render/video_encoder.h"
+
+namespace gymsim {
+namespace {
+
+constexpr int kMaxPoses = 64;  // poses one stick diagram may hold
+
+// the model copy the picture is drawn from: visual settings only, dynamics untouched
+ModelPtr picture_model(const mjModel* model, const RenderSettings& s) {
+  s.validate(model);
+  ModelPtr m = copy_model(model);
+  // the off-screen buffer is made the picture's size (no bigger than the model allows)
+  m->vis.global.offwidth = s.width;
+  m->vis.global.offheight = s.height;
+  m->vis.quality.offsamples = s.samples;
+  m->vis.quality.numslices = s.slices;
+  m->vis.quality.numstacks = std::max(4, s.slices * 16 / 28);
+  if (s.plain) m->vis.quality.shadowsize = 0;
+  return m;
+}
+
+// MuJoCo's font scale for a picture height: 150 % at 720 rows, in steps of 50
+int font_scale(int height) {
+  const int scale = 50 * static_cast<int>(std::lround(height / 720.0 * 3.0));
+  return std::clamp(scale, 50, 300);
+}
+
+}  // namespace
+
+void RenderSettings::validate(const mjModel* m) const {
+  validate_frame_size(width, height);
+  if (width > m->vis.global.offwidth || height > m->vis.global.offheight) {
+    throw FieldError("size", std::to_string(width) + "x" + std::to_string(height) +
+                                 " is larger than the model's off-screen buffer " +
+                                 std::to_string(m->vis.global.offwidth) + "x" +
+                                 std::to_string(m->vis.global.offheight) +
+                                 " (<visual><global offwidth/offheight>)");
+  }
+  if (samples < 0 || samples > 16) throw FieldError("samples", "must be in [0, 16]");
+  if (slices < 4 || slices > 100) throw FieldError("slices", "must be in [4, 100]");
+  if (!(margin >= 1)) throw FieldError("margin", "must be at least 1");
+}
+
+OsMesaContext::OsMesaContext(int width, int height)
+    : width_(width), height_(height), buffer_(static_cast<size_t>(4) * width * height) {
+  ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  if (!ctx_) throw std::runtime_error("cannot create an OSMesa context (OSMesaCreateContextExt)");
+  make_current();
+}
+
+OsMesaContext::~OsMesaContext() { OSMesaDestroyContext(ctx_); }
+
+void OsMesaContext::make_current() {
+  if (OSMesaGetCurrentContext() == ctx_) return;
+  if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_)) {
+    throw std::runtime_error("cannot make the OSMesa context current (OSMesaMakeCurrent)");
+  }
+}
+
+RenderContext::RenderContext(const mjModel* m, int fontscale) {
+  mjr_defaultContext(&con_);
+  mjr_makeContext(m, &con_, fontscale);  // failures go to MuJoCo's error handler
+}
+
+Scene::Scene(const mjModel* m, int maxgeom) {
+  mjv_defaultScene(&scn_);
+  mjv_makeScene(m, &scn_, maxgeom);
+}
+
+OffscreenRenderer::OffscreenRenderer(const mjModel* model, const ChainInfo& chain,
+                                     const RenderSettings& settings)
+    : settings_(settings),
+      m_(picture_model(model, settings)),
+      d_(make_data(m_.get())),
+      gl_(settings.width, settings.height),
+      con_(m_.get(), font_scale(settings.height)),
+      scn_(m_.get(), m_->ngeom * kMaxPoses + 16),
+      viewport_{0, 0, settings.width, settings.height},
+      reach_(chain.reach) {
+  mjrContext* con = con_.get();
+  mjr_setBuffer(mjFB_OFFSCREEN, con);
+  if (con->currentBuffer != mjFB_OFFSCREEN) {
+    throw std::runtime_error("the off-screen buffer is not available (mjr_setBuffer)");
+  }
+  if (con->offWidth < settings.width || con->offHeight < settings.height) {
+    throw std::runtime_error("the off-screen buffer is " + std::to_string(con->offWidth) + "x" +
+                             std::to_string(con->offHeight) + ", smaller than the picture");
+  }
+
+  mjv_defaultOption(&opt_);
+  mjvScene* scn = scn_.get();
+  if (settings.plain) {
+    scn->flags[mjRND_SHADOW] = 0;
+    scn->flags[mjRND_REFLECTION] = 0;
+    scn->flags[mjRND_SKYBOX] = 0;
+    scn->flags[mjRND_FOG] = 0;
+    scn->flags[mjRND_HAZE] = 0;
+  }
+
+  // the pivot: joint 1's anchor at the reference pose
+  mj_kinematics(m_.get(), d_.get());
+  mjv_defaultCamera(&cam_);
+  cam_.type = mjCAMERA_FREE;
+  for (int i = 0; i < 3; ++i) cam_.lookat[i] = d_->xanchor[i];
+  // side view: looking along +y (azimuth 90 deg), level; the circle of radius
+  // margin * reach around the pivot fits the narrower field of view
+  cam_.azimuth = 90;
+  cam_.elevation = 0;
+  const double half_fovy = 0.5 * m_->vis.global.fovy * M_PI / 180;
+  const double aspect = static_cast<double>(settings.width) / settings.height;
+  const double half_fovx = std::atan(std::tan(half_fovy) * aspect);
+  const double radius = settings.margin * std::max(reach_, 1e-3);
+  cam_.distance = radius / std::tan(std::min(half_fovy, half_fovx));
+}
+
+OffscreenRenderer::~OffscreenRenderer() {
+  // mjr_freeContext (in con_'s destructor) frees GL objects of this context
+  try {
+    gl_.make_current();
+  } catch (...) {
+  }
+}
+
+void OffscreenRenderer::pose(const Eigen::VectorXd& qpos) {
+  if (qpos.size() != m_->nq) throw std::invalid_argument("pose: qpos has the wrong size");
+  Eigen::Map<Eigen::VectorXd>(d_->qpos, m_->nq) = qpos;
+  mj_kinematics(m_.get(), d_.get());
+  mj_camlight(m_.get(), d_.get());
+}
+
+// a white wall behind the chain, lit past saturation: the plain background
+// (MuJoCo clears to black when there is no skybox)
+void OffscreenRenderer::add_background() {
+  mjvScene* scn = scn_.get();
+  if (!settings_.plain || scn->ngeom >= scn->maxgeom) return;
+  const double behind = 4 * reach_ + 1;
+  const double depth = cam_.distance + behind;
+  const double half = 2 * depth * std::tan(0.5 * m_->vis.global.fovy * M_PI / 180) *
+                      std::max(1.0, static_cast<double>(width()) / height());
+  const mjtNum size[3] = {half, 0.01, half};
+  const mjtNum pos[3] = {cam_.lookat[0], cam_.lookat[1] + behind, cam_.lookat[2]};
+  const float white[4] = {1, 1, 1, 1};
+  mjvGeom* g = scn->geoms + scn->ngeom++;
+  mjv_initGeom(g, mjGEOM_BOX, size, pos, nullptr, white);
+  g->category = mjCAT_DECOR;
+  g->emission = 1;
+  g->specular = 0;
+  g->shininess = 0;
+}
+
+void OffscreenRenderer::render_scene(const Overlay* overlay) {
+  add_background();
+  mjrContext* con = con_.get();
+  mjr_render(viewport_, scn_.get(), con);
+  if (overlay && settings_.overlay && !overlay->names.empty()) {
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport_, overlay->names.c_str(),
+                overlay->values.empty() ? nullptr : overlay->values.c_str(), con);
+  }
+}
+
+void OffscreenRenderer::draw(const Eigen::VectorXd& qpos, const Overlay& overlay) {
+  gl_.make_current();
+  pose(qpos);
+  mjv_updateScene(m_.get(), d_.get(), &opt_, nullptr, &cam_, mjCAT_ALL, scn_.get());
+  render_scene(&overlay);
+}
+
+void OffscreenRenderer::draw_poses(const std::vector<Eigen::VectorXd>& poses, double thin) {
+  if (poses.empty()) throw std::invalid_argument("draw_poses: no poses");
+  if (static_cast<int>(poses.size()) > kMaxPoses) {
+    throw std::invalid_argument("a stick diagram holds at most " + std::to_string(kMaxPoses) +
+                                " poses");
+  }
+  gl_.make_current();
+  mjvScene* scn = scn_.get();
+  const int n = static_cast<int>(poses.size());
+  for (int i = 0; i < n; ++i) {
+    pose(poses[i]);
+    const int first = scn->ngeom;
+    if (i == 0) {
+      mjv_updateScene(m_.get(), d_.get(), &opt_, nullptr, &cam_, mjCAT_ALL, scn);
+    } else {
+      mjv_addGeoms(m_.get(), d_.get(), &opt_, nullptr, mjCAT_DYNAMIC, scn);
+    }
+    // thin links and joints; the earliest poses fade towards the background
+    const float fade =
+        0.55f * static_cast<float>(n - 1 - i) / static_cast<float>(std::max(1, n - 1));
+    for (int g = i == 0 ? 0 : first; g < scn->ngeom; ++g) {
+      mjvGeom& geom = scn->geoms[g];
+      if (geom.category != mjCAT_DYNAMIC) continue;
+      geom.size[0] *= static_cast<float>(thin);
+      if (geom.type == mjGEOM_SPHERE) geom.size[1] = geom.size[2] = geom.size[0];
+      if (geom.type == mjGEOM_CAPSULE) geom.size[1] = geom.size[0];
+      for (int c = 0; c < 3; ++c) geom.rgba[c] += fade * (1 - geom.rgba[c]);
+    }
+  }
+  render_scene(nullptr);
+}
+
+void OffscreenRenderer::read(unsigned char* rgb) {
+  gl_.make_current();
+  mjr_readPixels(rgb, nullptr, viewport_, con_.get());
+  if (const int error = mjr_getError()) {
+    throw std::runtime_error("OpenGL error " + std::to_string(error) + " while rendering");
+  }
+}
+
+}  // namespace gymsim

@@ -1,0 +1,129 @@
+// Headless pictures of a chain with MuJoCo's own renderer: an OSMesa context
+// (no window, no display), MuJoCo's scene and its off-screen buffer.
+//
+//   qpos => mj_kinematics => mjv_updateScene => mjr_render (+ overlay) => mjr_readPixels
+//
+// The camera is fixed and framed from the robot's reach: a side view along +y
+// (the hinge axis is world -y, so positive angles turn counter-clockwise on
+// screen), centred on the bar, with the whole circle the chain can sweep in view.
+// The background is plain white; shadows, reflections, skybox, fog and haze are off.
+// The GL context is current on the thread that made the renderer: use it there only.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "plugins/mujoco/chain.h"
+#include "plugins/mujoco/mujoco_handles.h"
+
+struct osmesa_context;  // <GL/osmesa.h>'s OSMesaContext points to one
+
+namespace gymsim {
+
+struct RenderSettings {
+  int width = 1280;     // width = 1280: picture width [pixels], even, <= the model's offwidth
+  int height = 720;     // height = 720: picture height [pixels], even, <= offheight
+  int samples = 4;      // samples = 4: multisamples of the off-screen buffer (0: none)
+  int slices = 28;      // slices = 28: facets around capsules and spheres (MuJoCo's default)
+  bool overlay = true;  // overlay = true: draw the text block (time, revolutions, ...)
+  bool plain = true;    // plain = true: white background, no shadows/reflection/skybox/fog/haze
+  double margin = 1.2;  // margin = 1.2: framed radius / reach (room for links and joints)
+
+  // throws FieldError (`size`) for a size the model cannot render
+  void validate(const mjModel* m) const;
+};
+
+// The OSMesa context, current on the constructing thread, drawing into its own
+// RGBA buffer of the picture's size (MuJoCo renders into its off-screen FBO).
+class OsMesaContext {
+ public:
+  OsMesaContext(int width, int height);
+  ~OsMesaContext();
+  OsMesaContext(const OsMesaContext&) = delete;
+  OsMesaContext& operator=(const OsMesaContext&) = delete;
+  // binds the context to this thread (again, if another one was current)
+  void make_current();
+
+ private:
+  int width_, height_;
+  std::vector<unsigned char> buffer_;
+  osmesa_context* ctx_ = nullptr;
+};
+
+// mjr_makeContext / mjr_freeContext (needs the GL context current).
+class RenderContext {
+ public:
+  RenderContext(const mjModel* m, int fontscale);
+  ~RenderContext() { mjr_freeContext(&con_); }
+  RenderContext(const RenderContext&) = delete;
+  RenderContext& operator=(const RenderContext&) = delete;
+  mjrContext* get() { return &con_; }
+
+ private:
+  mjrContext con_;
+};
+
+// mjv_makeScene / mjv_freeScene.
+class Scene {
+ public:
+  Scene(const mjModel* m, int maxgeom);
+  ~Scene() { mjv_freeScene(&scn_); }
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+  mjvScene* get() { return &scn_; }
+
+ private:
+  mjvScene scn_;
+};
+
+// Two columns of text for the overlay block (top left): names and values, '\n' between lines.
+struct Overlay {
+  std::string names, values;
+};
+
+class OffscreenRenderer {
+ public:
+  // Copies the model (its visual settings are changed for the picture only).
+  // Throws std::invalid_argument for a bad size, std::runtime_error if OSMesa
+  // or the off-screen buffer cannot be had.
+  OffscreenRenderer(const mjModel* model, const ChainInfo& chain, const RenderSettings& settings);
+  ~OffscreenRenderer();
+  OffscreenRenderer(const OffscreenRenderer&) = delete;
+  OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+  // Draws the chain at qpos (and the overlay, if enabled) into the off-screen buffer.
+  void draw(const Eigen::VectorXd& qpos, const Overlay& overlay = {});
+  // Draws several poses into one picture (a multi-exposure stick diagram):
+  // links thinned by `thin`, poses listed first drawn lightest.
+  void draw_poses(const std::vector<Eigen::VectorXd>& poses, double thin = 0.5);
+  // Reads the last drawing: width * height * 3 bytes of RGB, bottom row first
+  // (OpenGL's order). Checks that the GL reported no error.
+  void read(unsigned char* rgb);
+
+  int width() const { return settings_.width; }
+  int height() const { return settings_.height; }
+  size_t frame_bytes() const { return static_cast<size_t>(3) * width() * height(); }
+  const RenderSettings& settings() const { return settings_; }
+
+ private:
+  void pose(const Eigen::VectorXd& qpos);
+  void add_background();
+  void render_scene(const Overlay* overlay);
+
+  RenderSettings settings_;
+  ModelPtr m_;  // own copy: visual settings for this picture
+  DataPtr d_;
+  OsMesaContext gl_;
+  RenderContext con_;
+  Scene scn_;
+  mjvOption opt_;
+  mjvCamera cam_;
+  mjrRect viewport_;
+  double reach_;
+};
+
+}  // namespace gymsim

@@ -1,0 +1,52 @@
+// Videos of a scenario's motion: an H.264 MP4 of frames at t = k / fps, and PNG snapshots.
+//
+// The motion is the closed loop of `gymsim run` (render/motion_sampler.h), drawn off-screen
+// (render/offscreen_renderer.h) and encoded on a thread of its own behind a queue of frames
+// (render/encoder_thread.h).
+#pragma once
+
+#include <limits>
+#include <string>
+
+#include "plugins/base/progress.h"
+#include "plugins/control/controller.h"
+#include "plugins/render/offscreen_renderer.h"
+#include "plugins/render/video_encoder.h"
+#include "plugins/scenario/scenario.h"
+#include "plugins/sim/closed_loop.h"
+
+namespace gymsim {
+
+struct RecordSettings {
+  double duration = 10;  // duration = 10: simulated time from t = 0 [s]
+  double from = 0;       // from = 0: time of the first frame [s]
+  int fps = 60;          // fps = 60: frames per second of simulated time
+  std::string video;     // video = "": the MP4 to write ("" for none)
+  std::string snapshot;  // snapshot = "": a PNG of one frame ("" for none)
+  double snapshot_time = std::numeric_limits<double>::quiet_NaN();  // [s]; NaN: `from`
+  RenderSettings render = fast_render();
+  EncoderSettings encoder = fast_encoder();
+  int queue = 4;  // queue = 4: frames between drawing and the encoder thread (0: no thread)
+
+  // The shipped speed settings (measured in tools/bench_render.cc): a stick picture needs no
+  // 4x multisampling or 28-facet capsules, and flat colours encode fast.
+  static RenderSettings fast_render();
+  static EncoderSettings fast_encoder();
+
+  void validate() const;  // throws FieldError
+};
+
+// the run's result (its wall_seconds: the whole job, encoding included) and the video's
+struct RecordResult : RunResult {
+  long frames = 0;          // frames written to the video
+  double ms_per_frame = 0;  // wall time per video frame [ms]
+  long long bytes = 0;      // size of the video file
+  std::string encoder;      // the H.264 encoder used (libx264)
+};
+
+// Renders the scenario's motion. Every output is written under NAME.partial and renamed when
+// complete; a bad path or setting throws before any simulation.
+RecordResult record(const Scenario& scenario, Controller& controller,
+                    const RecordSettings& settings, const Progress& progress = {});
+
+}  // namespace gymsim

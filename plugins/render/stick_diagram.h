@@ -1,0 +1,36 @@
+// The multi-exposure stick diagram of one period (paper 1, Fig. 5c, 6c, 8c) as a PNG.
+#pragma once
+
+#include <string>
+
+#include "plugins/base/progress.h"
+#include "plugins/control/controller.h"
+#include "plugins/render/offscreen_renderer.h"
+#include "plugins/scenario/scenario.h"
+#include "plugins/sim/closed_loop.h"
+
+namespace gymsim {
+
+struct StickSettings {
+  double duration =
+      10;             // duration = 10: simulated time; the last revolution before it is drawn [s]
+  int instants = 16;  // instants = 16: poses evenly spaced over that revolution
+  double thin = 0.5;  // thin = 0.5: link and joint radii relative to the video's
+  std::string path;   // path = "": the PNG to write
+  RenderSettings render;
+
+  void validate() const;  // throws FieldError
+};
+
+struct StickResult : RunResult {
+  double t_from = 0, t_to = 0;  // the revolution drawn: two successive section crossings [s]
+  int instants = 0;
+};
+
+// The chain at `instants` evenly spaced times of the last full revolution (between the last two
+// section crossings) within `duration`, the earliest palest. Throws std::runtime_error if the
+// run has fewer than two crossings.
+StickResult draw_stick(const Scenario& scenario, Controller& controller,
+                       const StickSettings& settings, const Progress& progress = {});
+
+}  // namespace gymsim

@@ -1,0 +1,62 @@
+// Named scenario parameters: `group.name` entries from an MJCF scenario's <custom> block and
+// from overrides "name=value", checked against one table of specs (name, kind, length, range,
+// default, units, meaning). The table is scenario/parameter_table.cc, whose defaults are those
+// of the settings structs the parameters fill.
+//
+// An unknown name, a value of the wrong length, out of range or not finite is an error
+// (std::invalid_argument) before any simulation starts.
+#pragma once
+
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gymsim {
+
+struct ParameterSpec {
+  enum class Kind { number, vector, text };
+  std::string name;
+  Kind kind = Kind::number;
+  std::string units;
+  std::string doc;
+  std::vector<double> default_value;  // number/vector; empty: derived from the model when unset
+  std::string default_text;           // text
+  int length = 1;                     // vector length; 0: set by the model (nq, nv, ...)
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool integer = false;
+  std::vector<std::string> choices;  // text: the allowed values
+};
+
+// Every parameter gymsim knows, in one table (scenario/parameter_table.cc).
+const std::vector<ParameterSpec>& parameter_specs();
+const ParameterSpec& parameter_spec(const std::string& name);  // throws on an unknown name
+
+class Parameters {
+ public:
+  // Parses and checks `value` for `name` (the `name.i` form sets one component
+  // of a vector that is already set). `lengths` gives model-dependent lengths.
+  void set(const std::string& name, const std::string& value);
+  void set_vector(const std::string& name, const std::vector<double>& value);
+  void set_length(const std::string& name, int length);  // for length-0 specs
+
+  bool is_set(const std::string& name) const;
+  double number(const std::string& name) const;  // value, else default; throws if neither
+  int integer(const std::string& name) const;
+  const std::vector<double>& vector(const std::string& name) const;
+  const std::string& text(const std::string& name) const;
+
+  // every set value and every default, for the summary's "settings"
+  nlohmann::json effective() const;
+
+ private:
+  void check(const ParameterSpec& spec, const std::vector<double>& v) const;
+  std::map<std::string, std::vector<double>> numbers_;
+  std::map<std::string, std::string> texts_;
+  std::map<std::string, int> lengths_;
+};
+
+}  // namespace gymsim

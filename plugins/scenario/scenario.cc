@@ -1,0 +1,113 @@
+#include "plugins/scenario/scenario.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "plugins/base/field_error.h"
+#include "plugins/scenario/parameter_table.h"
+
+namespace gymsim {
+namespace {
+
+std::string model_name(const mjModel* m, const int* adr, int i) {
+  return std::string(m->names + adr[i]);
+}
+
+void read_keyframe(const mjModel* m, Parameters& p) {
+  std::vector<double> qpos(m->qpos0, m->qpos0 + m->nq), qvel(m->nv, 0.0);
+  const int key = mj_name2id(m, mjOBJ_KEY, "initial");
+  if (key >= 0) {
+    qpos.assign(m->key_qpos + key * m->nq, m->key_qpos + (key + 1) * m->nq);
+    qvel.assign(m->key_qvel + key * m->nv, m->key_qvel + (key + 1) * m->nv);
+  }
+  p.set_length("initial.qpos", m->nq);
+  p.set_length("initial.qvel", m->nv);
+  p.set_vector("initial.qpos", qpos);
+  p.set_vector("initial.qvel", qvel);
+}
+
+void read_custom(const mjModel* m, Parameters& p, const std::string& path) {
+  try {
+    for (int i = 0; i < m->nnumeric; ++i) {
+      const std::string name = model_name(m, m->name_numericadr, i);
+      const mjtNum* data = m->numeric_data + m->numeric_adr[i];
+      p.set_vector(name, std::vector<double>(data, data + m->numeric_size[i]));
+    }
+    for (int i = 0; i < m->ntext; ++i) {
+      const std::string name = model_name(m, m->name_textadr, i);
+      p.set(name, std::string(m->text_data + m->text_adr[i]));
+    }
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+Eigen::VectorXd Scenario::initial_qpos() const {
+  const auto& v = params.vector("initial.qpos");
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+Eigen::VectorXd Scenario::initial_qvel() const {
+  const auto& v = params.vector("initial.qvel");
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+ControllerKind Scenario::controller() const { return read_controller_kind(params); }
+
+Section Scenario::section() const {
+  const Section s = read_section(params, chain.top_angle);
+  s.validate(chain.n);
+  return s;
+}
+
+ClosedLoopSettings Scenario::settings() const { return read_closed_loop(params); }
+
+RunSpec Scenario::run_spec() const {
+  return {model.get(), section(), initial_qpos(), initial_qvel(), settings()};
+}
+
+Scenario load_robot(const std::string& path) {
+  Scenario s;
+  s.path = path;
+  s.name = std::filesystem::path(path).stem().string();
+  s.model = load_model(path);
+  try {
+    s.chain = inspect_chain(s.model.get());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+  read_keyframe(s.model.get(), s.params);
+  s.params.set_length("ddfc.orbit_guess", s.chain.n - 1);
+  return s;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  Scenario s = load_robot(path);
+  read_custom(s.model.get(), s.params, path);
+  apply_overrides(s, overrides);
+  return s;
+}
+
+void apply_overrides(Scenario& s, const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw FieldError("overrides", "expects name=value, got '" + o + "'");
+    s.params.set(o.substr(0, eq), o.substr(eq + 1));
+  }
+  s.section();  // validates the section parameters against the model
+}
+
+Scenario Scenario::copy() const {
+  Scenario s;
+  s.path = path;
+  s.name = name;
+  s.model = copy_model(model.get());
+  s.chain = chain;
+  s.params = params;
+  return s;
+}
+
+}  // namespace gymsim

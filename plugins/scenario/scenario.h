@@ -1,0 +1,49 @@
+// A scenario: an MJCF file that <include>s a robot, adds the keyframe named `initial` (the
+// initial state) and <custom> parameters (<numeric>/<text> entries named as in
+// scenario/parameter_table.cc). An override "name=value" replaces any of them.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "plugins/control/controller.h"
+#include "plugins/mujoco/chain.h"
+#include "plugins/mujoco/mujoco_handles.h"
+#include "plugins/scenario/parameters.h"
+#include "plugins/sim/closed_loop.h"
+#include "plugins/sim/simulator.h"
+
+namespace gymsim {
+
+struct Scenario {
+  std::string path;
+  std::string name;  // the file's stem
+  ModelPtr model;
+  ChainInfo chain;
+  Parameters params;  // custom entries, then overrides; checked
+
+  Eigen::VectorXd initial_qpos() const;
+  Eigen::VectorXd initial_qvel() const;
+  ControllerKind controller() const;    // `controller`
+  Section section() const;              // section.*, checked against the model
+  ClosedLoopSettings settings() const;  // run.*
+  RunSpec run_spec() const;             // the model, section, initial state and run.*
+  // an independent copy (its own mjModel), for a run with other overrides
+  Scenario copy() const;
+};
+
+// Loads, checks the robot, reads the keyframe `initial` (the model's reference
+// pose and zero velocity if there is none) and the custom parameters, then
+// applies `overrides` ("name=value" each). Throws std::runtime_error or
+// std::invalid_argument with a one-line message.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Applies "name=value" overrides to a loaded scenario (as load_scenario does); a malformed
+// one is a FieldError of the field "overrides".
+void apply_overrides(Scenario& scenario, const std::vector<std::string>& overrides);
+
+// Loads a bare robot file (no parameters needed) and checks it is a chain.
+Scenario load_robot(const std::string& path);
+
+}  // namespace gymsim

@@ -1,0 +1,45 @@
+#include "plugins/scenario/scenario_run.h"
+
+#include "plugins/base/json_output.h"
+#include "plugins/scenario/controller_factory.h"
+
+namespace gymsim {
+
+RunResult run_scenario(const Scenario& scenario, Controller& controller, const Observers& observers,
+                       const Progress& progress) {
+  return run_closed_loop(scenario.run_spec(), controller.law(), controller.observers(observers),
+                         progress);
+}
+
+RunResult run_scenario(const Scenario& scenario, const Observers& observers,
+                       const Progress& progress) {
+  Controller controller = make_controller(scenario);
+  return run_scenario(scenario, controller, observers, progress);
+}
+
+nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
+  nlohmann::json j;
+  j["scenario"] = scenario.name;
+  j["model"] = scenario.path;
+  j["controller"] = to_string(scenario.controller());
+  j["status"] = to_string(r.status);
+  if (!r.message.empty()) j["message"] = r.message;
+  j["duration"] = r.t_end;
+  j["sections"] = r.sections;
+  j["revolutions"] = r.revolutions;
+  j["converged"] = r.converged;
+  j["fixed_point"] = r.fixed_point.size() ? vector_json(r.fixed_point) : nlohmann::json(nullptr);
+  j["final_state"] = vector_json(r.final_state);
+  j["step_norm"] = number_or_null(r.step_norm);
+  j["time_to_converge"] =
+      r.t_converged >= 0 ? nlohmann::json(r.t_converged) : nlohmann::json(nullptr);
+  j["max_abs_u"] = r.max_abs_u;
+  j["energy_start"] = r.energy_start;
+  j["energy_end"] = r.energy_end;
+  j["wall_seconds"] = r.wall_seconds;
+  if (!r.controller.empty()) j["controller_summary"] = r.controller;
+  j["settings"] = scenario.params.effective();
+  return j;
+}
+
+}  // namespace gymsim

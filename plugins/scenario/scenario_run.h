@@ -1,0 +1,27 @@
+// A scenario's run: its controller closing the loop from its initial state for run.duration,
+// and the summary.json the run reports.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "plugins/base/progress.h"
+#include "plugins/control/controller.h"
+#include "plugins/scenario/scenario.h"
+#include "plugins/sim/closed_loop.h"
+
+namespace gymsim {
+
+// With a controller made beforehand (make_controller(scenario), used for this run only).
+RunResult run_scenario(const Scenario& scenario, Controller& controller,
+                       const Observers& observers = {}, const Progress& progress = {});
+// With the scenario's own controller, made first.
+RunResult run_scenario(const Scenario& scenario, const Observers& observers = {},
+                       const Progress& progress = {});
+
+// The summary.json object: scenario, model, controller, status, message, duration, sections,
+// revolutions, converged, fixed_point, final_state, step_norm, time_to_converge, max_abs_u,
+// energy_start, energy_end, wall_seconds, controller_summary (the law's keys) and settings
+// (every parameter's effective value).
+nlohmann::json summary_json(const Scenario& scenario, const RunResult& result);
+
+}  // namespace gymsim

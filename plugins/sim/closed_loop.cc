@@ -1,0 +1,218 @@
+#include "plugins/sim/closed_loop.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace gymsim {
+
+const char* to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::ok:
+      return "ok";
+    case RunStatus::diverged:
+      return "diverged";
+    case RunStatus::stopped:
+      return "stopped";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double largest(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+// One run of the loop. The state a run carries from step to step (the held input, the end of
+// the hold, the last section state, the next sample time) lives here, in one place.
+class Loop {
+ public:
+  Loop(const RunSpec& spec, ControlLaw law, const Observers& observers)
+      : spec_(spec), law_(law), observers_(observers), sim_(spec.model, spec.section) {}
+
+  RunResult run(const Progress& progress);
+
+ private:
+  bool sample_step_law(StepLaw& law);  // false: the run ends before the step
+  void watch_start();
+  void watch_end(StepStatus status);
+  void end_hold();
+  bool cross();  // true: the run ends (converged, when asked to stop there)
+  void log_sample(bool force);
+  void finish();
+
+  const RunSpec& spec_;
+  ControlLaw law_;
+  const Observers& observers_;
+  Simulator sim_;
+  RunResult r_;
+  Eigen::VectorXd u_;         // the input held now [N m]
+  double hold_until_ = kInf;  // the end of the section law's pulse [s]
+  Eigen::VectorXd previous_;  // the last section state (q, qd)
+  double next_log_ = 0;       // the next trajectory sample [s]
+  MotionStep step_;
+  StepCommand command_;
+};
+
+RunResult Loop::run(const Progress& progress) {
+  using Clock = std::chrono::steady_clock;
+  const auto wall_start = Clock::now();
+  ProgressClock report;
+  sim_.set_state(0.0, spec_.qpos0, spec_.qvel0);
+  auto* section_law = std::get_if<SectionLaw*>(&law_);
+  const std::vector<std::string> names =
+      section_law ? (*section_law)->log_names() : std::vector<std::string>{};
+  for (RunObserver* o : observers_) o->begin(names);
+  r_.energy_start = sim_.energy();
+  u_ = Eigen::VectorXd::Zero(spec_.model->nu);
+  log_sample(true);
+
+  const double duration = spec_.settings.duration;
+  while (sim_.time() < duration) {
+    if (auto* step_law = std::get_if<StepLaw*>(&law_)) {
+      if (!sample_step_law(**step_law)) break;
+    }
+    watch_start();
+    const StepStatus status = sim_.step(std::min(duration, hold_until_));
+    if (status == StepStatus::diverged) {
+      r_.status = RunStatus::diverged;
+      r_.message = sim_.divergence();
+      break;
+    }
+    watch_end(status);
+    end_hold();
+    if (status == StepStatus::crossed) {
+      if (cross()) break;
+    } else {
+      log_sample(false);
+    }
+    if (progress && report.due()) progress(sim_.time(), duration, r_.sections);
+  }
+  finish();
+  r_.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  return r_;
+}
+
+// the law is committed between steps and its input held over the step
+bool Loop::sample_step_law(StepLaw& law) {
+  const mjData* stages = sim_.begin_step();
+  if (!stages) {
+    r_.status = RunStatus::diverged;
+    r_.message = sim_.divergence();
+    return false;
+  }
+  const StepState state{sim_.time(), sim_.qpos(), sim_.qvel(), *stages};
+  law.at_step(state, command_);
+  for (RunObserver* o : observers_) o->law_output(state, command_);
+  if (!command_.stop.empty()) {
+    r_.status = RunStatus::stopped;
+    r_.message = command_.stop;
+    return false;
+  }
+  sim_.set_ctrl(command_.u);
+  u_ = command_.u;
+  r_.max_abs_u = std::max(r_.max_abs_u, largest(u_));
+  step_.active = largest(u_) > 0;
+  return true;
+}
+
+void Loop::watch_start() {
+  step_.t0 = sim_.time();
+  step_.qpos0 = sim_.qpos();
+  step_.qvel0 = sim_.qvel();
+  step_.revolutions0 = sim_.revolutions();
+  step_.u = u_;
+}
+
+void Loop::watch_end(StepStatus status) {
+  step_.t1 = sim_.time();
+  step_.qpos1 = sim_.qpos();
+  step_.qvel1 = sim_.qvel();
+  step_.revolutions1 = sim_.revolutions();
+  step_.crossed = status == StepStatus::crossed;
+  step_.sections = r_.sections + (step_.crossed ? 1 : 0);
+  for (RunObserver* o : observers_) o->step(step_);
+}
+
+// a pulse ends exactly here: zero input from now on
+void Loop::end_hold() {
+  if (sim_.time() < hold_until_) return;
+  u_.setZero();
+  sim_.set_ctrl(u_);
+  hold_until_ = kInf;
+}
+
+bool Loop::cross() {
+  const Crossing& x = sim_.last_crossing();
+  SectionRecord rec;
+  rec.k = ++r_.sections;
+  rec.t = x.t;
+  rec.qpos = x.qpos;
+  rec.qvel = x.qvel;
+  Eigen::VectorXd state(x.qpos.size() + x.qvel.size());
+  state << x.qpos, x.qvel;
+  rec.step_norm = previous_.size() ? (state - previous_).norm() : kNaN;
+  previous_ = state;
+  // a section law commits its pulse; without one the input goes on as it is
+  auto* section_law = std::get_if<SectionLaw*>(&law_);
+  Pulse pulse;
+  if (section_law) {
+    pulse = (*section_law)->at_section(rec.k, x);
+  } else {
+    pulse.u = u_;
+  }
+  u_ = pulse.u;
+  sim_.set_ctrl(u_);
+  hold_until_ = x.t + pulse.duration;
+  step_.active = pulse.active;
+  if (largest(u_) > 0) {
+    step_.last_hold = u_;
+    step_.last_hold_t = sim_.time();
+  }
+  rec.u = u_;
+  rec.active = pulse.active;
+  rec.saturated = pulse.saturated;
+  rec.log = std::move(pulse.log);
+  r_.max_abs_u = std::max(r_.max_abs_u, largest(u_));
+  r_.step_norm = rec.step_norm;
+  if (!(rec.step_norm < spec_.settings.converge_tol)) {
+    r_.t_converged = -1;
+  } else if (!(r_.t_converged >= 0)) {
+    r_.t_converged = rec.t;
+  }
+  r_.fixed_point = state;
+  for (RunObserver* o : observers_) o->section(rec);
+  log_sample(true);
+  return spec_.settings.stop_when_converged && r_.t_converged >= 0;
+}
+
+void Loop::log_sample(bool force) {
+  if (!force && sim_.time() + 1e-12 < next_log_) return;
+  if (!observers_.empty()) {
+    const Eigen::VectorXd qpos = sim_.qpos(), qvel = sim_.qvel();
+    for (RunObserver* o : observers_) o->sample(sim_.time(), qpos, qvel, u_, sim_.revolutions());
+  }
+  const double log_dt = spec_.settings.log_dt;
+  next_log_ = log_dt > 0 ? (std::floor(sim_.time() / log_dt + 1e-9) + 1) * log_dt : sim_.time();
+}
+
+void Loop::finish() {
+  r_.t_end = sim_.time();
+  r_.revolutions = sim_.revolutions();
+  r_.energy_end = sim_.energy();
+  r_.converged = r_.status == RunStatus::ok && std::isfinite(r_.step_norm) &&
+                 r_.step_norm < spec_.settings.converge_tol;
+  r_.final_state.resize(2 * spec_.model->nq);
+  r_.final_state << sim_.qpos(), sim_.qvel();
+  for (RunObserver* o : observers_) o->end(r_);
+}
+
+}  // namespace
+
+RunResult run_closed_loop(const RunSpec& spec, ControlLaw law, const Observers& observers,
+                          const Progress& progress) {
+  return Loop(spec, law, observers).run(progress);
+}
+
+}  // namespace gymsim

@@ -1,0 +1,75 @@
+// The two kinds of control law the closed loop (sim/closed_loop.h) runs.
+//
+// A SectionLaw acts at located Poincaré-section crossings (DDFC, paper 1, eq. 23-24). At
+// crossing k the loop hands it the located state, between steps and never inside an RK4 stage;
+// the law commits its discrete update and answers with a Pulse, which the loop holds from the
+// crossing for pulse.duration, ending the hold exactly on a fractional step, then holds zero.
+//
+// A StepLaw is sampled once per step (composite control, paper 2). The loop hands it the state
+// at the start of each step together with MuJoCo's position and velocity stages computed there
+// (Simulator::begin_step), and holds its input over that step: a zero-order hold at the
+// model's timestep.
+//
+// A law answers with what it commands and what it saw. Statistics over a run (summary keys,
+// the law's own convergence criterion, settle times) are kept by observers of the loop
+// (RunObserver), never inside the law.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "plugins/sim/simulator.h"
+
+namespace gymsim {
+
+// What a section law commits at a crossing.
+struct Pulse {
+  Eigen::VectorXd u;                                          // actuator inputs (nu) [N m]
+  double duration = std::numeric_limits<double>::infinity();  // hold from the crossing [s]
+  bool active = false;                                        // the law acted at this crossing
+  bool saturated = false;                                     // an input was clipped to its limit
+  Eigen::VectorXd log;  // the law's extra sections.csv columns (SectionLaw::log_names())
+};
+
+class SectionLaw {
+ public:
+  virtual ~SectionLaw() = default;
+  // the names of the extra sections.csv columns that Pulse::log fills
+  virtual std::vector<std::string> log_names() const { return {}; }
+  // crossing k (1 for the first) at the located state x: the law's discrete update
+  virtual Pulse at_section(long k, const Crossing& x) = 0;
+};
+
+// What a step law sees: the state at the start of the step and MuJoCo's position and velocity
+// stages computed there, which the step then goes on from, so a law's mass matrix, bias
+// forces, ... cost no MuJoCo pass of its own. Only those stages are current in `stages` (not
+// qacc, actuator forces or ctrl).
+struct StepState {
+  double t;
+  Eigen::Map<const Eigen::VectorXd> qpos, qvel;
+  const mjData& stages;
+};
+
+// What a step law answers; the law sizes the vectors, the loop reuses them from step to step.
+struct StepCommand {
+  Eigen::VectorXd u;    // the input held over the step (nu) [N m]
+  std::string stop;     // not empty: the law asks the loop to stop before this step, and why
+  Eigen::VectorXd log;  // what the law saw, for the observers that report on it
+};
+
+class StepLaw {
+ public:
+  virtual ~StepLaw() = default;
+  // the command for the step that starts at `state`
+  virtual void at_step(const StepState& state, StepCommand& out) = 0;
+};
+
+// The law a run closes the loop with: none (free motion, zero input), or one of the two kinds.
+using ControlLaw = std::variant<std::monostate, SectionLaw*, StepLaw*>;
+
+}  // namespace gymsim

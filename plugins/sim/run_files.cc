@@ -1,0 +1,81 @@
+#include "plugins/sim/run_files.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace gymsim {
+namespace {
+
+std::string header(const char* first, int n, int nu) {
+  std::string h = first;
+  for (int i = 1; i <= n; ++i) h += fmt::format(",q{}", i);
+  for (int i = 1; i <= n; ++i) h += fmt::format(",qd{}", i);
+  for (int i = n - nu + 1; i <= n; ++i) h += fmt::format(",u{}", i);
+  return h;
+}
+
+void append(std::string& line, const Eigen::VectorXd& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) fmt::format_to(std::back_inserter(line), ",{}", v[i]);
+}
+
+}  // namespace
+
+RunFiles::RunFiles(const std::string& dir, int n, int nu) : dir_(dir), n_(n), nu_(nu) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir_ + ": " + ec.message());
+  trajectory_ = std::make_unique<AtomicFile>(dir_ + "/trajectory.csv");
+  sections_ = std::make_unique<AtomicFile>(dir_ + "/sections.csv");
+}
+
+void RunFiles::begin(const std::vector<std::string>& section_log_names) {
+  trajectory_->write(header("t", n_, nu_) + ",revolutions\n");
+  std::string extra;
+  for (const std::string& name : section_log_names) extra += "," + name;
+  sections_->write(header("k,t", n_, nu_) + ",step_norm,active" + extra + "\n");
+}
+
+void RunFiles::sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
+                      const Eigen::VectorXd& u, long revolutions) {
+  line_.clear();
+  fmt::format_to(std::back_inserter(line_), "{}", t);
+  append(line_, qpos);
+  append(line_, qvel);
+  append(line_, u);
+  fmt::format_to(std::back_inserter(line_), ",{}\n", revolutions);
+  trajectory_->write(line_);
+}
+
+void RunFiles::section(const SectionRecord& r) {
+  line_.clear();
+  fmt::format_to(std::back_inserter(line_), "{},{}", r.k, r.t);
+  append(line_, r.qpos);
+  append(line_, r.qvel);
+  append(line_, r.u);
+  if (std::isfinite(r.step_norm)) {
+    fmt::format_to(std::back_inserter(line_), ",{},{}", r.step_norm, r.active ? 1 : 0);
+  } else {
+    fmt::format_to(std::back_inserter(line_), ",,{}", r.active ? 1 : 0);
+  }
+  for (Eigen::Index i = 0; i < r.log.size(); ++i) {
+    if (std::isfinite(r.log[i])) {
+      fmt::format_to(std::back_inserter(line_), ",{}", r.log[i]);
+    } else {
+      line_ += ",";
+    }
+  }
+  line_ += "\n";
+  sections_->write(line_);
+}
+
+void RunFiles::commit(const nlohmann::json& summary) {
+  trajectory_->commit();
+  sections_->commit();
+  AtomicFile s(dir_ + "/summary.json");
+  s.write(summary.dump(2) + "\n");
+  s.commit();
+}
+
+}  // namespace gymsim

@@ -1,0 +1,35 @@
+// The files of a run directory: trajectory.csv, sections.csv, summary.json, each written
+// under a temporary name and renamed into place only when complete (base/atomic_file.h).
+// RunFiles observes the closed loop (sim/closed_loop.h) and writes the CSVs as it goes.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "plugins/base/atomic_file.h"
+#include "plugins/sim/closed_loop.h"
+
+namespace gymsim {
+
+class RunFiles final : public RunObserver {
+ public:
+  // Creates DIR if needed; throws std::runtime_error if it cannot write there.
+  RunFiles(const std::string& dir, int n, int nu);
+
+  void begin(const std::vector<std::string>& section_log_names) override;
+  void sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
+              const Eigen::VectorXd& u, long revolutions) override;
+  void section(const SectionRecord& record) override;
+
+  // Renames the CSVs into place and writes summary.json.
+  void commit(const nlohmann::json& summary);
+
+ private:
+  std::string dir_;
+  int n_, nu_;
+  std::unique_ptr<AtomicFile> trajectory_, sections_;
+  std::string line_;
+};
+
+}  // namespace gymsim

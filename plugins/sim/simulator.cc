@@ -1,0 +1,235 @@
+#include "plugins/sim/simulator.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace gymsim {
+namespace {
+
+constexpr double kTwoPi = 2 * M_PI;
+// The located state is accepted when it lies this close past the section
+// (a few ulp of pi; the root finder gets there in 2-4 re-integrations).
+constexpr double kSectionTolerance = 1e-14;
+constexpr int kMaxLocateIterations = 60;
+
+// the copy k of the section (at level + 2 pi k) last passed in direction s:
+// floor((q - level) / 2 pi) going up, ceil going down; a state exactly on a
+// copy counts as having passed it
+long section_index(double q, double level, int s) {
+  return s * static_cast<long>(std::floor(s * (q - level) / kTwoPi));
+}
+
+int warning_count(const mjData* d) {
+  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number +
+         d->warning[mjWARN_BADCTRL].number + d->warning[mjWARN_BADQACC].number;
+}
+
+}  // namespace
+
+void Section::validate(int n) const {
+  if (joint < 0 || joint >= n)
+    throw std::invalid_argument("section.joint must be in [0, " + std::to_string(n - 1) + "]");
+  if (!std::isfinite(level)) throw std::invalid_argument("section.level must be finite");
+  if (direction != 1 && direction != -1)
+    throw std::invalid_argument("section.direction must be +1 or -1");
+}
+
+Simulator::Simulator(const mjModel* model, const Section& section)
+    : m_(copy_model(model)),
+      d_(make_data(m_.get())),
+      section_(section),
+      dt_(model->opt.timestep),
+      u_hold_(Eigen::VectorXd::Zero(model->nu)) {
+  install_mujoco_handlers();
+  if (section_.enabled) section_.validate(m_->nq);
+  if (m_->nq != m_->nv)
+    throw std::invalid_argument("Simulator: the model must have nq == nv (hinges only)");
+  // the committed held input at every stage (zero-order hold)
+  binding_ = std::make_unique<ControlBinding>(
+      d_.get(), [this](double, const mjtNum*, const mjtNum*, mjtNum* ctrl) {
+        Eigen::Map<Eigen::VectorXd>(ctrl, m_->nu) = u_hold_;
+      });
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::set_state(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel) {
+  if (qpos.size() != m_->nq || qvel.size() != m_->nv) {
+    throw std::invalid_argument("state has " + std::to_string(qpos.size()) + "+" +
+                                std::to_string(qvel.size()) + " entries, the model needs " +
+                                std::to_string(m_->nq) + "+" + std::to_string(m_->nv));
+  }
+  if (!std::isfinite(t) || !qpos.allFinite() || !qvel.allFinite()) {
+    throw std::invalid_argument("state has a non-finite entry");
+  }
+  mj_resetData(m_.get(), d_.get());
+  begun_ = false;
+  d_->time = t;
+  Eigen::Map<Eigen::VectorXd>(d_->qpos, m_->nq) = qpos;
+  Eigen::Map<Eigen::VectorXd>(d_->qvel, m_->nv) = qvel;
+  revolutions_ = 0;
+  divergence_.clear();
+}
+
+void Simulator::set_ctrl(const Eigen::VectorXd& u) {
+  if (u.size() != m_->nu) throw std::invalid_argument("ctrl has the wrong size");
+  if (!u.allFinite()) throw std::invalid_argument("ctrl has a non-finite entry");
+  u_hold_ = u;
+}
+
+void Simulator::save(Saved& s) const {
+  s.t = d_->time;
+  s.qpos = qpos();
+  s.qvel = qvel();
+}
+
+void Simulator::restore(const Saved& s) {
+  begun_ = false;
+  d_->time = s.t;
+  Eigen::Map<Eigen::VectorXd>(d_->qpos, m_->nq) = s.qpos;
+  Eigen::Map<Eigen::VectorXd>(d_->qvel, m_->nv) = s.qvel;
+}
+
+const mjData* Simulator::begin_step() {
+  begun_ = false;
+  const int warnings = warning_count(d_.get());
+  save(pre_);
+  mj_step1(m_.get(), d_.get());
+  if (warning_count(d_.get()) != warnings) {  // mj_checkPos / mj_checkVel reset the data
+    divergence_ = "the state became too large at t = " + std::to_string(pre_.t) +
+                  " (MuJoCo: " + last_mujoco_warning() + ")";
+    restore(pre_);
+    return nullptr;
+  }
+  begun_ = true;
+  begun_warnings_ = warnings;
+  return d_.get();
+}
+
+void Simulator::finish_step() {
+  // mj_step = checks, mj_forward, checkAcc, integrator; mj_forward = position and velocity
+  // stages (mj_step1), the control callback, actuation, acceleration, constraints. mj_step2
+  // does the rest but integrates by Euler only, so RK4 is finished here by hand.
+  if (mjcb_control) mjcb_control(m_.get(), d_.get());  // the input committed after begin_step
+  if (m_->opt.integrator != mjINT_RK4) {
+    mj_step2(m_.get(), d_.get());
+    return;
+  }
+  mj_fwdActuation(m_.get(), d_.get());
+  mj_fwdAcceleration(m_.get(), d_.get());
+  mj_fwdConstraint(m_.get(), d_.get());
+  mj_sensorAcc(m_.get(), d_.get());
+  mj_checkAcc(m_.get(), d_.get());
+  mj_RungeKutta(m_.get(), d_.get(), 4);
+}
+
+bool Simulator::advance(double h) {
+  const bool begun = begun_ && h == dt_;
+  const int warnings = begun_ ? begun_warnings_ : warning_count(d_.get());
+  begun_ = false;
+  m_->opt.timestep = h;
+  if (begun) {
+    finish_step();
+  } else {
+    mj_step(m_.get(), d_.get());
+  }
+  m_->opt.timestep = dt_;
+  // MuJoCo resets the data (and warns) when the state or acceleration goes bad
+  if (warning_count(d_.get()) != warnings) {
+    divergence_ = "the state became non-finite or too large at t = " + std::to_string(d_->time) +
+                  " (MuJoCo: " + last_mujoco_warning() + ")";
+    return false;
+  }
+  if (!qpos().allFinite() || !qvel().allFinite()) {
+    divergence_ = "the state became non-finite at t = " + std::to_string(d_->time);
+    return false;
+  }
+  return true;
+}
+
+StepStatus Simulator::step(double t_limit) {
+  const double h = std::min(dt_, t_limit - d_->time);
+  if (!(h > 0))
+    throw std::invalid_argument("Simulator::step: t_limit is not after the current time");
+  const bool limited = h < dt_;
+  if (!begun_) save(pre_);  // begin_step() saved this very state
+  last_h_ = h;
+  if (!advance(h)) {
+    restore(pre_);
+    return StepStatus::diverged;
+  }
+  auto end_on_limit = [&] {
+    if (limited) d_->time = t_limit;  // t + (t_limit - t) may miss t_limit by an ulp
+    return StepStatus::ok;
+  };
+  if (!section_.enabled) return end_on_limit();
+
+  const int j = section_.joint;
+  const int s = section_.direction;
+  const long k_pre = section_index(pre_.qpos[j], section_.level, s);
+  const long k = section_index(d_->qpos[j], section_.level, s);
+  if (s * (k - k_pre) <= 0) return end_on_limit();
+  locate(pre_, h, section_.level + kTwoPi * static_cast<double>(k));
+  if (!divergence_.empty()) return StepStatus::diverged;
+
+  // reduce the section joint to the level: the crossing is the new origin
+  double& q = d_->qpos[j];
+  const double past = s * (q - (section_.level + kTwoPi * static_cast<double>(k)));
+  q = section_.level + s * past;
+  revolutions_ += k;
+  crossing_.t = d_->time;
+  crossing_.qpos = qpos();
+  crossing_.qvel = qvel();
+  crossing_.residual = past;
+  return StepStatus::crossed;
+}
+
+// Finds h* in (0, h] with q_j(pre + h*) on the section: regula falsi to start,
+// then Newton with dq_j/dh ~ qvel_j, safeguarded by the bracket (bisection when
+// a Newton step leaves it). Ends on the far side of the section (phi >= 0), so the
+// next step cannot count the same crossing twice.
+void Simulator::locate(const Saved& pre, double h, double target) {
+  const int j = section_.joint;
+  const int s = section_.direction;
+  auto phi_now = [&] { return s * (d_->qpos[j] - target); };
+  double lo = 0, hi = h;
+  double phi_lo = s * (pre.qpos[j] - target);  // < 0
+  double phi_hi = phi_now();                   // >= 0, state at hi is in d_
+  save(trial_);                                // best state on the far side so far
+  trial_.h = h;
+  double x = lo + (hi - lo) * (-phi_lo) / (phi_hi - phi_lo);
+  int it = 0;
+  for (; it < kMaxLocateIterations && phi_hi > kSectionTolerance; ++it) {
+    if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+    restore(pre);
+    if (!advance(x)) return;
+    const double phi = phi_now();
+    if (phi >= 0) {
+      hi = x;
+      phi_hi = phi;
+      save(trial_);
+      trial_.h = x;
+    } else {
+      lo = x;
+      phi_lo = phi;
+    }
+    if (hi - lo <= 4 * std::numeric_limits<double>::epsilon() * h) break;
+    const double v = s * d_->qvel[j];
+    x = v > 0 ? x - phi / v : 0.5 * (lo + hi);
+  }
+  restore(trial_);
+  last_h_ = trial_.h;
+  crossing_.iterations = it;
+}
+
+double Simulator::energy() {
+  // MuJoCo fills d->energy only with the energy flag on; set it just for this call
+  const int flags = m_->opt.enableflags;
+  m_->opt.enableflags |= mjENBL_ENERGY;
+  begun_ = false;
+  mj_forward(m_.get(), d_.get());
+  m_->opt.enableflags = flags;
+  return d_->energy[0] + d_->energy[1];
+}
+
+}  // namespace gymsim

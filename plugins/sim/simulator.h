@@ -1,0 +1,129 @@
+// The event-exact simulation loop: RK4 steps of the model's timestep, each
+// checked for a crossing of the Poincaré section, which is then located to
+// machine precision by re-integrating a fractional step from the saved
+// pre-step state (root finding on the step length, not the nearest step).
+//
+//   (t, qpos, qvel, held ctrl) => one step => (t', qpos', qvel') [, crossing]
+//
+// The section is  q_j = level + 2 pi k  (any integer k) crossed in `direction`.
+// On each located crossing the section joint is shifted by -2 pi k, so it stays
+// near `level` (a hinge is 2 pi-periodic; the net shift is counted in
+// revolutions()). Each Simulator owns a copy of the model, so it may change the
+// copy's timestep for fractional steps; one Simulator per thread.
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "plugins/mujoco/control_binding.h"
+#include "plugins/mujoco/mujoco_handles.h"
+
+namespace gymsim {
+
+struct Section {
+  int joint = 0;         // index of the section coordinate (0: q1)
+  double level = -M_PI;  // q_joint = level (mod 2 pi) [rad]
+  int direction = +1;    // +1: crossed while q_joint increases, -1: decreases
+  bool enabled = true;
+
+  void validate(int n) const;  // throws std::invalid_argument
+};
+
+struct Crossing {
+  double t = 0;
+  Eigen::VectorXd qpos;  // located state; the section joint reduced to `level`
+  Eigen::VectorXd qvel;
+  double residual = 0;  // |q_joint - (level + 2 pi k)| of the located state [rad]
+  int iterations = 0;   // fractional re-integrations it took
+};
+
+enum class StepStatus { ok, crossed, diverged };
+
+class Simulator {
+ public:
+  Simulator(const mjModel* model, const Section& section);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  // Sets the state; throws std::invalid_argument on a wrong size or a non-finite value.
+  void set_state(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel);
+
+  // The held input (zero-order hold). Inputs reach MuJoCo only through the mjcb_control
+  // trampoline (mujoco/control_binding.h), which this simulator's binding answers with it at
+  // every RK4 stage.
+  void set_ctrl(const Eigen::VectorXd& u);
+
+  // One step of min(timestep, t_limit - t); if the trajectory crosses the
+  // section within it, the step ends exactly on the crossing (StepStatus::crossed,
+  // see last_crossing()). A non-finite state or a MuJoCo reset gives
+  // StepStatus::diverged and a message; the state is then left as it was before.
+  StepStatus step(double t_limit = std::numeric_limits<double>::infinity());
+
+  // MuJoCo's position and velocity stages at the current state (mj_step1): mass matrix, bias
+  // forces, centres of mass, ... for a law sampled once per step to read instead of
+  // recomputing them (only those stages are current: qacc, actuator forces and ctrl are
+  // still the previous step's). The next step() of a full timestep goes on from these
+  // stages rather than starting mj_step afresh (same state to the bit:
+  // tests/simulation_test.cc; mjcb_control is called once more than by mj_step, first with
+  // the old input); a fractional step, set_state() or a crossing's re-integration starts
+  // afresh. nullptr if MuJoCo's position or velocity check reset the data (a state beyond
+  // its limits): the state is then put back, divergence() says why and the step must not
+  // be taken.
+  const mjData* begin_step();
+
+  const Crossing& last_crossing() const { return crossing_; }
+
+  // The last step taken: its start state and the length actually integrated
+  // (the fractional length for a step ending on a limit or a crossing).
+  struct StepRecord {
+    double t0 = 0, h = 0;
+    Eigen::VectorXd qpos0, qvel0;
+  };
+  StepRecord last_step() const { return {pre_.t, last_h_, pre_.qpos, pre_.qvel}; }
+  const std::string& divergence() const { return divergence_; }
+
+  double time() const { return d_->time; }
+  Eigen::Map<const Eigen::VectorXd> qpos() const { return {d_->qpos, m_->nq}; }
+  Eigen::Map<const Eigen::VectorXd> qvel() const { return {d_->qvel, m_->nv}; }
+  Eigen::Map<const Eigen::VectorXd> ctrl() const { return {d_->ctrl, m_->nu}; }
+  long revolutions() const { return revolutions_; }
+  double timestep() const { return dt_; }
+  const mjModel* model() const { return m_.get(); }
+  const mjData* data() const { return d_.get(); }
+  const Section& section() const { return section_; }
+
+  // Total mechanical energy (kinetic + potential) at the current state [J].
+  double energy();
+
+ private:
+  struct Saved {
+    double t = 0;
+    Eigen::VectorXd qpos, qvel;
+    double h = 0;  // length of the step that produced this state
+  };
+  void save(Saved& s) const;
+  void restore(const Saved& s);
+  bool advance(double h);  // one mj_step of length h; false on divergence
+  void finish_step();      // the rest of mj_step after begin_step()
+  void locate(const Saved& pre, double h, double target);
+
+  ModelPtr m_;
+  DataPtr d_;
+  Section section_;
+  double dt_;
+  Eigen::VectorXd u_hold_;
+  std::unique_ptr<ControlBinding> binding_;
+  Saved pre_, trial_;
+  Crossing crossing_;
+  std::string divergence_;
+  long revolutions_ = 0;
+  double last_h_ = 0;
+  bool begun_ = false;      // begin_step() ran at the current state
+  int begun_warnings_ = 0;  // MuJoCo's warning count before it
+};
+
+}  // namespace gymsim

@@ -1,0 +1,55 @@
+// What several subcommands share: the scenario arguments, the run's report, progress lines.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "plugins/base/exit_status.h"
+#include "tools/commands.h"
+
+namespace gymsim::tools {
+
+void ScenarioArgs::add_to(CLI::App* c) {
+  c->add_option("scenario", path, "scenario (or robot) MJCF file")->required();
+  c->add_option("--duration", duration, "simulated time from t = 0 [s] (run.duration)");
+  c->add_option("--set", sets, "override a parameter, name=value (repeatable)");
+}
+
+Scenario ScenarioArgs::load() const {
+  std::vector<std::string> overrides = sets;
+  if (duration) overrides.push_back(fmt::format("run.duration={}", *duration));
+  return load_scenario(path, overrides);
+}
+
+int report_run(const nlohmann::json& summary, const RunResult& r, const char* command) {
+  std::cout << summary.dump(2) << std::endl;
+  if (r.status == RunStatus::ok) return kExitOk;
+  std::fprintf(stderr, "gymsim: %s%s: %s\n", command, to_string(r.status), r.message.c_str());
+  return kExitRunNotOk;
+}
+
+void progress_line(const std::string& text) {
+  if (isatty(fileno(stderr))) {
+    std::fprintf(stderr, "\r%s\033[K", text.c_str());
+  } else {
+    std::fprintf(stderr, "%s\n", text.c_str());
+  }
+}
+
+void progress_done() {
+  if (isatty(fileno(stderr))) std::fprintf(stderr, "\n");
+}
+
+Progress progress_for(const char* what) {
+  return [what](double t, double duration, long sections) {
+    progress_line(fmt::format("{}: t = {:.1f} / {:.1f} s ({:.0f}%), {} sections", what, t, duration,
+                              100 * t / duration, sections));
+  };
+}
+
+Notify notes_to_stderr() {
+  return [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+}
+
+}  // namespace gymsim::tools
