@@ -49,18 +49,18 @@
 
 namespace gymsim {
 
-/// Gains and options of the composite law (paper 2, eq. 33 and Theorem 2).
-///
-///   theta = 3: Θ [1], > 0; time-scale factor of the fast σ loop (Fig. 7: 2.8, 3.0, 3.2)
-///   k = (200, 6, 12, 8): K1 [N m/(s² rad)], K2 [1/s³], K3 [1/s²], K4 [1/s] (w in N m/s²,
-///            Θ dimensionless); K1 > 0 and s³ + K4 s² + K3 s + K2 Hurwitz
-///   center = 1: 0-based index of the centre joint that carries w, 1..n−1 (1: q2)
-///   k_slow = (1, 2): K_k1 [1/s²], K_k2 [1/s], both > 0, for every actuated joint but the
-///            centre; two values (shared) or 2(n − 2) (one pair per joint, in joint order)
-///   u_max = 0: per-joint torque limit [N m] (0: none); torques are clipped to ±u_max
-///   singular_tol = 1e-2: [1], |h_c| / h_scale below which the state counts as singular
-///   on_singular = stop: stop (flag and command zero, the caller stops the run) or saturate
-///            (use h_c = ±singular_tol·h_scale, then the torque limit, and keep going)
+// Gains and options of the composite law (paper 2, eq. 33 and Theorem 2).
+//
+//   theta = 3: Θ [1], > 0; time-scale factor of the fast σ loop (Fig. 7: 2.8, 3.0, 3.2)
+//   k = (200, 6, 12, 8): K1 [N m/(s² rad)], K2 [1/s³], K3 [1/s²], K4 [1/s] (w in N m/s²,
+//            Θ dimensionless); K1 > 0 and s³ + K4 s² + K3 s + K2 Hurwitz
+//   center = 1: 0-based index of the centre joint that carries w, 1..n−1 (1: q2)
+//   k_slow = (1, 2): K_k1 [1/s²], K_k2 [1/s], both > 0, for every actuated joint but the
+//            centre; two values (shared) or 2(n − 2) (one pair per joint, in joint order)
+//   u_max = 0: per-joint torque limit [N m] (0: none); torques are clipped to ±u_max
+//   singular_tol = 1e-2: [1], |h_c| / h_scale below which the state counts as singular
+//   on_singular = stop: stop (flag and command zero, the caller stops the run) or saturate
+//            (use h_c = ±singular_tol·h_scale, then the torque limit, and keep going)
 struct CompositeParams {
   enum class OnSingular { stop, saturate };
   double theta = 3.0;
@@ -71,48 +71,48 @@ struct CompositeParams {
   double singular_tol = 1e-2;
   OnSingular on_singular = OnSingular::stop;
 
-  /// Throws std::invalid_argument (one line, naming the parameter) for a chain of n links.
+  // Throws std::invalid_argument (one line, naming the parameter) for a chain of n links.
   void validate(int n) const;
-  /// K_k1, K_k2 of joint k (0-based, k ≠ 0, k ≠ center).
+  // K_k1, K_k2 of joint k (0-based, k ≠ 0, k ≠ center).
   Eigen::Vector2d slow_gains(int k, int n) const;
 };
 
-/// "stop" or "saturate"
+// "stop" or "saturate"
 const char* to_string(CompositeParams::OnSingular on_singular);
 
-/// True iff s³ + K4 s² + K3 s + K2 is Hurwitz (Routh: K4 > 0, K2 > 0, K4 K3 > K2).
+// True iff s³ + K4 s² + K3 s + K2 is Hurwitz (Routh: K4 > 0, K2 > 0, K4 K3 > K2).
 bool composite_hurwitz(double K2, double K3, double K4);
 
-/// Roots of a real monic polynomial sⁿ + c[n−1] sⁿ⁻¹ + ... + c[0] (companion matrix).
+// Roots of a real monic polynomial sⁿ + c[n−1] sⁿ⁻¹ + ... + c[0] (companion matrix).
 Eigen::VectorXcd monic_roots(const Eigen::VectorXd& c);
 
-/// The predicted spectrum of the closed loop linearised at the target (see the class comment):
-/// the four roots of the ξ quartic with d11 = d11(q*), then a pair per slow joint (2n values).
+// The predicted spectrum of the closed loop linearised at the target (see the class comment):
+// the four roots of the ξ quartic with d11 = d11(q*), then a pair per slow joint (2n values).
 Eigen::VectorXcd composite_predicted_poles(const CompositeParams& params, int n, double d11);
 
-/// What the law needs at one sampled state (computed by the plugin from the model).
+// What the law needs at one sampled state (computed by the plugin from the model).
 struct CompositeInputs {
-  Eigen::Vector4d xi;     ///< (p − p*, σ, σ̇ − σ̇*, σ̈) [rad, kg m²/s, N m, N m/s]
-  Eigen::VectorXd q_err;  ///< q − q*, each wrapped to [−π, π] [rad] (n)
-  Eigen::VectorXd qd;     ///< q̇ [rad/s] (n)
-  Eigen::MatrixXd M;      ///< mass matrix [kg m²] (n × n)
-  Eigen::VectorXd bias;   ///< C q̇ + G [N m] (n)
-  Eigen::VectorXd h;      ///< σ⃛ = h(0) + Σ_{k≥1} h(k) q̈_k [N m/s², N m] (n)
-  double h_scale = 1;     ///< g M_tot reach [N m], what singular_tol is relative to
+  Eigen::Vector4d xi;     // (p − p*, σ, σ̇ − σ̇*, σ̈) [rad, kg m²/s, N m, N m/s]
+  Eigen::VectorXd q_err;  // q − q*, each wrapped to [−π, π] [rad] (n)
+  Eigen::VectorXd qd;     // q̇ [rad/s] (n)
+  Eigen::MatrixXd M;      // mass matrix [kg m²] (n × n)
+  Eigen::VectorXd bias;   // C q̇ + G [N m] (n)
+  Eigen::VectorXd h;      // σ⃛ = h(0) + Σ_{k≥1} h(k) q̈_k [N m/s², N m] (n)
+  double h_scale = 1;     // g M_tot reach [N m], what singular_tol is relative to
 };
 
 struct CompositeOutput {
-  double w = 0;            ///< eq. (33) [N m/s²]
-  Eigen::VectorXd qdd;     ///< commanded q̈ (q̈1 from the passive constraint) [rad/s²] (n)
-  Eigen::VectorXd tau;     ///< joint torques of q2..qn [N m] (n − 1), clipped if u_max > 0
-  double h_ratio = 0;      ///< |h_c| / h_scale
-  bool singular = false;   ///< h_ratio < singular_tol (or a non-finite input)
-  bool saturated = false;  ///< a torque was clipped to ±u_max
+  double w = 0;            // eq. (33) [N m/s²]
+  Eigen::VectorXd qdd;     // commanded q̈ (q̈1 from the passive constraint) [rad/s²] (n)
+  Eigen::VectorXd tau;     // joint torques of q2..qn [N m] (n − 1), clipped if u_max > 0
+  double h_ratio = 0;      // |h_c| / h_scale
+  bool singular = false;   // h_ratio < singular_tol (or a non-finite input)
+  bool saturated = false;  // a torque was clipped to ±u_max
 };
 
-/// One evaluation of the law. Never returns a non-finite torque: a singular or non-finite
-/// input with on_singular = stop gives τ = 0 and singular = true.
-/// Throws std::invalid_argument on inconsistent sizes.
+// One evaluation of the law. Never returns a non-finite torque: a singular or non-finite
+// input with on_singular = stop gives τ = 0 and singular = true.
+// Throws std::invalid_argument on inconsistent sizes.
 CompositeOutput composite_step(const CompositeParams& params, const CompositeInputs& in);
 
 }  // namespace gymsim

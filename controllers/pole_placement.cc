@@ -155,10 +155,10 @@ Eigen::MatrixXd place_poles(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   return place_poles(A, B, poles, PolePlacementOptions{}, report);
 }
 
-Eigen::MatrixXd place_poles(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                            const Eigen::VectorXcd& poles, const PolePlacementOptions& options,
-                            PolePlacementReport* report) {
-  options.validate();
+namespace {
+
+void check_system(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                  const Eigen::VectorXcd& poles) {
   const Eigen::Index n = A.rows();
   if (n < 1 || A.cols() != n)
     throw std::invalid_argument("place_poles: A must be square and non-empty, got " +
@@ -174,74 +174,99 @@ Eigen::MatrixXd place_poles(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
     throw std::invalid_argument("place_poles: A, B and poles must be finite");
   if (n > std::numeric_limits<int>::max() / 8 || B.cols() > std::numeric_limits<int>::max() / 8)
     throw std::invalid_argument("place_poles: system too large for SB01BD's integers");
+}
 
-  const Eigen::VectorXcd requested = pair_conjugates(poles);
-
-  // SB01BD arguments. DICO = 'D'; ALPHA = 0 fixes the eigenvalues with modulus < 0, i.e. none,
-  // so every eigenvalue of A is considered for assignment (a large ALPHA would freeze them all).
-  const char dico = 'D';
-  const int ni = static_cast<int>(n), mi = static_cast<int>(B.cols()), np = ni;
-  const double alpha = 0.0;
-  Eigen::MatrixXd a = A, b = B, f = Eigen::MatrixXd::Zero(mi, ni), z(ni, ni);
-  Eigen::VectorXd wr = requested.real(), wi = requested.imag();
+// What SB01BD returns: Z'(A + BF)Z in a, the gain f, the poles in wr, wi (the NAP assigned
+// first), and its counts.
+struct Sb01bdResult {
+  Eigen::MatrixXd a, f;
+  Eigen::VectorXd wr, wi;
   int nfp = 0, nap = 0, nup = 0, iwarn = 0, info = 0;
-  const double tol = options.controllability_tolerance;
+};
+
+Sb01bdResult call_sb01bd(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                         const Eigen::VectorXcd& requested, double tol) {
+  // DICO = 'D'; ALPHA = 0 fixes the eigenvalues with modulus < 0, i.e. none, so every
+  // eigenvalue of A is considered for assignment (a large ALPHA would freeze them all).
+  const char dico = 'D';
+  const int ni = static_cast<int>(A.rows()), mi = static_cast<int>(B.cols()), np = ni;
+  const double alpha = 0.0;
+  Sb01bdResult r;
+  r.a = A;
+  Eigen::MatrixXd b = B, z(ni, ni);
+  r.f = Eigen::MatrixXd::Zero(mi, ni);
+  r.wr = requested.real();
+  r.wi = requested.imag();
   // Minimum max(1, 5m, 5n, 2n + 4m); more lets DGEES block.
   const int ldwork = std::max({1, 5 * mi, 5 * ni, 2 * ni + 4 * mi}) + 64 * ni;
   Eigen::VectorXd dwork(ldwork);
-  {
-    // SLICOT 5.0 / reference LAPACK make no reentrancy promise (SAVEd locals): one call at a time.
-    static std::mutex slicot_mutex;
-    const std::lock_guard<std::mutex> lock(slicot_mutex);
-    sb01bd_(&dico, &ni, &mi, &np, &alpha, a.data(), &ni, b.data(), &ni, wr.data(), wi.data(), &nfp,
-            &nap, &nup, f.data(), &mi, z.data(), &ni, &tol, dwork.data(), &ldwork, &iwarn, &info,
-            1);
-  }
+  // SLICOT 5.0 / reference LAPACK make no reentrancy promise (SAVEd locals): one call at a time.
+  static std::mutex slicot_mutex;
+  const std::lock_guard<std::mutex> lock(slicot_mutex);
+  sb01bd_(&dico, &ni, &mi, &np, &alpha, r.a.data(), &ni, b.data(), &ni, r.wr.data(), r.wi.data(),
+          &r.nfp, &r.nap, &r.nup, r.f.data(), &mi, z.data(), &ni, &tol, dwork.data(), &ldwork,
+          &r.iwarn, &r.info, 1);
+  return r;
+}
 
-  if (info < 0)  // Cannot happen after the checks above; kept as a guard.
-    throw std::runtime_error("place_poles: SB01BD rejected argument " + std::to_string(-info));
-  if (info == 1 || info == 2)
-    throw std::runtime_error("place_poles: SB01BD failed (INFO = " + std::to_string(info) +
-                             ": real Schur form of A could not be computed or reordered)");
-  if (nfp != 0)  // ALPHA = 0 fixes nothing.
-    throw std::runtime_error("place_poles: SB01BD unexpectedly kept " + std::to_string(nfp) +
-                             " eigenvalues fixed");
-
+PolePlacementReport make_report(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                const Eigen::VectorXcd& requested, const Sb01bdResult& s) {
+  const int np = static_cast<int>(requested.size());
   PolePlacementReport r;
   r.requested = requested;
-  r.num_assigned = nap;
-  r.num_uncontrollable = nup;
-  r.num_stability_warnings = iwarn;
+  r.num_assigned = s.nap;
+  r.num_uncontrollable = s.nup;
+  r.num_stability_warnings = s.iwarn;
   // On exit the leading NAP entries of WR, WI are the assigned poles, the rest unassigned.
-  r.assigned.resize(nap);
-  r.unassigned.resize(np - nap);
+  r.assigned.resize(s.nap);
+  r.unassigned.resize(np - s.nap);
   for (int i = 0; i < np; ++i) {
-    const std::complex<double> p(wr[i], wi[i]);
-    if (i < nap)
+    const std::complex<double> p(s.wr[i], s.wi[i]);
+    if (i < s.nap)
       r.assigned[i] = p;
     else
-      r.unassigned[i - nap] = p;
+      r.unassigned[i - s.nap] = p;
   }
   // The trailing NUP x NUP block of Z'(A + BF)Z holds the uncontrollable eigenvalues.
-  r.uncontrollable = block_eigenvalues(a.bottomRightCorner(nup, nup));
-  r.achieved = block_eigenvalues(A + B * f);
-  if (report) *report = r;
+  r.uncontrollable = block_eigenvalues(s.a.bottomRightCorner(s.nup, s.nup));
+  r.achieved = block_eigenvalues(A + B * s.f);
+  return r;
+}
 
-  const bool incomplete = nap < np;
-  if (incomplete && !options.allow_uncontrollable) {
-    std::ostringstream s;
-    s << "place_poles: " << nup << " of " << n << " modes are uncontrollable and cannot be moved"
-      << " (eigenvalues " << format_list(r.uncontrollable) << "); " << np - nap
+// SB01BD's own failures, before its output is read
+void check_call(const Sb01bdResult& s) {
+  if (s.info < 0)  // Cannot happen after check_system; kept as a guard.
+    throw std::runtime_error("place_poles: SB01BD rejected argument " + std::to_string(-s.info));
+  if (s.info == 1 || s.info == 2)
+    throw std::runtime_error("place_poles: SB01BD failed (INFO = " + std::to_string(s.info) +
+                             ": real Schur form of A could not be computed or reordered)");
+  if (s.nfp != 0)  // ALPHA = 0 fixes nothing.
+    throw std::runtime_error("place_poles: SB01BD unexpectedly kept " + std::to_string(s.nfp) +
+                             " eigenvalues fixed");
+}
+
+// every mode either assigned or, when allowed, left uncontrollable
+void check_counts(const Sb01bdResult& s, const PolePlacementReport& r, int n,
+                  const PolePlacementOptions& options) {
+  if (s.nap < n && !options.allow_uncontrollable) {
+    std::ostringstream m;
+    m << "place_poles: " << s.nup << " of " << n << " modes are uncontrollable and cannot be moved"
+      << " (eigenvalues " << format_list(r.uncontrollable) << "); " << n - s.nap
       << " requested poles were not placed " << format_list(r.unassigned);
-    if (info == 4) s << " (SB01BD INFO = 4: a complex pair cannot go on a real eigenvalue)";
-    throw std::runtime_error(s.str());
+    if (s.info == 4) m << " (SB01BD INFO = 4: a complex pair cannot go on a real eigenvalue)";
+    throw std::runtime_error(m.str());
   }
-  if (nap + nup != ni)
-    throw std::runtime_error("place_poles: SB01BD assigned " + std::to_string(nap) +
-                             " poles and found " + std::to_string(nup) + " uncontrollable of n = " +
-                             std::to_string(ni) + " (INFO = " + std::to_string(info) + ")");
+  if (s.nap + s.nup != n)
+    throw std::runtime_error("place_poles: SB01BD assigned " + std::to_string(s.nap) +
+                             " poles and found " + std::to_string(s.nup) +
+                             " uncontrollable of n = " + std::to_string(n) +
+                             " (INFO = " + std::to_string(s.info) + ")");
+}
 
-  // Achieved vs expected (assigned ∪ uncontrollable), matched optimally.
+// achieved against expected (assigned ∪ uncontrollable), matched optimally: the largest
+// distance into r.max_distance; the largest relative one returned
+double accuracy(PolePlacementReport& r) {
+  const Eigen::Index n = r.achieved.size();
   Eigen::VectorXcd expected(n);
   expected << r.assigned, r.uncontrollable;
   const std::vector<int> perm = match_spectra(expected, r.achieved);
@@ -251,16 +276,35 @@ Eigen::MatrixXd place_poles(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
     r.max_distance = std::max(r.max_distance, d);
     worst_relative = std::max(worst_relative, d / std::max(1.0, std::abs(expected[i])));
   }
+  return worst_relative;
+}
+
+}  // namespace
+
+Eigen::MatrixXd place_poles(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                            const Eigen::VectorXcd& poles, const PolePlacementOptions& options,
+                            PolePlacementReport* report) {
+  options.validate();
+  check_system(A, B, poles);
+  const Eigen::VectorXcd requested = pair_conjugates(poles);
+  const Sb01bdResult s = call_sb01bd(A, B, requested, options.controllability_tolerance);
+  check_call(s);
+  PolePlacementReport r = make_report(A, B, requested, s);
+  if (report) *report = r;
+  check_counts(s, r, static_cast<int>(A.rows()), options);
+  const double worst_relative = accuracy(r);
   if (report) *report = r;
   if (worst_relative > options.relative_tolerance) {
-    std::ostringstream s;
-    s << "place_poles: eig(A + BK) = " << format_list(r.achieved) << " misses the request "
+    Eigen::VectorXcd expected(r.achieved.size());
+    expected << r.assigned, r.uncontrollable;
+    std::ostringstream m;
+    m << "place_poles: eig(A + BK) = " << format_list(r.achieved) << " misses the request "
       << format_list(expected) << " by " << worst_relative << " (relative) > "
-      << options.relative_tolerance << "; |K| = " << f.norm() << ", " << iwarn
+      << options.relative_tolerance << "; |K| = " << s.f.norm() << ", " << s.iwarn
       << " SB01BD stability warnings";
-    throw std::runtime_error(s.str());
+    throw std::runtime_error(m.str());
   }
-  return f;
+  return s.f;
 }
 
 }  // namespace gymsim

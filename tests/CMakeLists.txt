@@ -27,3 +27,19 @@ if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
                    ${GYMSIM_MODELS_DIR})
   set_tests_properties(Sweep.MpiTwoRanksMatchOneProcess PROPERTIES TIMEOUT 300)
 endif()
+
+# The house rules on the source tree (include order, cycles, flags, function size, comments).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layout.HouseRules
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.py ${PROJECT_SOURCE_DIR}
+                 ${GYMSIM_PLUGIN_FOLDERS})
+# controllers/ cannot see MuJoCo: a controllers/ source including it stops at the #error
+add_test(NAME Layout.ControllersCannotIncludeMuJoCo
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target gymsim_controllers_mujoco_probe)
+set_tests_properties(Layout.ControllersCannotIncludeMuJoCo PROPERTIES
+                     PASS_REGULAR_EXPRESSION "controllers/ is Eigen only" RUN_SERIAL TRUE)
+# every C++ source formatted with the repository's .clang-format
+find_program(CLANG_FORMAT clang-format REQUIRED)
+add_test(NAME Layout.ClangFormat
+         COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/format_test.cmake)

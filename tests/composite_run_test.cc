@@ -46,7 +46,7 @@ double settle(const RunResult& r, const char* which, size_t target = 0) {
 }
 
 TEST(CompositeRun, AcrobotFig7ConvergesForEachTheta) {
-  // DESIGN.md item 5: K = (200, 6, 12, 8), Theta in {2.8, 3.0, 3.2}, from (0.4, 2.0) and
+  // paper 2, Fig. 7: K = (200, 6, 12, 8), Theta in {2.8, 3.0, 3.2}, from (0.4, 2.0) and
   // (0.3, 1.5); 60 s at 1 kHz
   for (const char* start : {"initial.qpos=0.4,2.0", "initial.qpos=0.3,1.5"}) {
     for (double theta : {2.8, 3.0, 3.2}) {

@@ -106,7 +106,7 @@ TEST(Lqr, SolvesTheRiccatiEquationAndStabilises) {
 }
 
 TEST(Lqr, TinyInputMatricesLikeFiveMillisecondPulses) {
-  // B ~ 1e-4 per N m and R = 1e-6, as for the gymnast's projected map (DESIGN.md fact 6)
+  // B ~ 1e-4 per N m and R = 1e-6, as for the gymnast's projected map (docs/ddfc.md)
   Eigen::Matrix2d A;
   A << 0.97, 0.23, -0.23, 0.97;
   Eigen::MatrixXd B(2, 1);

@@ -54,7 +54,7 @@ TEST(DdfcRun, EveryShippedScenarioIsSchur) {
     // copies scatter by ~sqrt(eps |A_c|) ~ 1e-6
     EXPECT_LT(spectrum_distance(d.spectrum, expected), 1e-5) << file;
     // on all section coordinates the family eigenvalue 1 stays: the run settles on a
-    // nearby member of the family (DESIGN.md fact 2)
+    // nearby member of the family (docs/ddfc.md)
     EXPECT_NEAR(d.spectrum_section.cwiseAbs().maxCoeff(), 1.0, 1e-6) << file;
   }
 }
@@ -101,7 +101,7 @@ TEST(DdfcRun, CaseIFromNearTheOrbitConverges) {
 }
 
 TEST(DdfcRun, PaperCasesFromTheirOwnInitialConditionsConverge) {
-  // the open goal of issue 3; the scenarios document what differs from Table 2
+  // Table 2 cases I and II from their own starts; the scenarios document what differs
   for (const char* file : {"scenarios/ddfc-grm1-case1.xml", "scenarios/ddfc-grm1-case2.xml"}) {
     const Scenario sc = load_scenario(model_path(file));
     const RunResult r = run_scenario(sc);

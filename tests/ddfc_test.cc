@@ -1,6 +1,6 @@
 // DDFC design (paper 1 eq. 24-27, 37) on random plain matrices: the closed-loop spectrum of
-// eq. (26) for eq. (27) and for the corrected design (DESIGN.md item 3), and the splitting
-// of the family mode (DESIGN.md item 2).
+// eq. (26) for eq. (27) and for the corrected design (docs/ddfc.md), and the splitting
+// of the family mode.
 #include "controllers/ddfc.h"
 
 #include <gtest/gtest.h>
@@ -296,7 +296,7 @@ TEST(Ddfc, IsSchur) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The family mode (DESIGN.md item 2).
+// The family mode (docs/ddfc.md).
 
 TEST(Ddfc, SplitFamilyMode) {
   std::mt19937 rng(1234);

@@ -1,6 +1,6 @@
 // Jacobians of the Poincaré map: finite differences against the variational
-// route, step halving, threads against serial, and the structure DESIGN.md
-// fact 2 predicts (eigenvalue 1 along the family, 0 for q1 in full coordinates).
+// route, step halving, threads against serial, and the structure energy conservation
+// predicts (eigenvalue 1 along the family, 0 for q1 in full coordinates; docs/ddfc.md).
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>

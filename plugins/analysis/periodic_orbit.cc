@@ -57,6 +57,73 @@ double size_of(const Eigen::VectorXd& f) {
   return f.allFinite() ? f.cwiseAbs().maxCoeff() : INFINITY;
 }
 
+// Newton's start points: the guess, or the grid points ordered by |F|, the best max_seeds
+std::vector<Eigen::VectorXd> seeds(HalfRevolution& F, int dim, const ShootOptions& opt) {
+  if (opt.guess) return {*opt.guess};
+  std::vector<std::pair<double, Eigen::VectorXd>> grid;
+  const int per_axis = std::max(3, static_cast<int>(std::floor(std::pow(441.0, 1.0 / dim))));
+  long total = 1;
+  for (int i = 0; i < dim; ++i) total *= per_axis;
+  for (long idx = 0; idx < total; ++idx) {
+    Eigen::VectorXd z(dim);
+    long r = idx;
+    for (int i = 0; i < dim; ++i, r /= per_axis) {
+      z[i] = -opt.search_range +
+             2 * opt.search_range * static_cast<double>(r % per_axis) / (per_axis - 1);
+    }
+    const double f = size_of(F(z));
+    if (std::isfinite(f)) grid.emplace_back(f, z);
+  }
+  std::sort(grid.begin(), grid.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (static_cast<int>(grid.size()) > opt.max_seeds) grid.resize(opt.max_seeds);
+  std::vector<Eigen::VectorXd> out;
+  for (auto& g : grid) out.push_back(std::move(g.second));
+  return out;
+}
+
+struct NewtonResult {
+  Eigen::VectorXd z;
+  double size = INFINITY;  // max |F(z)|
+  int iterations = 0;
+};
+
+// Newton's method on F from z, with a central-difference Jacobian (step ~ 1e-6 relative) and a
+// backtracking line search that accepts the first fraction of the step that reduces |F|
+NewtonResult newton(HalfRevolution& F, Eigen::VectorXd z, const ShootOptions& opt) {
+  const Eigen::Index dim = z.size();
+  Eigen::VectorXd f = F(z);
+  double fz = size_of(f);
+  int it = 0;
+  for (; it < opt.max_iterations && std::isfinite(fz) && fz > opt.tolerance; ++it) {
+    Eigen::MatrixXd J(dim, dim);
+    for (Eigen::Index i = 0; i < dim; ++i) {
+      const double h = 1e-6 * std::max(1.0, std::abs(z[i]));
+      Eigen::VectorXd zp = z, zm = z;
+      zp[i] += h;
+      zm[i] -= h;
+      J.col(i) = (F(zp) - F(zm)) / (2 * h);
+    }
+    if (!J.allFinite()) break;
+    const Eigen::VectorXd step = J.colPivHouseholderQr().solve(-f);
+    double lambda = 1;
+    bool improved = false;
+    for (int b = 0; b < 12; ++b, lambda /= 2) {
+      const Eigen::VectorXd zt = z + lambda * step;
+      const Eigen::VectorXd ft = F(zt);
+      if (size_of(ft) < fz) {
+        z = zt;
+        f = ft;
+        fz = size_of(ft);
+        improved = true;
+        break;
+      }
+    }
+    if (!improved) break;
+  }
+  return {z, fz, it};
+}
+
 }  // namespace
 
 PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, double qd1,
@@ -64,76 +131,20 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
   if (!std::isfinite(qd1) || qd1 == 0) throw FieldError("qd1", "must be a finite, non-zero rate");
   const int n = chain.n;
   const int dim = n - 1;
-  HalfRevolution F(m, chain, qd1, opt.max_time);
-
-  // seeds: the guess, or a grid ordered by |F|
-  std::vector<std::pair<double, Eigen::VectorXd>> seeds;
-  if (opt.guess) {
-    if (opt.guess->size() != dim) {
-      throw FieldError(
-          "guess", fmt::format("needs {} values (qd2..qd{}), got {}", dim, n, opt.guess->size()));
-    }
-    seeds.emplace_back(0.0, *opt.guess);
-  } else {
-    const int per_axis = std::max(3, static_cast<int>(std::floor(std::pow(441.0, 1.0 / dim))));
-    long total = 1;
-    for (int i = 0; i < dim; ++i) total *= per_axis;
-    for (long idx = 0; idx < total; ++idx) {
-      Eigen::VectorXd z(dim);
-      long r = idx;
-      for (int i = 0; i < dim; ++i, r /= per_axis) {
-        z[i] = -opt.search_range +
-               2 * opt.search_range * static_cast<double>(r % per_axis) / (per_axis - 1);
-      }
-      const double f = size_of(F(z));
-      if (std::isfinite(f)) seeds.emplace_back(f, z);
-    }
-    std::sort(seeds.begin(), seeds.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
-    if (static_cast<int>(seeds.size()) > opt.max_seeds) seeds.resize(opt.max_seeds);
+  if (opt.guess && opt.guess->size() != dim) {
+    throw FieldError("guess",
+                     fmt::format("needs {} values (qd2..qd{}), got {}", dim, n, opt.guess->size()));
   }
-
+  HalfRevolution F(m, chain, qd1, opt.max_time);
   double best = INFINITY;
-  for (const auto& seed : seeds) {
-    Eigen::VectorXd z = seed.second;
-    Eigen::VectorXd f = F(z);
-    double fz = size_of(f);
-    int it = 0;
-    for (; it < opt.max_iterations && std::isfinite(fz) && fz > opt.tolerance; ++it) {
-      // central-difference Jacobian, step ~ 1e-6 relative
-      Eigen::MatrixXd J(dim, dim);
-      for (int i = 0; i < dim; ++i) {
-        const double h = 1e-6 * std::max(1.0, std::abs(z[i]));
-        Eigen::VectorXd zp = z, zm = z;
-        zp[i] += h;
-        zm[i] -= h;
-        J.col(i) = (F(zp) - F(zm)) / (2 * h);
-      }
-      if (!J.allFinite()) break;
-      const Eigen::VectorXd step = J.colPivHouseholderQr().solve(-f);
-      // backtracking: accept the first fraction that reduces |F|
-      double lambda = 1;
-      bool improved = false;
-      for (int b = 0; b < 12; ++b, lambda /= 2) {
-        const Eigen::VectorXd zt = z + lambda * step;
-        const Eigen::VectorXd ft = F(zt);
-        if (size_of(ft) < fz) {
-          z = zt;
-          f = ft;
-          fz = size_of(ft);
-          improved = true;
-          break;
-        }
-      }
-      if (!improved) break;
-    }
-    best = std::min(best, fz);
-    if (fz > opt.tolerance) continue;
-
+  for (const Eigen::VectorXd& seed : seeds(F, dim, opt)) {
+    const NewtonResult solved = newton(F, seed, opt);
+    best = std::min(best, solved.size);
+    if (solved.size > opt.tolerance) continue;
     PeriodicOrbit orbit;
-    orbit.x0 = F.start(z);
-    orbit.boundary = fz;
-    orbit.iterations = it;
+    orbit.x0 = F.start(solved.z);
+    orbit.boundary = solved.size;
+    orbit.iterations = solved.iterations;
     // one full revolution, handstand to handstand
     Simulator full(m, Section{0, chain.top_angle, qd1 > 0 ? 1 : -1});
     auto image =

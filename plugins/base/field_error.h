@@ -1,10 +1,10 @@
 // Errors that name what is at fault in the library's own terms.
 //
 // A message names a field of the library (a settings member, an argument) in backquotes:
-// "`fps` must be in [1, 1000]", "`vary` x: NAME=LO:HI needs `samples` M". The library never
-// names a command-line flag; the command line replaces each quoted field by its flag when it
-// prints the message ("--fps must be in [1, 1000]"). A FieldError is such an error about one
-// field: what() is "`FIELD` MESSAGE".
+// `fps` must be in [1, 1000]; `vary` x: NAME=LO:HI needs `samples` M. The library never names a
+// command-line flag: the command line replaces each quoted field by its flag when it prints the
+// message (tools/gymsim.cc). A FieldError is such an error about one field: what() is the
+// quoted field, a space and the message.
 #pragma once
 
 #include <stdexcept>
