@@ -10,7 +10,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libslicot-dev
   libopenmpi-dev openmpi-bin
   libgtest-dev libbenchmark-dev
-  python3-matplotlib
+  python3-matplotlib clang-format
 )
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi

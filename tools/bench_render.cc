@@ -5,7 +5,7 @@
 //   naive    one thread: update scene, render, read pixels, encode, in turn, with
 //            MuJoCo's default picture (4x multisampling, 28 facets) and libx264's
 //            default preset (medium)
-//   shipped  gymsim's recorder (plugins/recorder.h): encoding on its own thread
+//   shipped  gymsim's recorder (plugins/render/recorder.h): encoding on its own thread
 //            behind a queue of frames, 2x multisampling, 16 facets, libx264
 //            veryfast/animation
 // --variants adds the two halves (threading alone, settings alone) to say

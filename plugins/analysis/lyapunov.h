@@ -4,7 +4,7 @@
 //   lyapunov_spectrum(m, x0, duration) -> spectrum [1/s], sorted from largest to smallest
 //
 // The tangent map of each step is its transition Jacobian (centred differences of
-// one mj_step, step_transition_jacobian in plugins/linearize.h; MuJoCo 2.2.2's
+// one mj_step, step_transition_jacobian in analysis/linearize.h; MuJoCo 2.2.2's
 // mjd_transitionFD is off under RK4). An orthonormal frame Q is pushed through
 // every step and re-orthonormalised by QR; the logs of |R_jj| are summed and
 // divided by the simulated time actually elapsed. Exponents are per second of

@@ -67,7 +67,7 @@ struct CompositeValues {
 
 class CompositeCoordinates {
  public:
-  // Copies the model; throws std::invalid_argument if it is not a chain (plugins/chain.h)
+  // Copies the model; throws std::invalid_argument if it is not a chain (mujoco/chain.h)
   // or has no gravity.
   explicit CompositeCoordinates(const mjModel* m);
 

@@ -1,0 +1,99 @@
+// Results that must not move when the code is reorganised: a DDFC run, a composite-control run
+// and a render's end state, against the values `gymsim` printed before plugins/ was split by
+// concern (commit 65d1259; the commands are in each test's comment).
+//
+// Tolerance: on the machine the values were recorded on, the runs agree to the bit (each test
+// prints the largest difference). Elsewhere glibc may choose other code paths for sin, cos and
+// exp (its FMA variants), whose last bits can differ; over these runs (30 s at most, the law
+// contracting or the free motion's exponents ~0.01 /s) a 1e-16 difference stays far below
+// 1e-9, while any change of the physics, the step grid or a law moves these numbers by far
+// more than that.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <cmath>
+#include <filesystem>
+
+#include "plugins/render/recorder.h"
+#include "plugins/scenario/controller_factory.h"
+#include "plugins/scenario/scenario_run.h"
+#include "tests/support/test_support.h"
+
+namespace gymsim {
+namespace {
+
+using testing::model_path;
+using testing::vec;
+
+constexpr double kTol = 1e-9;
+
+double largest_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  EXPECT_EQ(a.size(), b.size());
+  if (a.size() != b.size()) return INFINITY;
+  return (a - b).cwiseAbs().maxCoeff();
+}
+
+// gymsim run models/scenarios/ddfc-grm2.xml --duration 30
+TEST(Regression, DdfcRunEndsWhereItDidBefore) {
+  const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=30"});
+  const RunResult r = run_scenario(sc);
+  const Eigen::VectorXd final_state =
+      vec({0.5083635194077307, -0.27156021844412237, 0.5172092006191623, 9.092758234603304,
+           1.5467220364497474, 0.4463287384736991});
+  const Eigen::VectorXd fixed_point =
+      vec({-3.141592653589793, 0.27317208528475717, -0.22288385479504627, 5.41785011550289,
+           7.1479676607788205, -6.077773043413716});
+  const double d = std::max(largest_difference(r.final_state, final_state),
+                            largest_difference(r.fixed_point, fixed_point));
+  std::printf("DDFC, GRM-II, 30 s: largest difference %.3g\n", d);
+  EXPECT_LT(d, kTol);
+  EXPECT_EQ(r.sections, 42);
+  EXPECT_NEAR(r.step_norm, 3.7180484864738865, kTol);
+  EXPECT_NEAR(r.max_abs_u, 445.48594346920936, kTol * 445);
+  EXPECT_EQ(r.controller["active_sections"], 25);
+  EXPECT_NEAR(r.controller["first_active_time"].get<double>(), 2.8020982098014784, kTol);
+}
+
+// gymsim run models/scenarios/composite-chain4-hip.xml --duration 20
+TEST(Regression, CompositeRunEndsWhereItDidBefore) {
+  const Scenario sc =
+      load_scenario(model_path("scenarios/composite-chain4-hip.xml"), {"run.duration=20"});
+  const RunResult r = run_scenario(sc);
+  const Eigen::VectorXd final_state =
+      vec({-0.004131624990715056, 0.00011961256700975296, 0.016242288175507255,
+           0.00020237526188994712, 0.0010323798083161535, -2.975281535854805e-05,
+           -0.004059008419553649, -5.040241464317782e-05});
+  const double d = largest_difference(r.final_state, final_state);
+  std::printf("composite, chain4 hip, 20 s: largest difference %.3g\n", d);
+  EXPECT_LT(d, kTol);
+  EXPECT_NEAR(r.max_abs_u, 48.46099706847867, kTol * 48);
+  EXPECT_NEAR(r.controller["min_h_ratio"].get<double>(), 0.03125080390243777, kTol);
+  EXPECT_FALSE(r.singular);
+}
+
+// gymsim render models/scenarios/ddfc-grm2.xml --duration 12 --from 11.5 --size 320x240 -o X.mp4
+TEST(Regression, RenderEndsWhereItDidBefore) {
+  const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=12"});
+  RecordSettings s;
+  s.duration = 12;
+  s.from = 11.5;
+  s.render.width = 320;
+  s.render.height = 240;
+  s.video = (std::filesystem::temp_directory_path() /
+             ("gymsim_regression_" + std::to_string(::getpid()) + ".mp4"))
+                .string();
+  Controller controller = make_controller(sc);
+  const RecordResult r = record(sc, controller, s);
+  std::filesystem::remove(s.video);
+  const Eigen::VectorXd final_state =
+      vec({-2.936657353752981, -0.20919563253260243, 0.3690148099136683, 6.0627057614164555,
+           5.32296656556281, -4.111870459211394});
+  const double d = largest_difference(r.final_state, final_state);
+  std::printf("render, GRM-II, 12 s: largest difference %.3g, %ld frames\n", d, r.frames);
+  EXPECT_LT(d, kTol);
+  EXPECT_EQ(r.sections, 17);
+  EXPECT_EQ(r.frames, 30);
+}
+
+}  // namespace
+}  // namespace gymsim
