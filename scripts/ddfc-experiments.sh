@@ -44,7 +44,7 @@ row ddfc-grm1-case1.xml "Table 2 poles (first four), eps 2" --set ddfc.gains=pol
 row ddfc-grm1-case1.xml "Table 2 poles, from 0.01 off the orbit" --set ddfc.gains=poles $off1
 row ddfc-grm1-case1.xml "radial 0.8 (shipped)"
 row ddfc-grm1-case1.xml "radial 0.8, from 0.01 off the orbit" $off1
-row ddfc-grm1-case1.xml "LQR R = 1e-6 I (DESIGN.md fact 6), eps 0.5" --set ddfc.gains=lqr --set ddfc.epsilon=0.5
+row ddfc-grm1-case1.xml "LQR Q = I, R = 1e-6 I, eps 0.5" --set ddfc.gains=lqr --set ddfc.epsilon=0.5
 row ddfc-grm1-case1.xml "LQR R = 1e-4 I" --set ddfc.gains=lqr --set ddfc.lqr_r=1e-4
 row ddfc-grm1-case2.xml "Table 2 poles (first four), eps 5" --set ddfc.gains=poles --set ddfc.epsilon=5
 row ddfc-grm1-case2.xml "radial 0.9, eps 5" --set ddfc.epsilon=5

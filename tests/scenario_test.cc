@@ -1,6 +1,9 @@
 // Scenario parameters: custom entries, keyframe, overrides and their checks.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "plugins/scenario/scenario.h"
 #include "tests/support/test_support.h"
 
@@ -49,6 +52,17 @@ TEST(Scenario, ARobotWithoutKeyframeStartsAtItsReferencePose) {
   EXPECT_EQ(s.initial_qpos().norm(), 0.0);
   EXPECT_EQ(s.initial_qvel().norm(), 0.0);
   EXPECT_EQ(s.chain.convention, Convention::chain);
+}
+
+// docs/parameters.md lists every parameter of the table, so the reference cannot fall behind
+TEST(Scenario, EveryParameterIsDocumented) {
+  std::ifstream f(std::string(GYMSIM_MODELS_DIR) + "/../docs/parameters.md");
+  ASSERT_TRUE(f) << "docs/parameters.md is missing";
+  std::stringstream text;
+  text << f.rdbuf();
+  for (const ParameterSpec& spec : parameter_specs()) {
+    EXPECT_NE(text.str().find("| `" + spec.name + "` |"), std::string::npos) << spec.name;
+  }
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "plugins/analysis/linearize.h"
 #include "plugins/analysis/periodic_orbit.h"
+#include "plugins/base/exit_status.h"
 #include "plugins/batch/sweep.h"
 #include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario_run.h"
@@ -170,7 +171,7 @@ Command add_bench(CLI::App& app) {
     bench_sweep(models, j);
     j["cores"] = resolve_threads(0);
     std::cout << j.dump(2) << std::endl;
-    return 0;
+    return kExitOk;
   };
   return {run, {}};
 }

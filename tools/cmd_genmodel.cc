@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "plugins/base/atomic_file.h"
+#include "plugins/base/exit_status.h"
 #include "plugins/mujoco/chain.h"
 #include "plugins/mujoco/model_builder.h"
 #include "plugins/mujoco/mujoco_handles.h"
@@ -43,7 +44,7 @@ Command add_genmodel(CLI::App& app) {
     f.commit();
     std::fprintf(stderr, "genmodel: wrote %s (%zu links, %s convention)\n", args->out.c_str(),
                  spec.links.size(), to_string(spec.convention));
-    return 0;
+    return kExitOk;
   };
   return {run, {}};
 }

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "plugins/analysis/linearize.h"
+#include "plugins/base/exit_status.h"
 #include "plugins/base/json_output.h"
 #include "plugins/base/text.h"
 #include "plugins/scenario/scenario.h"
@@ -53,7 +54,7 @@ Command add_linearize(CLI::App& app) {
       j["relative_difference"] = (Av - lin.A).norm() / lin.A.norm();
     }
     std::cout << j.dump(2) << std::endl;
-    return 0;
+    return kExitOk;
   };
   return {run, {}};
 }

@@ -10,6 +10,7 @@
 #include <regex>
 
 #include "plugins/base/atomic_file.h"
+#include "plugins/base/exit_status.h"
 #include "plugins/base/field_error.h"
 #include "plugins/render/recorder.h"
 #include "plugins/render/stick_diagram.h"
@@ -142,7 +143,7 @@ Command add_stick(CLI::App& app) {
     j["period"] = r.t_to - r.t_from;
     j["instants"] = r.instants;
     std::cout << j.dump(2) << std::endl;
-    return 0;
+    return kExitOk;
   };
   return {run, {{"path", "-o"}, {"overrides", "--set"}}};
 }

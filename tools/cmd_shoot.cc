@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "plugins/analysis/periodic_orbit.h"
+#include "plugins/base/exit_status.h"
 #include "plugins/base/json_output.h"
 #include "plugins/base/text.h"
 #include "plugins/scenario/scenario.h"
@@ -41,7 +42,7 @@ Command add_shoot(CLI::App& app) {
                               {"boundary_residual", orbit.boundary},
                               {"iterations", orbit.iterations}};
     std::cout << j.dump(2) << std::endl;
-    return 0;
+    return kExitOk;
   };
   return {run, {}};
 }

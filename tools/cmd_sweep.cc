@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "plugins/base/atomic_file.h"
+#include "plugins/base/exit_status.h"
 #include "plugins/base/progress.h"
 #include "plugins/base/text.h"
 #include "plugins/batch/mpi_sweep.h"
@@ -80,17 +81,17 @@ int run_sweep_command(const Args& args) {
   std::string text;
   for (const SweepRow& r : rows) text += sweep_csv_row(r);
   text = mpi.gather(text);
-  if (mpi.rank() != 0) return 0;
+  if (mpi.rank() != 0) return kExitOk;
   out->write(sweep_csv_header(options.axes) + text);
   out->commit();
   if (!args.png.empty() && run_figure_script(GYMSIM_ANALYSIS_SCRIPT,
                                              {"basin", args.out, "-o", args.png, "--quiet"}) != 0) {
-    return 1;
+    return kExitError;
   }
   const long runs = std::count(text.begin(), text.end(), '\n');
   std::printf("{\"runs\": %ld, \"ranks\": %d, \"output\": \"%s\"}\n", runs, mpi.size(),
               args.out.c_str());
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace
