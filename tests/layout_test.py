@@ -19,7 +19,8 @@ import sys
 
 MAX_FUNCTION_LINES = 80
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
-FLAG = re.compile(r'"[^"\n]*(?<![\w-])--[a-z][a-z0-9-]*')
+FLAG = re.compile(r'"[^"\n]*(?<![\w-])--[a-z][a-z0-9-]*')  # in a string
+FLAG_WORD = re.compile(r'(?<![\w-])--[a-z][a-z0-9-]*')    # in a comment
 OUTSIDE = re.compile(r'DESIGN\.md|[Ii]ssue [0-9]+')
 
 
@@ -173,7 +174,8 @@ def main():
         text = read(root, path)
         if top in ('plugins', 'controllers'):
             for number, line in enumerate(text.split('\n'), 1):
-                if FLAG.search(line):
+                comment = line.find('//')
+                if FLAG.search(line) or (comment >= 0 and FLAG_WORD.search(line[comment:])):
                     problems.append(f'no-flags: {path}:{number} names a command-line flag: {line.strip()}')
         for first, lines, head in function_sizes(text):
             if lines > MAX_FUNCTION_LINES:

@@ -105,7 +105,9 @@ Command add_render(CLI::App& app) {
     }
     return report_run(j, r, "render: the run ");
   };
-  return {run, {{"video", "-o"}, {"overrides", "--set"}}};
+  Command command{run, ScenarioArgs::flags()};
+  command.flags["video"] = "-o";
+  return command;
 }
 
 Command add_stick(CLI::App& app) {
@@ -145,7 +147,9 @@ Command add_stick(CLI::App& app) {
     std::cout << j.dump(2) << std::endl;
     return kExitOk;
   };
-  return {run, {{"path", "-o"}, {"overrides", "--set"}}};
+  Command command{run, ScenarioArgs::flags()};
+  command.flags["path"] = "-o";
+  return command;
 }
 
 }  // namespace gymsim::tools

@@ -32,7 +32,7 @@ Command add_run(CLI::App& app) {
     files.commit(summary);
     return report_run(summary, result, "run ");
   };
-  return {run, {{"overrides", "--set"}}};
+  return {run, ScenarioArgs::flags()};
 }
 
 }  // namespace gymsim::tools

@@ -118,7 +118,7 @@ Command add_sweep(CLI::App& app) {
   c->add_option("-o,--output", args->out, "output CSV")->required();
   c->add_option("--png", args->png,
                 "also draw the basin of attraction (one or two --vary) to this PNG");
-  return {[args] { return run_sweep_command(*args); }, {{"overrides", "--set"}}};
+  return {[args] { return run_sweep_command(*args); }, ScenarioArgs::flags()};
 }
 
 }  // namespace gymsim::tools

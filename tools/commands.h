@@ -43,6 +43,10 @@ struct ScenarioArgs {
 
   void add_to(CLI::App* c);
   Scenario load() const;  // with --duration as run.duration
+
+  // the flags of the fields a scenario's errors name: overrides (--set), and the DDFC design
+  // orbit's qd1 and guess (the parameters ddfc.orbit_qd1, ddfc.orbit_guess there)
+  static std::map<std::string, std::string> flags();
 };
 
 // The run's summary on stdout; the exit status: kExitRunNotOk (with one line on stderr) when

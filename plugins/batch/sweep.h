@@ -3,9 +3,9 @@
 //
 //   run_sweep(scenario, axes) -> one SweepRow per point, in point order
 //
-// Grid: axes `--vary NAME=LO:HI:N` (N evenly spaced values, the ends included; NAME is any
+// Grid: axes NAME=LO:HI:N (N evenly spaced values, the ends included; NAME is any
 // scenario parameter, `initial.qvel.0` for one component), the Cartesian product, the last
-// axis varying fastest. Random sample (`--samples M`, axes `--vary NAME=LO:HI`): M points,
+// axis varying fastest. Random sample (`samples` M, axes NAME=LO:HI): M points,
 // each axis uniform on [LO, HI]; point i draws from its own generator (mt19937_64 seeded
 // with seed_seq of the 32-bit words of seed and i, 53-bit doubles), so a point's values
 // depend only on the seed and i.
@@ -34,7 +34,7 @@ SweepAxis parse_axis(const std::string& text);
 
 struct SweepOptions {
   std::vector<SweepAxis> axes;           // at least one
-  std::vector<std::string> overrides;    // --set for every run
+  std::vector<std::string> overrides;    // "name=value" for every run
   long samples = 0;                      // > 0: that many random points instead of the grid
   unsigned long seed = 1;                // of the random points
   int threads = 0;                       // 0: one per core

@@ -5,7 +5,7 @@
 // (sim/closed_loop.h), DdfcSettings (control/ddfc_design.h), CompositeSettings
 // (control/composite_design.h) and CompositeParams (controllers/composite_law.h). A new
 // parameter is a field with its default in its struct plus one line in parameter_table.cc
-// giving its name, units, range and meaning; the table, the checks, `--set`, sweeps and the
+// giving its name, units, range and meaning; the table, the checks, overrides, sweeps and the
 // summary's "settings" all follow from that line.
 #pragma once
 
