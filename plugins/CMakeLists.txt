@@ -15,7 +15,8 @@
 # tests/. tests/layout_test.py checks this on every #include line (the list below is its input).
 set(GYMSIM_PLUGIN_FOLDERS base mujoco sim analysis control scenario batch render PARENT_SCOPE)
 
-# gymsim_<folder> links the folder before it, so each library sees exactly what lies below it.
+# gymsim_<folder> links the folder before it (and so all below it), the libraries of what it may
+# include.
 function(gymsim_plugin folder below)
   add_library(gymsim_${folder} STATIC ${ARGN})
   target_include_directories(gymsim_${folder} PUBLIC ${PROJECT_SOURCE_DIR})
@@ -70,7 +71,7 @@ if(MPI_C_FOUND)
   target_link_libraries(gymsim_batch PRIVATE MPI::MPI_C)
 endif()
 # OSMesa off-screen rendering, FFmpeg's libraries, libpng
-gymsim_plugin(render gymsim_scenario
+gymsim_plugin(render gymsim_batch
   render/encoder_thread.cc
   render/motion_sampler.cc
   render/offscreen_renderer.cc

@@ -1,5 +1,5 @@
 // Composite control (paper 2): the transformed coordinates against MuJoCo, against the
-// independent energy derivation (tests/lagrangian.h) and against numerical time derivatives
+// independent energy derivation (tests/support/lagrangian.h) and against numerical time derivatives
 // along simulated trajectories; p against Example 2's closed form (derived anew); the gain
 // checks; the closed loop linearised at the target against the predicted spectrum, and the
 // printed signs against it.

@@ -1,5 +1,5 @@
 // MuJoCo's mass matrix, bias forces and energy against the independent
-// derivations in tests/lagrangian.h (energy method, paper 1 eq. (1), paper 2
+// derivations in tests/support/lagrangian.h (energy method, paper 1 eq. (1), paper 2
 // Example 1), at random states.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>

@@ -248,7 +248,7 @@ void expect_frames_exact_and_run_unperturbed(const std::string& scenario_file, d
   spec.settings.duration = duration;
   spec.settings.log_dt = 0;
   Controller c2 = make_controller(scenario);
-  const RunResult run = run_closed_loop(spec, c2.law(), c2.observers({&last}));
+  const RunResult run = run_controller(spec, c2, {&last});
   EXPECT_EQ(m.status, run.status);
   EXPECT_EQ(m.sections, run.sections);
   EXPECT_EQ(m.revolutions, run.revolutions);

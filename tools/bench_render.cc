@@ -6,7 +6,7 @@
 //            MuJoCo's default picture (4x multisampling, 28 facets) and libx264's
 //            default preset (medium)
 //   shipped  gymsim's recorder (plugins/render/recorder.h): encoding on its own thread
-//            behind a queue of frames, 2x multisampling, 16 facets, libx264
+//            behind a queue of frames, no multisampling, 16 facets, libx264
 //            veryfast/animation
 // --variants adds the two halves (threading alone, settings alone) to say
 // where the gain comes from. Not a test: the numbers depend on the machine.

@@ -117,7 +117,8 @@ void bench_loops(const std::string& models, double duration, nlohmann::json& j) 
   j["ratio_run_free_to_bare"] = free_rate / bare_gymnast;
   j["ratio_run_ddfc_to_bare"] = ddfc_rate / bare_gymnast;
   j["ratio_run_composite_to_bare"] = composite_rate / bare_acrobot;
-  j["target_run_to_bare"] = ">= 0.8";
+  j["target_free_and_ddfc_to_bare"] = ">= 0.95";
+  j["target_composite_to_bare"] = ">= 0.8";
 }
 
 // linearize on 1 and 2 threads

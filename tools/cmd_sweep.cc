@@ -76,7 +76,8 @@ int run_sweep_command(const Args& args) {
                rank.c_str(), args.scenario.c_str(), last - first, points.c_str(),
                options.shard_index, options.shard_count, resolve_threads(options.threads),
                args.out.c_str());
-  const std::vector<SweepRow> rows = run_sweep(args.scenario, options, sweep_progress());
+  const std::vector<SweepRow> rows =
+      run_sweep(args.scenario, options, sweep_progress(), notes_to_stderr());
   progress_done();
   std::string text;
   for (const SweepRow& r : rows) text += sweep_csv_row(r);

@@ -3,7 +3,7 @@
        poles (0.81 +/- 0.1i, 0.83 +/- 0.1i, 0.85 +/- 0.1i), mu = 1, epsilon = 1.5, tau = 5 ms.
        The design orbit is found by shooting at qd1 = 4.525 (the paper's design point). The
        projected design places the first four poles on the family-free 4-dimensional part
-       (plugins/ddfc_controller.h); ddfc.design=paper selects eq. (27)/(37) as printed. -->
+       (plugins/control/ddfc_design.h); ddfc.design=paper selects eq. (27)/(37) as printed. -->
   <include file="../gymnast-grm2.xml"/>
   <keyframe>
     <key name="initial" qpos="-3.141592653589793 0.1 0.1" qvel="4.225 9.30 -6.29"/>

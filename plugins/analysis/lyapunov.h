@@ -24,7 +24,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "plugins/sim/closed_loop.h"
+#include "plugins/sim/run_status.h"
 
 namespace gymsim {
 

@@ -9,6 +9,7 @@
 
 #include "plugins/base/field_error.h"
 #include "plugins/base/text.h"
+#include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario.h"
 #include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/parallel.h"
@@ -96,7 +97,8 @@ std::pair<long, long> shard_range(long size, int index, int count) {
 }
 
 std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOptions& options,
-                                const std::function<void(long, long)>& progress) {
+                                const std::function<void(long, long)>& progress,
+                                const Notify& notify) {
   options.validate();
   // parse the scenario once; check every axis name before any work
   const Scenario base = load_scenario(scenario_path, options.overrides);
@@ -108,7 +110,12 @@ std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOpt
   }
   const auto [first, last] = shard_range(options.size(), options.shard_index, options.shard_count);
   std::vector<SweepRow> rows(static_cast<size_t>(last - first));
-  std::mutex progress_mutex;
+  std::mutex progress_mutex, notify_mutex;
+  const Notify serialised = [&](const std::string& line) {
+    if (!notify) return;
+    std::lock_guard<std::mutex> lock(notify_mutex);
+    notify(line);
+  };
   long done = 0;
   parallel_for(
       last - first, options.threads, [] { return 0; },
@@ -123,7 +130,8 @@ std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOpt
         try {
           Scenario scenario = base.copy();
           apply_overrides(scenario, sets);
-          const RunResult r = run_scenario(scenario);
+          Controller controller = make_controller(scenario, serialised);
+          const RunResult r = run_scenario(scenario, controller);
           row.status = r.status;
           row.converged = r.converged;
           row.time_to_converge = r.t_converged;
@@ -131,7 +139,7 @@ std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOpt
           row.singular = r.singular;
           row.message = r.message;
         } catch (const std::exception& e) {
-          row.error = true;
+          row.status.reset();
           row.message = e.what();
         }
         if (progress) {
@@ -155,7 +163,7 @@ std::string sweep_csv_row(const SweepRow& r) {
   for (char& c : message) {
     if (c == '"' || c == '\n') c = '\'';
   }
-  line += fmt::format(",{},{},{},{},{},\"{}\"\n", r.error ? "error" : to_string(r.status),
+  line += fmt::format(",{},{},{},{},{},\"{}\"\n", r.status ? to_string(*r.status) : "error",
                       r.converged ? 1 : 0,
                       r.time_to_converge >= 0 ? fmt::format("{}", r.time_to_converge) : "",
                       r.max_abs_u, r.singular ? 1 : 0, message);

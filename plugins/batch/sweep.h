@@ -15,10 +15,12 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "plugins/sim/closed_loop.h"
+#include "plugins/base/progress.h"
+#include "plugins/sim/run_status.h"
 
 namespace gymsim {
 
@@ -46,10 +48,10 @@ struct SweepOptions {
 };
 
 struct SweepRow {
-  long index = 0;              // position in the whole sweep
-  std::vector<double> values;  // one per axis
-  RunStatus status = RunStatus::ok;
-  bool error = false;  // the run could not start (a design refused there, say)
+  long index = 0;                   // position in the whole sweep
+  std::vector<double> values;       // one per axis
+  std::optional<RunStatus> status;  // none: the run could not start (a design refused there,
+                                    // say; the message says why)
   bool converged = false;
   double time_to_converge = -1;  // [s], -1: did not
   double max_abs_u = 0;          // [N m]
@@ -60,11 +62,12 @@ struct SweepRow {
 // [first, last) of the grid that shard i of N runs
 std::pair<long, long> shard_range(long size, int index, int count);
 
-// progress(done, total) is called after each finished run (from worker threads,
-// serialised). A run that throws (a design refused at that point, say) becomes a
-// row with status "error" and the message; the sweep goes on.
+// progress(done, total) is called after each finished run, notify with each run's design news
+// (from worker threads, serialised). A run that throws (a design refused at that point, say)
+// becomes a row without a status (written "error") and the message; the sweep goes on.
 std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOptions& options,
-                                const std::function<void(long, long)>& progress = {});
+                                const std::function<void(long, long)>& progress = {},
+                                const Notify& notify = {});
 
 std::string sweep_csv_header(const std::vector<SweepAxis>& axes);
 std::string sweep_csv_row(const SweepRow& row);

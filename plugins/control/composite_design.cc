@@ -26,6 +26,7 @@ Eigen::VectorXd angle_error(const Eigen::VectorXd& q, const Eigen::VectorXd& tar
 }
 
 std::vector<Eigen::VectorXd> CompositeSettings::joint_targets(int n) const {
+  if (n < 2) throw std::invalid_argument("composite control needs a chain of at least 2 links");
   const Eigen::Index size = targets.size(), per = n - 1;
   if (size % per != 0) {
     throw std::invalid_argument(fmt::format(

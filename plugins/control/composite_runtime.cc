@@ -16,13 +16,13 @@ constexpr double kFineTol = 1e-6;      // the finer settle time reported beside 
 
 }  // namespace
 
-CompositeRuntime::CompositeRuntime(const mjModel* m, const CompositeSettings& settings)
+CompositeStepLaw::CompositeStepLaw(const mjModel* m, const CompositeSettings& settings)
     : coords_(m),
       design_(design_composite(coords_, settings)),
       actuator_(coords_.chain().actuator),
       nu_(m->nu) {}
 
-void CompositeRuntime::at_step(const StepState& state, StepCommand& out) {
+void CompositeStepLaw::at_step(const StepState& state, StepCommand& out) {
   const CompositeParams& law = design_.settings.law;
   const Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
   const size_t stage = design_.stage_at(state.t);
@@ -31,8 +31,7 @@ void CompositeRuntime::at_step(const StepState& state, StepCommand& out) {
   const CompositeOutput o = composite_step(law, in);
   out.u.setZero(nu_);
   out.stop.clear();
-  out.log.resize(kCompositeLogSize);
-  out.log << static_cast<double>(stage), kNaN, o.h_ratio, o.singular ? 1 : 0, o.saturated ? 1 : 0;
+  last_ = {stage, kNaN, o.h_ratio, o.singular, o.saturated};
   if (o.singular && law.on_singular == CompositeParams::OnSingular::stop) {
     out.stop = fmt::format(
         "composite: singular point at t = {:.6g} s: |h_c|/h_scale = {:.3g} < "
@@ -41,54 +40,47 @@ void CompositeRuntime::at_step(const StepState& state, StepCommand& out) {
     return;
   }
   for (size_t j = 1; j < actuator_.size(); ++j) out.u[actuator_[j]] = o.tau[j - 1];
-  out.log[kCompositeError] = std::max(in.q_err.cwiseAbs().maxCoeff(), qvel.cwiseAbs().maxCoeff());
+  last_.error = std::max(in.q_err.cwiseAbs().maxCoeff(), qvel.cwiseAbs().maxCoeff());
 }
 
-void CompositeReport::SettleClock::sample(double t, double err) {
-  if (!(err < tol)) {
-    since = kNaN;
-  } else if (!std::isfinite(since)) {
-    since = t;
-  }
-}
-
-CompositeReport::CompositeReport(const CompositeDesign& design, const ChainInfo& chain)
-    : design_(design),
+CompositeReport::CompositeReport(const CompositeStepLaw& law, const ChainInfo& chain)
+    : law_(law),
+      design_(law.design()),
       actuator_(chain.actuator),
-      stages_(design.stages.size(), Stage{false, 0, 0, {kConvergeTol}, {kFineTol}}),
+      stages_(design_.stages.size(), Stage{false, 0, 0, {kConvergeTol}, {kFineTol}}),
       max_u_joint_(Eigen::VectorXd::Zero(chain.n - 1)) {}
 
 void CompositeReport::law_output(const StepState& state, const StepCommand& command) {
-  const Eigen::VectorXd& log = command.log;
+  const CompositeSample& sample = law_.last();
   const double t = state.t;
   last_t_ = t;
-  Stage& stage = stages_[static_cast<size_t>(log[kCompositeStage])];
+  Stage& stage = stages_[sample.stage];
   if (!stage.started) {
     stage.started = true;
     stage.from = t;
   }
-  min_h_ratio_ = std::min(min_h_ratio_, log[kCompositeHRatio]);
-  if (log[kCompositeSingular] != 0) {
+  min_h_ratio_ = std::min(min_h_ratio_, sample.h_ratio);
+  if (sample.singular) {
     ++singular_steps_;
     if (!singular_) {
       singular_ = true;
       singular_time_ = t;
       singular_state_.resize(2 * state.qpos.size());
       singular_state_ << state.qpos, state.qvel;
-      singular_ratio_ = log[kCompositeHRatio];
+      singular_ratio_ = sample.h_ratio;
     }
     if (!command.stop.empty()) {
       stopped_ = true;
       return;
     }
   }
-  saturated_steps_ += log[kCompositeSaturated] != 0 ? 1 : 0;
+  saturated_steps_ += sample.saturated ? 1 : 0;
   Eigen::VectorXd tau(max_u_joint_.size());
   for (Eigen::Index j = 0; j < tau.size(); ++j) tau[j] = command.u[actuator_[j + 1]];
   max_u_joint_ = max_u_joint_.cwiseMax(tau.cwiseAbs());
   stage.max_u = std::max(stage.max_u, tau.cwiseAbs().maxCoeff());
-  stage.coarse.sample(t, log[kCompositeError]);
-  stage.fine.sample(t, log[kCompositeError]);
+  stage.coarse.sample(t, sample.error);
+  stage.fine.sample(t, sample.error);
 }
 
 void CompositeReport::end(RunResult& r) {
@@ -148,11 +140,10 @@ nlohmann::json CompositeReport::summary() const {
 
 Controller make_composite_controller(const mjModel* m, const ChainInfo& chain,
                                      const CompositeSettings& settings) {
-  settings.validate(chain.n);
-  auto law = std::make_unique<CompositeRuntime>(m, settings);
+  auto law = std::make_unique<CompositeStepLaw>(m, settings);
   Controller c;
   c.kind = ControllerKind::composite;
-  c.report = std::make_unique<CompositeReport>(law->design(), chain);
+  c.report = std::make_unique<CompositeReport>(*law, chain);
   c.step_law = std::move(law);
   return c;
 }

@@ -3,13 +3,13 @@
 // model's timestep, 1 kHz for the shipped models), and its report.
 //
 // The law answers each step with the joint torques, or asks the loop to stop at a singular
-// point (composite.on_singular = stop). Its log (CompositeLog) says what it saw; the report
-// turns that into the summary keys: the gains, the targets (each with its settle times for
-// 1e-2 and 1e-6: the first sample after which |q − q*|∞ and |q̇|∞ stayed below), predicted and
-// linearised poles, max_abs_u (and per joint), min_h_ratio, singular (and singular_time,
-// singular_state, singular_h_ratio), singular_steps, saturated_steps. The law's own criterion,
-// which the report writes into the run's result: |q − q*|∞ < 1e-2 and |q̇|∞ < 1e-2 at the end
-// (every joint modulo 2π), q* the target active then.
+// point (composite.on_singular = stop); what it saw there is its last() sample. The report,
+// fed by the loop at every sample, turns those into the summary keys: the gains, the targets (each
+// with its settle times for 1e-2 and 1e-6: the first sample after which |q − q*|∞ and |q̇|∞ stayed
+// below), predicted and linearised poles, max_abs_u (and per joint), min_h_ratio, singular (and
+// singular_time, singular_state, singular_h_ratio), singular_steps, saturated_steps. The law's own
+// criterion, which the report writes into the run's result: |q − q*|∞ < 1e-2 and |q̇|∞ < 1e-2 at the
+// end (every joint modulo 2π), q* the target active then.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -24,47 +24,44 @@
 #include "plugins/control/controller.h"
 #include "plugins/sim/closed_loop.h"
 #include "plugins/sim/control_law.h"
+#include "plugins/sim/settle_clock.h"
 
 namespace gymsim {
 
-// The entries of the law's StepCommand::log.
-enum CompositeLog : int {
-  kCompositeStage,  // index of the active target
-  kCompositeError,  // max(|q − q*|∞ (centre joint unwrapped), |q̇|∞) [rad, rad/s]; NaN if stopped
-  kCompositeHRatio,     // |h_c| / h_scale
-  kCompositeSingular,   // 1: a singular point
-  kCompositeSaturated,  // 1: a torque was clipped to ±u_max
-  kCompositeLogSize,
+// What the law saw at a sample.
+struct CompositeSample {
+  size_t stage = 0;        // index of the active target
+  double error = 0;        // max(|q − q*|∞ (centre joint unwrapped), |q̇|∞) [rad, rad/s]
+  double h_ratio = 0;      // |h_c| / h_scale
+  bool singular = false;   // a singular point
+  bool saturated = false;  // a torque was clipped to ±u_max
 };
 
-class CompositeRuntime final : public StepLaw {
+class CompositeStepLaw final : public StepLaw {
  public:
   // Copies the model; designs (design_composite) with its own coordinates.
-  CompositeRuntime(const mjModel* m, const CompositeSettings& settings);
+  CompositeStepLaw(const mjModel* m, const CompositeSettings& settings);
 
   void at_step(const StepState& state, StepCommand& out) override;
   const CompositeDesign& design() const { return design_; }
+  const CompositeSample& last() const { return last_; }  // of the last at_step
 
  private:
   CompositeCoordinates coords_;
   CompositeDesign design_;
   std::vector<int> actuator_;  // actuator of joint i (-1 for q1)
   int nu_;
+  CompositeSample last_;
 };
 
 class CompositeReport final : public RunObserver {
  public:
-  CompositeReport(const CompositeDesign& design, const ChainInfo& chain);
+  // reads law.last() at each of the law's outputs; the law must outlive the report
+  CompositeReport(const CompositeStepLaw& law, const ChainInfo& chain);
   void law_output(const StepState& state, const StepCommand& command) override;
   void end(RunResult& result) override;
 
  private:
-  // the first sample after which err stayed below tol (NaN while it is not below)
-  struct SettleClock {
-    double tol;
-    double since = std::numeric_limits<double>::quiet_NaN();
-    void sample(double t, double err);
-  };
   struct Stage {
     bool started = false;
     double from = 0, max_u = 0;  // [s], [N m]
@@ -72,7 +69,8 @@ class CompositeReport final : public RunObserver {
   };
   nlohmann::json summary() const;
 
-  CompositeDesign design_;
+  const CompositeStepLaw& law_;
+  const CompositeDesign& design_;
   std::vector<int> actuator_;
   std::vector<Stage> stages_;
   Eigen::VectorXd max_u_joint_;  // [N m] (n − 1)

@@ -14,15 +14,18 @@ const char* to_string(ControllerKind kind) {
   return "?";
 }
 
-ControlLaw Controller::law() const {
+ControlLaw Controller::law() {
   if (section_law) return section_law.get();
   if (step_law) return step_law.get();
   return std::monostate{};
 }
 
-Observers Controller::observers(Observers others) const {
-  if (report) others.push_back(report.get());
-  return others;
+RunResult run_controller(const RunSpec& spec, Controller& controller, const Observers& others,
+                         const Progress& progress) {
+  Observers observers;
+  if (controller.report) observers.push_back(controller.report.get());
+  observers.insert(observers.end(), others.begin(), others.end());
+  return run_closed_loop(spec, controller.law(), observers, progress);
 }
 
 }  // namespace gymsim

@@ -1,8 +1,9 @@
 // A controller ready to run: its control law (sim/control_law.h) and the observer that reports
 // on it (summary keys, the law's own convergence criterion), made together at start-up.
 //
-// The law is what the closed loop calls; the report only watches the loop. A Controller is
-// used for one run: its law's state (DDFC's compensator state, say) moves on during the run.
+// The law is what the closed loop calls; the report only watches the loop and completes the
+// result at its end, so a run of a controller goes through run_controller, which passes both.
+// A Controller is used for one run: its law's state (DDFC's compensator state, say) moves on.
 #pragma once
 
 #include <memory>
@@ -27,9 +28,12 @@ struct Controller {
   std::unique_ptr<RunObserver> report;      // may be empty (free motion)
 
   // the law as the closed loop takes it
-  ControlLaw law() const;
-  // `others` and the report, for run_closed_loop
-  Observers observers(Observers others = {}) const;
+  ControlLaw law();
 };
+
+// The closed loop (run_closed_loop) with the controller's law, its report first among the
+// observers (so the others see in end() the result the report completed), then `others`.
+RunResult run_controller(const RunSpec& spec, Controller& controller, const Observers& others = {},
+                         const Progress& progress = {});
 
 }  // namespace gymsim

@@ -19,11 +19,11 @@ struct Candidate {
   double value;  // radius or R
   double epsilon;
 
-  DdfcSettings settings(DdfcSettings s) const {
-    s.gains = gains;
-    s.epsilon = epsilon;
-    (gains == DdfcGains::radial ? s.radius : s.lqr_r) = value;
-    return s;
+  // the user's weights and radius, this candidate's gains, value and epsilon
+  DdfcGainChoice choice(const DdfcSettings& user) const {
+    DdfcGainChoice c{gains, user.radius, user.lqr_q, user.lqr_r, user.poles, epsilon};
+    (gains == DdfcGains::radial ? c.radius : c.lqr_r) = value;
+    return c;
   }
   std::string name() const { return fmt::format("{} {} eps {}", to_string(gains), value, epsilon); }
 };
@@ -60,8 +60,8 @@ std::optional<Trial> try_design(const mjModel* m, const Section& section, const 
       spec.qpos0 = trial.qpos0;
       spec.qvel0 = trial.qvel0;
     }
-    const Controller controller = make_ddfc_controller(d);
-    const RunResult r = run_closed_loop(spec, controller.law(), controller.observers());
+    Controller controller = make_ddfc_controller(d);
+    const RunResult r = run_controller(spec, controller);
     if (r.status != RunStatus::ok || !(r.t_converged >= 0)) return std::nullopt;
     t.time = std::max(t.time, r.t_converged);
     t.u_max = std::max(t.u_max, r.max_abs_u);
@@ -95,7 +95,7 @@ DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Sect
   for (const Candidate& c : candidates()) {
     std::optional<DdfcDesign> d;
     try {
-      d = with_gains(first, c.settings(base));
+      d = with_gains(first, c.choice(base));
     } catch (const std::exception& e) {
       tried.push_back(fmt::format("{}: design failed ({})", c.name(), e.what()));
       continue;

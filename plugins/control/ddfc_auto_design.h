@@ -26,7 +26,8 @@ struct DdfcTrial {
   double duration = 10;          // duration = 10: simulated time of each trial run [s]
 };
 
-// `user` gives mu, tau, u_max, the orbit's qd1 and guess; notify gets one line per candidate.
+// `user` gives mu, tau, u_max, force, lqr_q and the orbit's qd1 and guess; notify gets one
+// line per candidate.
 // Throws std::runtime_error when no candidate converges (listing them all).
 DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Section& section,
                             const DdfcSettings& user, const DdfcTrial& trial,

@@ -192,6 +192,8 @@ nlohmann::json DdfcDesign::to_json() const {
 
 DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,
                        const DdfcSettings& s) {
+  if (s.design == DdfcDesignKind::automatic)
+    throw std::invalid_argument("design_ddfc: ddfc.design = auto is made by design_ddfc_auto");
   if (std::abs(s.mu) != 1) throw std::invalid_argument("ddfc.mu must be 1 or -1");
   if (section.joint != 0 ||
       std::abs(std::remainder(section.level - chain.top_angle, 2 * M_PI)) > 1e-12) {
@@ -216,11 +218,16 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
   return d;
 }
 
-DdfcDesign with_gains(const DdfcDesign& base, const DdfcSettings& settings) {
-  if (base.settings.design == DdfcDesignKind::paper)
+DdfcDesign with_gains(const DdfcDesign& base, const DdfcGainChoice& choice) {
+  if (base.settings.design != DdfcDesignKind::projected)
     throw std::logic_error("with_gains: the base design must be a projected one");
   DdfcDesign d = base;
-  d.settings = settings;
+  d.settings.gains = choice.gains;
+  d.settings.radius = choice.radius;
+  d.settings.lqr_q = choice.lqr_q;
+  d.settings.lqr_r = choice.lqr_r;
+  d.settings.poles = choice.poles;
+  d.settings.epsilon = choice.epsilon;
   d.notes = {base.notes.front()};  // the family split
   design_gains(d);
   finish_spectrum(d);

@@ -71,13 +71,22 @@ struct DdfcDesign {
   nlohmann::json to_json() const;
 };
 
-// The paper or projected design (settings.design = automatic is refused: ddfc_auto_design.h).
-// Throws std::invalid_argument / std::runtime_error with a one-line reason.
+// The paper or projected design; settings.design = automatic is made by design_ddfc_auto
+// (ddfc_auto_design.h) and refused here. Throws std::invalid_argument / std::runtime_error
+// with a one-line reason.
 DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,
                        const DdfcSettings& settings);
 
-// A projected design with other gains on the same orbit and A, B (`base` must be projected):
-// settings.gains, radius, lqr_q, lqr_r, poles, mu, epsilon, u_max and force from `settings`.
-DdfcDesign with_gains(const DdfcDesign& base, const DdfcSettings& settings);
+// The gains a projected design is made with, and the capture radius of its law.
+struct DdfcGainChoice {
+  DdfcGains gains = DdfcGains::radial;
+  double radius = 0.8, lqr_q = 1, lqr_r = 1e-6;  // as in DdfcSettings
+  Eigen::VectorXcd poles;
+  double epsilon = 1;
+};
+
+// `base` (a projected design) with other gains on the same orbit and A, B; every other setting
+// (tau, mu, u_max, force, the orbit's) stays base's.
+DdfcDesign with_gains(const DdfcDesign& base, const DdfcGainChoice& choice);
 
 }  // namespace gymsim

@@ -7,21 +7,21 @@
 
 namespace gymsim {
 
-DdfcRuntime::DdfcRuntime(const DdfcDesign& design)
+DdfcSectionLaw::DdfcSectionLaw(const DdfcDesign& design)
     : law_(design.compensator, design.projection, design.settings.epsilon, design.settings.u_max),
       coords_(design.lin.coords),
       tau_(design.settings.tau),
       log_size_(design.projection.rows() + 1),
       state_(law_.initial_state()) {}
 
-std::vector<std::string> DdfcRuntime::log_names() const {
+std::vector<std::string> DdfcSectionLaw::log_names() const {
   std::vector<std::string> names;
   for (Eigen::Index i = 0; i + 1 < log_size_; ++i) names.push_back(fmt::format("y{}", i + 1));
   names.push_back("difference");
   return names;
 }
 
-Pulse DdfcRuntime::at_section(long, const Crossing& x) {
+Pulse DdfcSectionLaw::at_section(long, const Crossing& x) {
   Eigen::VectorXd full(x.qpos.size() + x.qvel.size());
   full << x.qpos, x.qvel;
   const DdfcLawOutput out = law_.step(coords_.to_z(full), state_);
@@ -63,7 +63,7 @@ Controller make_ddfc_controller(const DdfcDesign& design) {
   }
   Controller c;
   c.kind = ControllerKind::ddfc;
-  c.section_law = std::make_unique<DdfcRuntime>(design);
+  c.section_law = std::make_unique<DdfcSectionLaw>(design);
   c.report = std::make_unique<DdfcReport>(design.to_json());
   return c;
 }

@@ -20,11 +20,11 @@
 
 namespace gymsim {
 
-class DdfcRuntime final : public SectionLaw {
+class DdfcSectionLaw final : public SectionLaw {
  public:
-  explicit DdfcRuntime(const DdfcDesign& design);
+  explicit DdfcSectionLaw(const DdfcDesign& design);
 
-  // y1..yd (the law's y(k)) and difference (|x(k) - x(k-1)|); empty while idle
+  // y1..yd (the law's y(k)) and difference (|x(k) - x(k-1)|); NaN at the first crossing
   std::vector<std::string> log_names() const override;
   Pulse at_section(long k, const Crossing& x) override;
 

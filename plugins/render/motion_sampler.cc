@@ -32,7 +32,7 @@ RunResult simulate_steps(const Scenario& scenario, Controller& controller, doubl
   RunSpec spec = scenario.run_spec();  // run.converge_tol as the scenario sets it
   spec.settings.duration = duration;
   spec.settings.log_dt = duration;  // no trajectory samples are kept
-  return run_closed_loop(spec, controller.law(), controller.observers({&watcher}), progress);
+  return run_controller(spec, controller, {&watcher}, progress);
 }
 
 StepInterpolant::StepInterpolant(const Scenario& scenario)
@@ -59,8 +59,8 @@ void StepInterpolant::state_at(const MotionStep& step, double t, MotionState& ou
   // the crossing at t1 belongs to the state at t1 only
   out.sections = step.sections - (step.crossed && t < step.t1 ? 1 : 0);
   out.active = step.active;
-  out.last_hold = step.last_hold;
-  out.last_hold_t = step.last_hold_t;
+  out.last_pulse = step.last_pulse;
+  out.last_pulse_t = step.last_pulse_t;
 }
 
 RunResult simulate_at(const Scenario& scenario, Controller& controller, double duration,

@@ -32,8 +32,8 @@ struct MotionState {
   Eigen::VectorXd qpos, qvel, u;
   long revolutions = 0, sections = 0;
   bool active = false;
-  Eigen::VectorXd last_hold;
-  double last_hold_t = 0;
+  Eigen::VectorXd last_pulse;
+  double last_pulse_t = 0;
 };
 
 // The state at t in [step.t0, step.t1]: the ends as they are, inner times by one fractional

@@ -36,11 +36,11 @@ Overlay overlay_text(const mjModel* m, ControllerKind controller, const MotionSt
   line("revolutions", fmt::format("{}", s.revolutions));
   line("control", control);
   if (m->nu) line("torque [N m]", torques);
-  if (s.last_hold.size()) {
+  if (s.last_pulse.size()) {
     std::string pulse;
-    for (Eigen::Index i = 0; i < s.last_hold.size(); ++i)
-      pulse += fmt::format("{}{:+.3g}", i ? ", " : "", s.last_hold[i]);
-    line("last pulse", fmt::format("{} at {:.2f} s", pulse, s.last_hold_t));
+    for (Eigen::Index i = 0; i < s.last_pulse.size(); ++i)
+      pulse += fmt::format("{}{:+.3g}", i ? ", " : "", s.last_pulse[i]);
+    line("last pulse", fmt::format("{} at {:.2f} s", pulse, s.last_pulse_t));
   }
   return o;
 }

@@ -7,8 +7,7 @@ namespace gymsim {
 
 RunResult run_scenario(const Scenario& scenario, Controller& controller, const Observers& observers,
                        const Progress& progress) {
-  return run_closed_loop(scenario.run_spec(), controller.law(), controller.observers(observers),
-                         progress);
+  return run_controller(scenario.run_spec(), controller, observers, progress);
 }
 
 RunResult run_scenario(const Scenario& scenario, const Observers& observers,

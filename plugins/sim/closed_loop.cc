@@ -3,19 +3,9 @@
 #include <chrono>
 #include <cmath>
 
-namespace gymsim {
+#include "plugins/sim/settle_clock.h"
 
-const char* to_string(RunStatus status) {
-  switch (status) {
-    case RunStatus::ok:
-      return "ok";
-    case RunStatus::diverged:
-      return "diverged";
-    case RunStatus::stopped:
-      return "stopped";
-  }
-  return "?";
-}
+namespace gymsim {
 
 namespace {
 
@@ -29,7 +19,11 @@ double largest(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoe
 class Loop {
  public:
   Loop(const RunSpec& spec, ControlLaw law, const Observers& observers)
-      : spec_(spec), law_(law), observers_(observers), sim_(spec.model, spec.section) {}
+      : spec_(spec),
+        law_(law),
+        observers_(observers),
+        sim_(spec.model, spec.section),
+        converged_{spec.settings.converge_tol} {}
 
   RunResult run(const Progress& progress);
 
@@ -51,6 +45,7 @@ class Loop {
   double hold_until_ = kInf;  // the end of the section law's pulse [s]
   Eigen::VectorXd previous_;  // the last section state (q, qd)
   double next_log_ = 0;       // the next trajectory sample [s]
+  SettleClock converged_;     // step_norm below converge_tol since [s]
   MotionStep step_;
   StepCommand command_;
 };
@@ -167,8 +162,8 @@ bool Loop::cross() {
   hold_until_ = x.t + pulse.duration;
   step_.active = pulse.active;
   if (largest(u_) > 0) {
-    step_.last_hold = u_;
-    step_.last_hold_t = sim_.time();
+    step_.last_pulse = u_;
+    step_.last_pulse_t = sim_.time();
   }
   rec.u = u_;
   rec.active = pulse.active;
@@ -176,11 +171,8 @@ bool Loop::cross() {
   rec.log = std::move(pulse.log);
   r_.max_abs_u = std::max(r_.max_abs_u, largest(u_));
   r_.step_norm = rec.step_norm;
-  if (!(rec.step_norm < spec_.settings.converge_tol)) {
-    r_.t_converged = -1;
-  } else if (!(r_.t_converged >= 0)) {
-    r_.t_converged = rec.t;
-  }
+  converged_.sample(rec.t, rec.step_norm);
+  r_.t_converged = converged_.settled() ? converged_.since : -1;
   r_.fixed_point = state;
   for (RunObserver* o : observers_) o->section(rec);
   log_sample(true);

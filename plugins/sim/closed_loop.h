@@ -18,16 +18,10 @@
 
 #include "plugins/base/progress.h"
 #include "plugins/sim/control_law.h"
+#include "plugins/sim/run_status.h"
 #include "plugins/sim/simulator.h"
 
 namespace gymsim {
-
-enum class RunStatus {
-  ok,        // ran to the end
-  diverged,  // the state became non-finite or too large (the message says when)
-  stopped,   // the law asked to stop (a singular point, say; the message says why)
-};
-const char* to_string(RunStatus status);
 
 // One Poincaré crossing, as sections.csv records it.
 struct SectionRecord {
@@ -50,9 +44,9 @@ struct MotionStep {
   long revolutions0 = 0, revolutions1 = 0;  // net section crossings before and after
   long sections = 0;                        // crossings located up to t1
   bool crossed = false;                     // the step ends on a section crossing
-  bool active = false;        // the law acted at the last crossing (or acts on this step)
-  Eigen::VectorXd last_hold;  // the last non-zero hold (empty: none yet) [N m]
-  double last_hold_t = 0;     // its start [s]
+  bool active = false;         // the law acted at the last crossing (or acts on this step)
+  Eigen::VectorXd last_pulse;  // the last non-zero input held from a crossing (empty: none) [N m]
+  double last_pulse_t = 0;     // its start [s]
 };
 
 struct RunResult {
@@ -75,7 +69,9 @@ struct RunResult {
   nlohmann::json controller;  // the law's own summary keys (set by its report)
 };
 
-// What the loop feeds; every callback is optional. Observers must not change the run.
+// What the loop feeds; every callback is optional. Observers watch: they do not change the
+// simulation. A law's report completes the result in end() (its own convergence criterion,
+// its summary keys).
 class RunObserver {
  public:
   virtual ~RunObserver() = default;

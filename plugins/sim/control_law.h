@@ -10,9 +10,10 @@
 // (Simulator::begin_step), and holds its input over that step: a zero-order hold at the
 // model's timestep.
 //
-// A law answers with what it commands and what it saw. Statistics over a run (summary keys,
-// the law's own convergence criterion, settle times) are kept by observers of the loop
-// (RunObserver), never inside the law.
+// A law answers with what it commands; what it saw at its last call it may show (an output,
+// read by the observer that reports on it). Statistics over a run (summary keys, the law's own
+// convergence criterion, settle times) are kept by observers of the loop (RunObserver), never
+// inside the law.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -55,11 +56,10 @@ struct StepState {
   const mjData& stages;
 };
 
-// What a step law answers; the law sizes the vectors, the loop reuses them from step to step.
+// What a step law answers; the law sizes u, the loop reuses it from step to step.
 struct StepCommand {
-  Eigen::VectorXd u;    // the input held over the step (nu) [N m]
-  std::string stop;     // not empty: the law asks the loop to stop before this step, and why
-  Eigen::VectorXd log;  // what the law saw, for the observers that report on it
+  Eigen::VectorXd u;  // the input held over the step (nu) [N m]
+  std::string stop;   // not empty: the law asks the loop to stop before this step, and why
 };
 
 class StepLaw {

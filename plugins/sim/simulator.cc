@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "plugins/sim/run_status.h"
+
 namespace gymsim {
 namespace {
 
@@ -25,6 +27,18 @@ int warning_count(const mjData* d) {
 }
 
 }  // namespace
+
+const char* to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::ok:
+      return "ok";
+    case RunStatus::diverged:
+      return "diverged";
+    case RunStatus::stopped:
+      return "stopped";
+  }
+  return "?";
+}
 
 void Section::validate(int n) const {
   if (joint < 0 || joint >= n)
