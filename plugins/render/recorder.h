@@ -18,9 +18,11 @@
 namespace gymsim {
 
 struct RecordSettings {
-  double duration = 10;  // duration = 10: simulated time from t = 0 [s]
-  double from = 0;       // from = 0: time of the first frame [s]
-  int fps = 60;          // fps = 60: frames per second of simulated time
+  // duration = the run's (10): simulated time from t = 0 [s]
+  double duration = ClosedLoopSettings{}.duration;
+  double from = 0;  // from = 0: time of the first frame [s]
+  // fps = the encoder's (60): frames per second of simulated time
+  int fps = EncoderSettings{}.fps;
   std::string video;     // video = "": the MP4 to write ("" for none)
   std::string snapshot;  // snapshot = "": a PNG of one frame ("" for none)
   double snapshot_time = std::numeric_limits<double>::quiet_NaN();  // [s]; NaN: `from`

@@ -12,8 +12,8 @@
 namespace gymsim {
 
 struct StickSettings {
-  double duration =
-      10;             // duration = 10: simulated time; the last revolution before it is drawn [s]
+  // duration = the run's (10): simulated time; the last revolution before it is drawn [s]
+  double duration = ClosedLoopSettings{}.duration;
   int instants = 16;  // instants = 16: poses evenly spaced over that revolution
   double thin = 0.5;  // thin = 0.5: link and joint radii relative to the video's
   std::string path;   // path = "": the PNG to write
