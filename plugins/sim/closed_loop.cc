@@ -51,8 +51,6 @@ class Loop {
 };
 
 RunResult Loop::run(const Progress& progress) {
-  using Clock = std::chrono::steady_clock;
-  const auto wall_start = Clock::now();
   ProgressClock report;
   sim_.set_state(0.0, spec_.qpos0, spec_.qvel0);
   auto* section_law = std::get_if<SectionLaw*>(&law_);
@@ -85,7 +83,6 @@ RunResult Loop::run(const Progress& progress) {
     if (progress && report.due()) progress(sim_.time(), duration, r_.sections);
   }
   finish();
-  r_.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   return r_;
 }
 
@@ -204,7 +201,11 @@ void Loop::finish() {
 
 RunResult run_closed_loop(const RunSpec& spec, ControlLaw law, const Observers& observers,
                           const Progress& progress) {
-  return Loop(spec, law, observers).run(progress);
+  using Clock = std::chrono::steady_clock;
+  const auto wall_start = Clock::now();
+  RunResult r = Loop(spec, law, observers).run(progress);
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  return r;
 }
 
 }  // namespace gymsim
