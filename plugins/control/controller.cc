@@ -23,8 +23,9 @@ ControlLaw Controller::law() {
 RunResult run_controller(const RunSpec& spec, Controller& controller, const Observers& others,
                          const Progress& progress) {
   Observers observers;
+  observers.reserve(others.size() + 1);
   if (controller.report) observers.push_back(controller.report.get());
-  observers.insert(observers.end(), others.begin(), others.end());
+  for (RunObserver* o : others) observers.push_back(o);
   return run_closed_loop(spec, controller.law(), observers, progress);
 }
 
