@@ -104,8 +104,9 @@ bool Loop::sample_step_law(StepLaw& law) {
   }
   sim_.set_ctrl(command_.u);
   u_ = command_.u;
-  r_.max_abs_u = std::max(r_.max_abs_u, largest(u_));
-  step_.active = largest(u_) > 0;
+  const double size = largest(u_);
+  r_.max_abs_u = std::max(r_.max_abs_u, size);
+  step_.active = size > 0;
   return true;
 }
 
