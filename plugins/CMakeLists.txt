@@ -29,11 +29,15 @@ gymsim_plugin(base "Eigen3::Eigen;nlohmann_json::nlohmann_json;fmt::fmt;Threads:
   base/text.cc
 )
 gymsim_plugin(mujoco "gymsim_base;mujoco::mujoco"
+  mujoco/actuation.cc
   mujoco/chain.cc
   mujoco/control_binding.cc
   mujoco/model_builder.cc
   mujoco/mujoco_handles.cc
 )
+# tinyxml2 (MuJoCo's own XML parser) expands includes before MuJoCo sees a model
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+target_link_libraries(gymsim_mujoco PRIVATE PkgConfig::TINYXML2)
 gymsim_plugin(sim gymsim_mujoco
   sim/closed_loop.cc
   sim/poincare_map.cc

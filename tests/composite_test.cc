@@ -222,7 +222,7 @@ TEST(CompositeCoordinates, TimeDerivativesAlongSimulatedTrajectories) {
         qs.push_back(sim.qpos());
         qds.push_back(sim.qvel());
         taus.push_back(tau);
-        sim.set_ctrl(tau);
+        sim.set_torque(tau);
         ASSERT_NE(sim.step(), StepStatus::diverged);
       }
       for (int k = 20; k + 20 < 600; k += 40) {

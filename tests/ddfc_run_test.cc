@@ -29,7 +29,7 @@ const char* kScenarios[] = {"scenarios/ddfc-grm1-case1.xml", "scenarios/ddfc-grm
 class InputLog final : public RunObserver {
  public:
   void sample(double t, const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd& u,
-              long) override {
+              const Eigen::VectorXd&, long) override {
     samples.emplace_back(t, u.cwiseAbs().maxCoeff());
   }
   void section(const SectionRecord& r) override { sections.push_back(r); }

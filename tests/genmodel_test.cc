@@ -75,8 +75,10 @@ TEST(Genmodel, ConventionsPlaceTheChainDownOrUp) {
   EXPECT_EQ(down.convention, Convention::gymnast);
   EXPECT_DOUBLE_EQ(down.top_angle, -M_PI);
   EXPECT_EQ(down.n, 2);
-  EXPECT_EQ(down.actuator[0], -1);
-  EXPECT_EQ(down.actuator[1], 0);
+  ASSERT_EQ(down.u_lower.size(), 1);
+  EXPECT_EQ(down.u_lower[0], -INFINITY);
+  EXPECT_EQ(down.u_upper[0], INFINITY);
+  EXPECT_FALSE(down.u_limited);
 }
 
 TEST(Genmodel, AnyNumberOfLinks) {

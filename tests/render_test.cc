@@ -212,7 +212,7 @@ struct LastSample final : RunObserver {
   Eigen::VectorXd qpos, qvel;
   double t = 0;
   void sample(double time, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-              const Eigen::VectorXd&, long) override {
+              const Eigen::VectorXd&, const Eigen::VectorXd&, long) override {
     t = time, qpos = q, qvel = qd;
   }
 };

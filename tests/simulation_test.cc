@@ -196,8 +196,8 @@ TEST(Simulation, BegunStepEqualsPlainStep) {
       const mjData* stages = begun.begin_step();
       ASSERT_NE(stages, nullptr) << begun.divergence();
       EXPECT_EQ(stages->qpos[0], plain.qpos()[0]);
-      begun.set_ctrl(u);
-      plain.set_ctrl(u);
+      begun.set_torque(u);
+      plain.set_torque(u);
       const StepStatus a = begun.step(3.0), b = plain.step(3.0);
       ASSERT_EQ(a, b);
       ASSERT_NE(a, StepStatus::diverged);
@@ -216,7 +216,7 @@ TEST(Simulation, DivergenceIsReportedNotHidden) {
   const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
   Simulator sim(robot.model.get(), Section{0, -M_PI, 1});
   sim.set_state(0, vec({0, 0, 0}), vec({0, 0, 0}));
-  sim.set_ctrl(vec({1e300, -1e300}));
+  sim.set_torque(vec({1e300, -1e300}));
   StepStatus s = StepStatus::ok;
   for (int i = 0; i < 100 && s != StepStatus::diverged; ++i) s = sim.step();
   EXPECT_EQ(s, StepStatus::diverged);

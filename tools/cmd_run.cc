@@ -23,7 +23,7 @@ Command add_run(CLI::App& app) {
     const std::string out = args->out.empty() ? "runs/" + scenario.name : args->out;
     // the controller's design (which may refuse) comes before any output
     Controller controller = make_controller(scenario, notes_to_stderr());
-    RunFiles files(out, scenario.chain.n, scenario.model->nu);
+    RunFiles files(out, scenario.chain.n, scenario.chain.u_limited);
     std::fprintf(stderr, "run: %s, controller %s, %g s, out %s\n", scenario.path.c_str(),
                  to_string(controller.kind), scenario.settings().duration, out.c_str());
     const RunResult result = run_scenario(scenario, controller, {&files}, progress_for("run"));

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "plugins/mujoco/chain.h"
 #include "plugins/sim/parallel.h"
 #include "plugins/sim/poincare_map.h"
 
@@ -52,6 +53,22 @@ void check_on_section(const Section& section, const Eigen::VectorXd& x, int n) {
   }
 }
 
+// the input difference stays inside the actuator's range: u = +-step must not saturate
+Eigen::VectorXd input_steps(const Actuation& actuation, double input_step) {
+  Eigen::VectorXd steps(actuation.size());
+  for (int j = 0; j < actuation.size(); ++j) {
+    const double room = std::min(actuation.upper()[j], -actuation.lower()[j]);
+    if (!(room > 0)) {
+      throw std::invalid_argument(fmt::format(
+          "linearize: the torque range of joint {} is [{}, {}], so a pulse of either sign "
+          "would saturate",
+          actuation.joints()[j] + 1, actuation.lower()[j], actuation.upper()[j]));
+    }
+    steps[j] = std::min(input_step, 0.5 * room);
+  }
+  return steps;
+}
+
 }  // namespace
 
 Eigen::MatrixXd step_transition_jacobian(mjModel* m, mjData* d, const Eigen::VectorXd& qpos,
@@ -81,8 +98,11 @@ Eigen::MatrixXd step_transition_jacobian(mjModel* m, mjData* d, const Eigen::Vec
 PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& section,
                                              const Eigen::VectorXd& x,
                                              const LinearizeOptions& opt) {
-  const int n = m->nq, nu = m->nu;
+  const int n = m->nq;
   check_on_section(section, x, n);
+  require_smooth(m, "linearize");
+  const Actuation actuation(m);
+  const int nu = actuation.size();
   if (!(opt.tau >= 0) || !(opt.state_step > 0) || !(opt.input_step > 0)) {
     throw std::invalid_argument("linearize: tau must be >= 0 and the steps > 0");
   }
@@ -98,7 +118,8 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
   std::vector<double> times(count);
   std::vector<double> steps(nz + nu);
   for (int i = 0; i < nz; ++i) steps[i] = opt.state_step * std::max(1.0, std::abs(z0[i]));
-  for (int j = 0; j < nu; ++j) steps[nz + j] = opt.input_step;
+  lin.input_steps = input_steps(actuation, opt.input_step);
+  for (int j = 0; j < nu; ++j) steps[nz + j] = lin.input_steps[j];
   // a start perturbed off the section (full coordinates) must not count the
   // crossing it makes right away
   PoincareMapOptions map_options;
@@ -166,7 +187,7 @@ Eigen::MatrixXd variational_poincare_jacobian(const mjModel* m, const Section& s
     phi = step_transition_jacobian(fd_model.get(), fd_data.get(), step.qpos0, step.qvel0, step.h) *
           phi;
   };
-  const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(m->nu);
+  const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(sim.actuation().size());
   auto image = poincare_map(sim, x.head(n), x.tail(n), u0, opt.tau, o);
   if (!image)
     throw std::runtime_error("variational Jacobian: the orbit did not return to the section");

@@ -59,7 +59,9 @@ struct PoincareLinearization {
   Eigen::VectorXd x;      // the state linearized at, (q, qd)
   Eigen::VectorXd image;  // P(x, 0) as a full state
   double return_time = 0;
-  Eigen::MatrixXd A, B;  // in section coordinates
+  Eigen::MatrixXd A, B;         // in section coordinates
+  Eigen::VectorXd input_steps;  // the input difference per joint: input_step, or half the
+                                // actuator's room where that is less [N m]
 };
 
 // A and B by central finite differences. x must lie on the section.

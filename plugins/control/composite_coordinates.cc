@@ -30,6 +30,9 @@ CompositeCoordinates::CompositeCoordinates(const mjModel* m)
   up_ = -g / g_;
   e_ = up_.cross(chain_.axis.normalized());
   mass_ = m_->body_subtreemass[1];
+  const bool passive = !(m_->opt.disableflags & mjDSBL_PASSIVE);
+  stiffness_ = passive ? m_->jnt_stiffness[0] : 0.0;
+  spring_ref_ = m_->qpos_spring[0];
   h_scale_ = g_ * mass_ * chain_.reach;
   dense_.resize(static_cast<size_t>(chain_.n) * chain_.n);
 }
@@ -46,6 +49,7 @@ CompositeValues CompositeCoordinates::evaluate(const Eigen::VectorXd& q, const E
   // the velocity stage of mj_forward that the bias forces need (no actuation, no constraints)
   for (int i = 0; i < chain_.n; ++i) d_->qvel[i] = qd[i];
   mj_comVel(m_.get(), d_.get());
+  mj_passive(m_.get(), d_.get());
   mj_rne(m_.get(), d_.get(), 0, d_->qfrc_bias);
   return evaluate(*d_, q, center);
 }
@@ -74,19 +78,25 @@ CompositeValues CompositeCoordinates::evaluate(const mjData& at, const Eigen::Ve
   const Eigen::Map<const Eigen::VectorXd> qd(at.qvel, n);
 
   CompositeValues v;
-  // mass matrix and bias forces
+  // mass matrix (armature included) and every force but inertia and the motors
   mj_fullM(m_.get(), dense_.data(), at.qM);
   v.M = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       dense_.data(), n, n);
-  v.bias = Eigen::Map<const Eigen::VectorXd>(at.qfrc_bias, n);
+  v.bias = Eigen::Map<const Eigen::VectorXd>(at.qfrc_bias, n) -
+           Eigen::Map<const Eigen::VectorXd>(at.qfrc_passive, n);
   if (center != 0) v.p = q[0] + integral(at, v.M(0, 0), v.M(0, center), center, q[center]);
   gravity_rows(at, v.G, v.dG1);
 
+  // the pivot's spring joins gravity in G~1 = G1 + k1 (q1 - q1_ref) (the simulated q1: a spring
+  // is not 2 pi-periodic); its damping moves into sigma_b = sigma + b1 q1 (see the header)
+  const double spring = stiffness_ * (at.qpos[0] - spring_ref_);
+  Eigen::RowVectorXd dG = v.dG1;
+  dG[0] += stiffness_;
   v.sigma = v.M.row(0).dot(qd);
-  v.sigma_d = -v.G[0];
-  v.sigma_dd = -v.dG1.dot(qd);
+  v.sigma_d = -(v.G[0] + spring);
+  v.sigma_dd = -dG.dot(qd);
 
-  // -qd^T (d2 G1/dq2) qd = sum_k G_k (Omega_k^2 - Omega_{k-1}^2)
+  // -qd^T (d2 G1/dq2) qd = sum_k G_k (Omega_k^2 - Omega_{k-1}^2) (the spring is linear)
   double omega_prev = 0, omega = 0;
   v.quadratic = 0;
   for (int k = 0; k < n; ++k) {
@@ -95,20 +105,16 @@ CompositeValues CompositeCoordinates::evaluate(const mjData& at, const Eigen::Ve
     omega_prev = omega;
   }
 
-  // sigma''' = alpha tau + beta, from qdd = M^-1 (B tau - bias)
+  // the third derivative of sigma_b = alpha tau + beta, from qdd = M^-1 (B tau - bias)
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(v.M);
-  const Eigen::VectorXd Minv_dG1 = ldlt.solve(v.dG1.transpose());  // M symmetric
-  v.alpha.resize(m_->nu);
-  for (int a = 0; a < m_->nu; ++a) {
-    const int joint = m_->actuator_trnid[2 * a];
-    v.alpha[a] = -Minv_dG1[m_->jnt_dofadr[joint]] * m_->actuator_gear[6 * a];
-  }
-  v.beta = v.quadratic + Minv_dG1.dot(v.bias);
+  const Eigen::VectorXd Minv_dG = ldlt.solve(dG.transpose());  // M symmetric
+  v.alpha = -Minv_dG.tail(n - 1).transpose();
+  v.beta = v.quadratic + Minv_dG.dot(v.bias);
 
   // collocated form (eq. 6, 51): qdd_1 = -(sum_k d1k v_k + bias1)/d11
   v.h.resize(n);
-  v.h[0] = v.quadratic + v.dG1[0] * v.bias[0] / v.M(0, 0);
-  for (int k = 1; k < n; ++k) v.h[k] = v.dG1[0] * v.M(0, k) / v.M(0, 0) - v.dG1[k];
+  v.h[0] = v.quadratic + dG[0] * v.bias[0] / v.M(0, 0);
+  for (int k = 1; k < n; ++k) v.h[k] = dG[0] * v.M(0, k) / v.M(0, 0) - dG[k];
   return v;
 }
 
@@ -210,22 +216,26 @@ Eigen::VectorXd CompositeCoordinates::balanced_posture(const Eigen::VectorXd& jo
   const Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(d_->subtree_com + 3 * b) -
                             Eigen::Map<const Eigen::Vector3d>(d_->xanchor);
   q[0] += std::atan2(e_.dot(r), up_.dot(r));
-  // polish by Newton on the offset (d offset/d q1 = -up.r, about -|r| at the balance)
+  // polish by Newton on G~1/(g M) = offset + k1 (q1 - q1_ref)/(g M) (d/dq1 about -|r| + k1/(g M))
+  auto balance = [&](const Eigen::VectorXd& x) {
+    return com_offset(x) + stiffness_ * (x[0] - spring_ref_) / (g_ * mass_);
+  };
   for (int it = 0; it < 3; ++it) {
-    const double x = com_offset(q);
-    const double dx = com_offset_jacobian(q)[0];
+    const double x = balance(q);
+    const double dx = com_offset_jacobian(q)[0] + stiffness_ / (g_ * mass_);
     if (dx != 0) q[0] -= x / dx;
   }
-  q[0] = chain_.top_angle + std::remainder(q[0] - chain_.top_angle, 2 * M_PI);
+  if (stiffness_ == 0) q[0] = chain_.top_angle + std::remainder(q[0] - chain_.top_angle, 2 * M_PI);
   set_position(q);
   mj_kinematics(m_.get(), d_.get());
   mj_comPos(m_.get(), d_.get());
   const Eigen::Vector3d r2 = Eigen::Map<const Eigen::Vector3d>(d_->subtree_com + 3 * b) -
                              Eigen::Map<const Eigen::Vector3d>(d_->xanchor);
-  if (!(up_.dot(r2) > 0) || std::abs(e_.dot(r2)) > 1e-9 * chain_.reach) {
+  if (!(up_.dot(r2) > 0) || std::abs(balance(q)) > 1e-9 * chain_.reach) {
     throw std::invalid_argument(
         "composite: no inverted posture with the centre of mass over the pivot for these joint "
-        "angles (the centre of mass coincides with the pivot)");
+        "angles (the centre of mass coincides with the pivot, or the pivot's spring holds it "
+        "away)");
   }
   return q;
 }

@@ -37,8 +37,15 @@
 // COM, CRB, COM velocities, RNE) and an n x n LDLT; evaluate(at, q) reuses stages someone
 // else computed (the run loop's: no MuJoCo pass of its own); p adds a few trig calls.
 //
-// Not thread-safe (one private mjData); one instance per controller or thread. Assumes no
-// passive forces (damping, springs) — the shipped models have none.
+// Passive forces (MuJoCo's qfrc_passive: joint damping b, springs k about springref; armature is
+// in M) enter as a force: bias below is qfrc_bias − qfrc_passive, so τ = M q̈ + bias is the
+// torque the motors must give. On the passive pivot they change the chain of σ: Lagrange's
+// equation of q1 is σ̇ = −G1 − k1(q1 − q1_ref) − b1 q̇1, and the damping term would put q̈1 (so
+// τ) into σ̈. With σ_b = σ + b1 q1 the chain keeps its form with G~1 = G1 + k1(q1 − q1_ref):
+//   σ̇_b = −G~1,  σ̈_b = −(∂G~1/∂q) q̇,  σ⃛_b = −q̇ᵀ(∂²G1/∂q²)q̇ − (∂G~1/∂q) q̈,
+// which sigma_d, sigma_dd, alpha, beta and h are. sigma stays the momentum σ: ṗ = σ/d11 + ...
+// is kinematics, so the law feeding σ (not σ_b) into eq. (33) keeps the p loop's slow pole.
+// Not thread-safe (one private mjData); one instance per controller or thread.
 #pragma once
 
 #include <Eigen/Core>
@@ -51,14 +58,14 @@ namespace gymsim {
 
 struct CompositeValues {
   Eigen::MatrixXd M;         // mass matrix [kg m^2] (n x n)
-  Eigen::VectorXd bias;      // qfrc_bias = C q̇ + G [N m] (n)
+  Eigen::VectorXd bias;      // qfrc_bias − qfrc_passive = C q̇ + G − passive [N m] (n)
   Eigen::VectorXd G;         // gravity torques dV/dq [N m] (n)
   Eigen::RowVectorXd dG1;    // ∂G1/∂q [N m/rad] (1 x n)
   double sigma = 0;          // ∂L/∂q̇1 [kg m^2/s]
-  double sigma_d = 0;        // σ̇ = −G1 [N m]
-  double sigma_dd = 0;       // σ̈ [N m/s]
+  double sigma_d = 0;        // σ̇_b = −G~1 (σ̇ = −G1 without passive forces on q1) [N m]
+  double sigma_dd = 0;       // σ̈_b [N m/s]
   double quadratic = 0;      // −q̇ᵀ(∂²G1/∂q²)q̇ [N m/s^2]
-  Eigen::RowVectorXd alpha;  // σ⃛ = α τ + β: α [1/s^2] (1 x nu, actuator order)
+  Eigen::RowVectorXd alpha;  // σ⃛_b = α τ + β: α [1/s^2] (1 x n−1, joint torques of q2..qn)
   double beta = 0;           // [N m/s^2]
   Eigen::VectorXd h;         // σ⃛ = h(0) + Σ_{k≥1} h(k) q̈_k [N m/s^2, N m] (n)
   double p = 0;              // eq. (10) [rad], when evaluate() is given a centre joint
@@ -113,7 +120,8 @@ class CompositeCoordinates {
   ChainInfo chain_;
   Eigen::Vector3d e_, up_;  // horizontal in-plane axis and up
   double g_ = 0, mass_ = 0, h_scale_ = 0;
-  std::vector<mjtNum> dense_;  // mj_fullM buffer (row-major n x n)
+  double stiffness_ = 0, spring_ref_ = 0;  // the pivot's spring [N m/rad], [rad]
+  std::vector<mjtNum> dense_;              // mj_fullM buffer (row-major n x n)
 };
 
 }  // namespace gymsim

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -126,17 +127,58 @@ Eigen::MatrixXd composite_closed_loop_jacobian(CompositeCoordinates& coords,
   return internal::composite_closed_loop_jacobian(coords, params, target, {});
 }
 
+Eigen::VectorXcd composite_sampled_poles(const mjModel* m, CompositeCoordinates& coords,
+                                         const CompositeParams& params,
+                                         const CompositeTarget& target) {
+  const int n = coords.n();
+  CompositeParams p = params;
+  p.u_max = 0;
+  Section none;
+  none.enabled = false;
+  Simulator sim(m, none);
+  auto step = [&](const Eigen::VectorXd& x) {
+    sim.set_state(0, x.head(n), x.tail(n));
+    const mjData* stages = sim.begin_step();
+    if (!stages) throw std::invalid_argument("composite: " + sim.divergence());
+    const CompositeInputs in =
+        composite_inputs(coords, p.center, target, x.head(n), x.tail(n), nullptr, stages);
+    const CompositeOutput out = composite_step(p, in);
+    if (out.singular) throw std::invalid_argument("composite: the target is a singular point");
+    sim.set_torque(out.tau);
+    if (sim.step() == StepStatus::diverged)
+      throw std::invalid_argument("composite: " + sim.divergence());
+    Eigen::VectorXd next(2 * n);
+    next << sim.qpos(), sim.qvel();
+    return next;
+  };
+  Eigen::VectorXd x0(2 * n);
+  x0 << target.q, Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd J(2 * n, 2 * n);
+  for (int j = 0; j < 2 * n; ++j) {
+    Eigen::VectorXd a = x0, b = x0;
+    a[j] += kJacobianStep;
+    b[j] -= kJacobianStep;
+    J.col(j) = (step(a) - step(b)) / (2 * kJacobianStep);
+  }
+  const Eigen::VectorXcd mu = Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();
+  Eigen::VectorXcd s(mu.size());
+  for (Eigen::Index i = 0; i < mu.size(); ++i) s[i] = std::log(mu[i]) / sim.timestep();
+  return s;
+}
+
 size_t CompositeDesign::stage_at(double t) const {
   if (stages.size() <= 1 || !(t >= 0)) return 0;
   const double k = std::floor(t / settings.hold + 1e-9);
   return std::min(stages.size() - 1, static_cast<size_t>(std::max(0.0, k)));
 }
 
-CompositeDesign design_composite(CompositeCoordinates& coords, const CompositeSettings& settings) {
+CompositeDesign design_composite(const mjModel* m, CompositeCoordinates& coords,
+                                 const CompositeSettings& settings) {
   const int n = coords.n();
   settings.validate(n);
   CompositeDesign d;
   d.settings = settings;
+  d.timestep = m->opt.timestep;
   std::vector<Eigen::VectorXd> joints = settings.joint_targets(n);
   if (joints.empty()) joints.push_back(Eigen::VectorXd::Zero(n - 1));
   for (const Eigen::VectorXd& j : joints) {
@@ -147,13 +189,15 @@ CompositeDesign design_composite(CompositeCoordinates& coords, const CompositeSe
     stage.linearized = Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();
     const double d11 = coords.evaluate(stage.target.q, Eigen::VectorXd::Zero(n)).M(0, 0);
     stage.predicted = composite_predicted_poles(settings.law, n, d11);
-    const double worst = stage.linearized.real().maxCoeff();
+    stage.sampled = composite_sampled_poles(m, coords, settings.law, stage.target);
+    const double worst = stage.sampled.real().maxCoeff();
     if (!(worst < 0)) {
       throw std::invalid_argument(fmt::format(
           "composite: the closed loop linearised at the target ({}) is not stable (largest real "
-          "part {:.4g}); increase composite.theta or lower K1 (Theorem 1 needs theta^4 K2 (K3 "
-          "K4 - K2) > K4^2 K1/d11, d11 = {:.4g})",
-          fmt::join(stage.target.q, ", "), worst, d11));
+          "part {:.4g} /s, the law held over {:.4g} s steps); increase composite.theta or lower "
+          "K1 (Theorem 1 needs theta^4 K2 (K3 K4 - K2) > K4^2 K1/d11, d11 = {:.4g}), or shorten "
+          "the model's timestep",
+          fmt::join(stage.target.q, ", "), worst, m->opt.timestep, d11));
     }
     d.stages.push_back(std::move(stage));
   }

@@ -10,9 +10,10 @@
 // 2π-periodic in q_c and wrapping it would make ξ1 jump (the Acrobot's transient from
 // (0.4, 2.0) swings q2 through π and up to 7.9 rad before it comes back to 0).
 //
-// The start-up check (std::invalid_argument): the closed loop linearised at every target,
-// computed numerically (central differences of (q, q̇) => (q̇, q̈) without the hold), must be
-// stable; its eigenvalues are kept next to the predicted ones (composite_predicted_poles).
+// The start-up check (std::invalid_argument): the closed loop at every target, sampled and held
+// over the model's step and linearised numerically (composite_sampled_poles), must be stable;
+// its eigenvalues are kept next to the predicted ones (composite_predicted_poles) and those of
+// the continuous loop (composite_closed_loop_jacobian).
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -22,6 +23,7 @@
 
 #include "controllers/composite_law.h"
 #include "plugins/control/composite_coordinates.h"
+#include "plugins/sim/simulator.h"
 
 namespace gymsim {
 
@@ -68,23 +70,36 @@ Eigen::MatrixXd composite_closed_loop_jacobian(CompositeCoordinates& coords,
                                                const CompositeParams& params,
                                                const CompositeTarget& target);
 
+// The closed loop as the model runs it, linearised at the target: the law sampled at the start
+// of each step and held over one model step (its timestep, integrator and passive forces), the
+// one-step map (q, q̇) => (q, q̇)' by central differences (step 1e-6), its eigenvalues μ given as
+// s = log(μ)/h [1/s], comparable with the continuous poles (the same for h -> 0).
+Eigen::VectorXcd composite_sampled_poles(const mjModel* m, CompositeCoordinates& coords,
+                                         const CompositeParams& params,
+                                         const CompositeTarget& target);
+
 // A target with its linearised closed loop.
 struct CompositeStage {
   CompositeTarget target;
-  Eigen::VectorXcd predicted;   // composite_predicted_poles at the target [1/s]
-  Eigen::VectorXcd linearized;  // eig of composite_closed_loop_jacobian [1/s]
+  Eigen::VectorXcd predicted;   // composite_predicted_poles at the target (the continuous law
+                                // of eq. 33 on a chain without passive forces) [1/s]
+  Eigen::VectorXcd linearized;  // eig of composite_closed_loop_jacobian (continuous law, the
+                                // model's passive forces) [1/s]
+  Eigen::VectorXcd sampled;     // composite_sampled_poles: what a run's decay follows [1/s]
 };
 
 struct CompositeDesign {
   CompositeSettings settings;
   std::vector<CompositeStage> stages;  // one per target, in order
+  double timestep = 0;                 // the model's step, the law's sample period [s]
 
   // the index of the target active at time t
   size_t stage_at(double t) const;
 };
 
-// Validates the settings and checks every target's linearised loop; throws
-// std::invalid_argument naming what to change when one is not stable.
-CompositeDesign design_composite(CompositeCoordinates& coords, const CompositeSettings& settings);
+// Validates the settings and checks every target's sampled loop on model m (the one coords was
+// made from); throws std::invalid_argument naming what to change when one is not stable.
+CompositeDesign design_composite(const mjModel* m, CompositeCoordinates& coords,
+                                 const CompositeSettings& settings);
 
 }  // namespace gymsim

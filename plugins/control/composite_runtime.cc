@@ -18,9 +18,11 @@ constexpr double kFineTol = 1e-6;      // the finer settle time reported beside 
 
 CompositeStepLaw::CompositeStepLaw(const mjModel* m, const CompositeSettings& settings)
     : coords_(m),
-      design_(design_composite(coords_, settings)),
-      actuator_(coords_.chain().actuator),
-      nu_(m->nu) {}
+      design_(design_composite(m, coords_, settings)),
+      lower_(coords_.chain().u_lower),
+      upper_(coords_.chain().u_upper) {
+  check_input_limit(coords_.chain(), settings.law.u_max, "composite.u_max");
+}
 
 void CompositeStepLaw::at_step(const StepState& state, StepCommand& out) {
   const CompositeParams& law = design_.settings.law;
@@ -29,9 +31,11 @@ void CompositeStepLaw::at_step(const StepState& state, StepCommand& out) {
   const CompositeInputs in = composite_inputs(coords_, law.center, design_.stages[stage].target,
                                               qpos, qvel, nullptr, &state.stages);
   const CompositeOutput o = composite_step(law, in);
-  out.u.setZero(nu_);
+  out.u.setZero(coords_.n() - 1);
   out.stop.clear();
-  last_ = {stage, kNaN, o.h_ratio, o.singular, o.saturated};
+  const bool limited =
+      (o.tau.array() < lower_.array()).any() || (o.tau.array() > upper_.array()).any();
+  last_ = {stage, kNaN, o.h_ratio, o.singular, o.saturated || limited};
   if (o.singular && law.on_singular == CompositeParams::OnSingular::stop) {
     out.stop = fmt::format(
         "composite: singular point at t = {:.6g} s: |h_c|/h_scale = {:.3g} < "
@@ -39,14 +43,14 @@ void CompositeStepLaw::at_step(const StepState& state, StepCommand& out) {
         state.t, o.h_ratio, law.singular_tol, fmt::join(qpos, ", "));
     return;
   }
-  for (size_t j = 1; j < actuator_.size(); ++j) out.u[actuator_[j]] = o.tau[j - 1];
+  out.u = o.tau;
   last_.error = std::max(in.q_err.cwiseAbs().maxCoeff(), qvel.cwiseAbs().maxCoeff());
 }
 
 CompositeReport::CompositeReport(const CompositeStepLaw& law, const ChainInfo& chain)
     : law_(law),
       design_(law.design()),
-      actuator_(chain.actuator),
+      chain_(chain),
       stages_(design_.stages.size(), Stage{false, 0, 0, {kConvergeTol}, {kFineTol}}),
       max_u_joint_(Eigen::VectorXd::Zero(chain.n - 1)) {}
 
@@ -75,8 +79,9 @@ void CompositeReport::law_output(const StepState& state, const StepCommand& comm
     }
   }
   saturated_steps_ += sample.saturated ? 1 : 0;
-  Eigen::VectorXd tau(max_u_joint_.size());
-  for (Eigen::Index j = 0; j < tau.size(); ++j) tau[j] = command.u[actuator_[j + 1]];
+  max_commanded_ = std::max(max_commanded_, command.u.cwiseAbs().maxCoeff());
+  // what the actuators apply: the command clipped to their ranges
+  const Eigen::VectorXd tau = command.u.cwiseMax(chain_.u_lower).cwiseMin(chain_.u_upper);
   max_u_joint_ = max_u_joint_.cwiseMax(tau.cwiseAbs());
   stage.max_u = std::max(stage.max_u, tau.cwiseAbs().maxCoeff());
   stage.coarse.sample(t, sample.error);
@@ -93,6 +98,15 @@ void CompositeReport::end(RunResult& r) {
   const double err = std::max(angle_error(q, design_.stages[now].target.q).cwiseAbs().maxCoeff(),
                               qd.cwiseAbs().maxCoeff());
   r.converged = r.status == RunStatus::ok && !stopped_ && err < kConvergeTol;
+  if (!r.converged && saturated_steps_ > 0 && chain_.u_limited) {
+    // the chain fell because the motors could not give what the law asked for
+    const double limit = std::min(chain_.u_upper.minCoeff(), -chain_.u_lower.maxCoeff());
+    r.message = fmt::format(
+        "composite: the actuators are too weak for this start: the commanded torque exceeded "
+        "their range on {} steps (largest {:.4g} N m, range +-{:.4g} N m){}{}",
+        saturated_steps_, max_commanded_, limit, r.message.empty() ? "" : "; then ", r.message);
+    r.controller["failure"] = "actuator_limit";
+  }
   const double since = stages_[now].coarse.since;  // |q - q*|, |qd| < 1e-2 from then on
   r.t_converged = r.converged && std::isfinite(since) ? since : -1;
 }
@@ -121,9 +135,15 @@ nlohmann::json CompositeReport::summary() const {
                        {"settle_time_1e-6", number_or_null(s.fine.since)},
                        {"max_abs_u", s.max_u},
                        {"predicted_poles", spectrum_json(design.predicted)},
-                       {"linearized_poles", spectrum_json(design.linearized)}});
+                       {"linearized_poles", spectrum_json(design.linearized)},
+                       {"sampled_poles", spectrum_json(design.sampled)}});
   }
   j["targets"] = targets;
+  j["poles"] = fmt::format(
+      "predicted: eq. (33) in continuous time without passive forces; linearized: the continuous "
+      "law on this model (its passive forces); sampled: the law sampled every {} s and held "
+      "over the model's step, what a run's decay follows",
+      design_.timestep);
   j["max_abs_u"] = max_u_joint_.size() ? max_u_joint_.maxCoeff() : 0.0;
   j["max_abs_u_joint"] = vector_json(max_u_joint_);
   j["min_h_ratio"] = number_or_null(min_h_ratio_);
@@ -135,6 +155,7 @@ nlohmann::json CompositeReport::summary() const {
   }
   j["singular_steps"] = singular_steps_;
   j["saturated_steps"] = saturated_steps_;
+  j["max_abs_u_commanded"] = max_commanded_;
   return j;
 }
 

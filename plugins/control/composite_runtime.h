@@ -2,8 +2,11 @@
 // coordinates of control/composite_coordinates.h, sampled at every step (zero-order hold at the
 // model's timestep, 1 kHz for the shipped models), and its report.
 //
-// The law answers each step with the joint torques, or asks the loop to stop at a singular
-// point (composite.on_singular = stop); what it saw there is its last() sample. The report,
+// The law answers each step with the joint torques it wants (clipped to composite.u_max; the
+// loop clips them to the actuators' ranges and logs both), flags a step where an actuator's
+// range binds, or asks the loop to stop at a singular point (composite.on_singular = stop);
+// what it saw there is its last() sample. A run that ends unconverged or singular after a limit
+// bound says the actuators are too weak. The report,
 // fed by the loop at every sample, turns those into the summary keys: the gains, the targets (each
 // with its settle times for 1e-2 and 1e-6: the first sample after which |q − q*|∞ and |q̇|∞ stayed
 // below), predicted and linearised poles, max_abs_u (and per joint), min_h_ratio, singular (and
@@ -34,7 +37,7 @@ struct CompositeSample {
   double error = 0;        // max(|q − q*|∞ (centre joint unwrapped), |q̇|∞) [rad, rad/s]
   double h_ratio = 0;      // |h_c| / h_scale
   bool singular = false;   // a singular point
-  bool saturated = false;  // a torque was clipped to ±u_max
+  bool saturated = false;  // a torque was clipped to ±u_max or is beyond an actuator's range
 };
 
 class CompositeStepLaw final : public StepLaw {
@@ -49,8 +52,7 @@ class CompositeStepLaw final : public StepLaw {
  private:
   CompositeCoordinates coords_;
   CompositeDesign design_;
-  std::vector<int> actuator_;  // actuator of joint i (-1 for q1)
-  int nu_;
+  Eigen::VectorXd lower_, upper_;  // the actuators' joint torque ranges [N m]
   CompositeSample last_;
 };
 
@@ -71,7 +73,7 @@ class CompositeReport final : public RunObserver {
 
   const CompositeStepLaw& law_;
   const CompositeDesign& design_;
-  std::vector<int> actuator_;
+  const ChainInfo& chain_;
   std::vector<Stage> stages_;
   Eigen::VectorXd max_u_joint_;  // [N m] (n − 1)
   double last_t_ = 0;
@@ -80,6 +82,7 @@ class CompositeReport final : public RunObserver {
   double singular_time_ = 0, singular_ratio_ = 0;
   Eigen::VectorXd singular_state_;
   long singular_steps_ = 0, saturated_steps_ = 0;
+  double max_commanded_ = 0;  // [N m]
 };
 
 // The law and its report; throws std::invalid_argument on bad settings or an unstable target.

@@ -200,8 +200,12 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
     throw std::invalid_argument(
         "ddfc needs the section at the handstand (section.joint = 0, section.level = top)");
   }
+  require_smooth(m, "a DDFC design");
+  check_input_limit(chain, s.u_max, "ddfc.u_max");
   DdfcDesign d;
   d.settings = s;
+  d.u_lower = chain.u_lower;
+  d.u_upper = chain.u_upper;
   ShootOptions shoot;
   shoot.guess = s.orbit_guess;
   d.orbit = find_symmetric_orbit(m, chain, s.orbit_qd1, shoot);

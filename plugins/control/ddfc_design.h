@@ -65,8 +65,9 @@ struct DdfcDesign {
   Eigen::VectorXcd spectrum_section;  // eig(A_c) on all section coordinates (projected: + family 1)
   double spectral_radius = 0;
   bool schur = false;
-  double family_eigenvalue = 0;    // projected: the eigenvalue split off
-  std::vector<std::string> notes;  // what was chosen and why
+  double family_eigenvalue = 0;      // projected: the eigenvalue split off
+  std::vector<std::string> notes;    // what was chosen and why
+  Eigen::VectorXd u_lower, u_upper;  // the actuators' joint torque ranges [N m] (ChainInfo)
 
   nlohmann::json to_json() const;
 };

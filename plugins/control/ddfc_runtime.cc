@@ -12,6 +12,8 @@ DdfcSectionLaw::DdfcSectionLaw(const DdfcDesign& design)
       coords_(design.lin.coords),
       tau_(design.settings.tau),
       log_size_(design.projection.rows() + 1),
+      lower_(design.u_lower),
+      upper_(design.u_upper),
       state_(law_.initial_state()) {}
 
 std::vector<std::string> DdfcSectionLaw::log_names() const {
@@ -29,7 +31,9 @@ Pulse DdfcSectionLaw::at_section(long, const Crossing& x) {
   p.u = out.u;
   p.duration = tau_;
   p.active = out.active;
-  p.saturated = out.saturated;
+  // the actuators' ranges bind too (the loop clips the pulse to them)
+  p.saturated = out.saturated || (out.u.array() < lower_.array()).any() ||
+                (out.u.array() > upper_.array()).any();
   p.log = Eigen::VectorXd::Constant(log_size_, std::numeric_limits<double>::quiet_NaN());
   if (out.y.size()) {
     p.log.head(out.y.size()) = out.y;

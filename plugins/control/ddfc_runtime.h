@@ -34,7 +34,8 @@ class DdfcSectionLaw final : public SectionLaw {
   DdfcLaw law_;
   SectionCoordinates coords_;
   double tau_;
-  Eigen::Index log_size_;  // design coordinates + 1
+  Eigen::Index log_size_;          // design coordinates + 1
+  Eigen::VectorXd lower_, upper_;  // the actuators' joint torque ranges [N m]
   DdfcLawState state_;
 };
 

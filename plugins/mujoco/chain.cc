@@ -1,8 +1,10 @@
 #include "plugins/mujoco/chain.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "plugins/mujoco/actuation.h"
 #include "plugins/mujoco/mujoco_handles.h"
 
 namespace gymsim {
@@ -45,26 +47,18 @@ ChainInfo inspect_chain(const mjModel* m) {
     reject("the hinge axis is not horizontal (the chain does not move in a vertical plane)");
   }
 
-  // actuators: none on q1, one gear-1 motor on each other joint
-  info.actuator.assign(n, -1);
-  if (m->nu != n - 1)
-    reject("it needs " + std::to_string(n - 1) + " actuators, one per joint q2..qn, and has " +
-           std::to_string(m->nu));
-  for (int a = 0; a < m->nu; ++a) {
-    const int j = m->actuator_trnid[2 * a];
-    if (m->actuator_trntype[a] != mjTRN_JOINT)
-      reject("actuator " + std::to_string(a) + " does not act on a joint");
-    if (j == 0)
-      reject("the first joint must be passive, but actuator " + std::to_string(a) + " drives it");
-    if (info.actuator[j] != -1) reject("joint " + std::to_string(j + 1) + " has two actuators");
-    const bool motor =
-        m->actuator_dyntype[a] == mjDYN_NONE && m->actuator_gaintype[a] == mjGAIN_FIXED &&
-        m->actuator_biastype[a] == mjBIAS_NONE && m->actuator_gainprm[a * mjNGAIN] == 1;
-    if (!motor || m->actuator_gear[6 * a] != 1) {
-      reject("actuator " + std::to_string(a) + " is not a plain motor of gear 1");
-    }
-    info.actuator[j] = a;
+  // actuators: none on q1, at least one motor on each other joint
+  const Actuation actuation(m);
+  const std::vector<int>& driven = actuation.joints();
+  if (!driven.empty() && driven.front() == 0)
+    reject("the first joint must be passive, but an actuator drives it");
+  for (int j = 1; j < n; ++j) {
+    if (std::find(driven.begin(), driven.end(), j) == driven.end())
+      reject("joint " + std::to_string(j + 1) + " has no actuator (q2..qn each need a motor)");
   }
+  info.u_lower = actuation.lower();
+  info.u_upper = actuation.upper();
+  info.u_limited = actuation.limited();
 
   info.n = n;
   info.axis = axis;
@@ -84,6 +78,83 @@ ChainInfo inspect_chain(const mjModel* m) {
   const Eigen::Vector3d last_com(d->xipos[3 * n], d->xipos[3 * n + 1], d->xipos[3 * n + 2]);
   info.reach = (last - pivot).norm() + 2 * (last_com - last).norm();
   return info;
+}
+
+namespace {
+
+// geoms g1, g2 may collide: MuJoCo's filters (same or welded body, parent and child unless one
+// is the world, contype/conaffinity, <exclude>)
+bool may_collide(const mjModel* m, int g1, int g2) {
+  const int r1 = m->geom_bodyid[g1], r2 = m->geom_bodyid[g2];
+  const int b1 = m->body_weldid[r1], b2 = m->body_weldid[r2];
+  if (b1 == b2) return false;
+  if (!(m->geom_contype[g1] & m->geom_conaffinity[g2]) &&
+      !(m->geom_contype[g2] & m->geom_conaffinity[g1]))
+    return false;
+  const int p1 = m->body_weldid[m->body_parentid[b1]], p2 = m->body_weldid[m->body_parentid[b2]];
+  const bool filter_parent = !(m->opt.disableflags & mjDSBL_FILTERPARENT);
+  if (filter_parent && b1 != 0 && b2 != 0 && (p1 == b2 || p2 == b1)) return false;
+  const int signature = ((std::min(r1, r2) + 1) << 16) + std::max(r1, r2) + 1;
+  for (int e = 0; e < m->nexclude; ++e) {
+    if (m->exclude_signature[e] == signature) return false;
+  }
+  return true;
+}
+
+std::string geom_name(const mjModel* m, int g) {
+  const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+  return name ? "'" + std::string(name) + "'" : "#" + std::to_string(g);
+}
+
+}  // namespace
+
+void check_input_limit(const ChainInfo& chain, double u_max, const std::string& field) {
+  for (Eigen::Index j = 0; u_max > 0 && j < chain.u_lower.size(); ++j) {
+    if (u_max <= chain.u_upper[j] && -u_max >= chain.u_lower[j]) continue;
+    throw std::invalid_argument(
+        "`" + field + "` = " + std::to_string(u_max) + " N m is beyond the torque range of joint " +
+        std::to_string(j + 2) + " ([" + std::to_string(chain.u_lower[j]) + ", " +
+        std::to_string(chain.u_upper[j]) +
+        "] N m, from the model's gear, ctrlrange and forcerange), so it would never act; lower it "
+        "or leave it 0 (the model's own limits then apply)");
+  }
+}
+
+std::vector<std::string> nonsmooth_constraints(const mjModel* m) {
+  std::vector<std::string> out;
+  if (m->opt.disableflags & mjDSBL_CONSTRAINT) return out;
+  if (!(m->opt.disableflags & mjDSBL_CONTACT)) {
+    int pairs = m->npair;
+    std::string first = m->npair ? "an explicit contact <pair>" : "";
+    for (int g1 = 0; g1 < m->ngeom; ++g1) {
+      for (int g2 = g1 + 1; g2 < m->ngeom; ++g2) {
+        if (!may_collide(m, g1, g2)) continue;
+        if (pairs++ == 0) first = "geoms " + geom_name(m, g1) + " and " + geom_name(m, g2);
+      }
+    }
+    if (pairs > 0) {
+      out.push_back("contacts can act between " + first +
+                    (pairs > 1 ? " (and " + std::to_string(pairs - 1) + " more pairs)" : ""));
+    }
+  }
+  for (int j = 0; j < m->njnt; ++j) {
+    const std::string joint = "joint " + std::to_string(j + 1);
+    if (m->jnt_limited[j] && !(m->opt.disableflags & mjDSBL_LIMIT))
+      out.push_back(joint + " has a range limit");
+    if (m->dof_frictionloss[m->jnt_dofadr[j]] > 0 && !(m->opt.disableflags & mjDSBL_FRICTIONLOSS))
+      out.push_back(joint + " has friction loss");
+  }
+  if (m->neq > 0 && !(m->opt.disableflags & mjDSBL_EQUALITY))
+    out.push_back("it has " + std::to_string(m->neq) + " equality constraint(s)");
+  return out;
+}
+
+void require_smooth(const mjModel* m, const std::string& what) {
+  const std::vector<std::string> why = nonsmooth_constraints(m);
+  if (why.empty()) return;
+  throw std::invalid_argument(what + " needs a smooth model, and in this one " + why.front() +
+                              " (the section map is then not differentiable; disable them: "
+                              "contype/conaffinity 0, constraint=\"disable\" or no limit)");
 }
 
 }  // namespace gymsim

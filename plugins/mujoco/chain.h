@@ -1,5 +1,8 @@
-// What gymsim needs to know about a robot: it must be a planar chain of hinges,
-// passive at the first joint, with one gear-1 motor on each other joint.
+// What gymsim needs to know about a robot: it must be a planar chain of hinges, passive at the
+// first joint, with motors (mujoco/actuation.h: any gear, limits, several per joint) on each
+// other joint. Passive forces (damping, armature, springs) are part of the dynamics every law
+// and analysis uses; constraints that make the motion non-smooth (contacts, joint limits,
+// friction loss, equality constraints) are listed by nonsmooth_constraints().
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -13,18 +16,33 @@
 namespace gymsim {
 
 struct ChainInfo {
-  int n = 0;                  // links = nq = nv = njnt
-  Eigen::Vector3d axis;       // the common hinge axis, world frame
-  std::vector<int> actuator;  // actuator id of joint i (-1 for the passive q1)
-  Convention convention;      // from the centre of mass at q = 0 (below the pivot: gymnast)
-  double top_angle = 0;       // q1 of the straight handstand (-pi gymnast, 0 chain)
-  double gravity = 0;         // |g| [m/s^2]
-  double total_mass = 0;      // [kg]
-  double reach = 0;           // sum of link lengths (pivot to tip, straight) [m]
+  int n = 0;                         // links = nq = nv = njnt
+  Eigen::Vector3d axis;              // the common hinge axis, world frame
+  Eigen::VectorXd u_lower, u_upper;  // joint torque range of q2..qn [N m] (±inf: none)
+  bool u_limited = false;            // some range is finite
+  Convention convention;             // from the centre of mass at q = 0 (below the pivot: gymnast)
+  double top_angle = 0;              // q1 of the straight handstand (-pi gymnast, 0 chain)
+  double gravity = 0;                // |g| [m/s^2]
+  double total_mass = 0;             // [kg]
+  double reach = 0;                  // sum of link lengths (pivot to tip, straight) [m]
 };
 
 // Checks the model and describes it; throws std::invalid_argument saying which
 // rule it breaks ("not a chain of hinges: joint 2 is a slide joint", ...).
 ChainInfo inspect_chain(const mjModel* m);
+
+// A law's own torque limit `u_max` (0: none) must lie inside every actuator's range, or it
+// would never act; throws std::invalid_argument naming `field` otherwise.
+void check_input_limit(const ChainInfo& chain, double u_max, const std::string& field);
+
+// What can make the motion non-smooth, one line each ("contacts can act between geoms 'tip'
+// and 'floor'", "joint 2 has a range limit", ...); empty for a smooth chain. MuJoCo simulates
+// them; the Poincaré map is then not differentiable, so shooting and the section designs refuse
+// such a model (require_smooth).
+std::vector<std::string> nonsmooth_constraints(const mjModel* m);
+
+// Throws std::invalid_argument "`what` needs a smooth model: ..." naming the first such
+// constraint.
+void require_smooth(const mjModel* m, const std::string& what);
 
 }  // namespace gymsim

@@ -48,7 +48,7 @@ void StepInterpolant::state_at(const MotionStep& step, double t, MotionState& ou
     copy_step_state(step, t == step.t1, out);
   } else {
     sim_.set_state(step.t0, step.qpos0, step.qvel0);
-    sim_.set_ctrl(step.u);
+    sim_.set_torque(step.u);
     if (sim_.step(t) == StepStatus::diverged) throw std::runtime_error(sim_.divergence());
     out.t = t;
     out.qpos = sim_.qpos();
@@ -79,7 +79,7 @@ RunResult simulate_at(const Scenario& scenario, Controller& controller, double d
     state.t = 0;
     state.qpos = scenario.initial_qpos();
     state.qvel = scenario.initial_qvel();
-    state.u = Eigen::VectorXd::Zero(scenario.model->nu);
+    state.u = Eigen::VectorXd::Zero(scenario.chain.n - 1);
     at(next, state);
   }
   return simulate_steps(

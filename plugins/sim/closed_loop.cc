@@ -28,7 +28,8 @@ class Loop {
   RunResult run(const Progress& progress);
 
  private:
-  bool sample_step_law(StepLaw& law);  // false: the run ends before the step
+  bool sample_step_law(StepLaw& law);   // false: the run ends before the step
+  void hold(const Eigen::VectorXd& u);  // the input from now on: commanded u, saturated
   void watch_start();
   void watch_end(StepStatus status);
   void end_hold();
@@ -58,7 +59,7 @@ RunResult Loop::run(const Progress& progress) {
       section_law ? (*section_law)->log_names() : std::vector<std::string>{};
   for (RunObserver* o : observers_) o->begin(names);
   r_.energy_start = sim_.energy();
-  u_ = Eigen::VectorXd::Zero(spec_.model->nu);
+  u_ = Eigen::VectorXd::Zero(sim_.actuation().size());
   log_sample(true);
 
   const double duration = spec_.settings.duration;
@@ -73,6 +74,8 @@ RunResult Loop::run(const Progress& progress) {
       r_.message = sim_.divergence();
       break;
     }
+    ++r_.steps;
+    if (sim_.torque() != u_) ++r_.saturated_steps;
     watch_end(status);
     end_hold();
     if (status == StepStatus::crossed) {
@@ -102,12 +105,16 @@ bool Loop::sample_step_law(StepLaw& law) {
     r_.message = command_.stop;
     return false;
   }
-  sim_.set_ctrl(command_.u);
-  u_ = command_.u;
-  const double size = largest(u_);
-  r_.max_abs_u = std::max(r_.max_abs_u, size);
-  step_.active = size > 0;
+  hold(command_.u);
+  step_.active = largest(u_) > 0;
   return true;
+}
+
+void Loop::hold(const Eigen::VectorXd& u) {
+  sim_.set_torque(u);
+  u_ = u;
+  r_.max_abs_u_commanded = std::max(r_.max_abs_u_commanded, largest(u_));
+  r_.max_abs_u = std::max(r_.max_abs_u, largest(sim_.torque()));
 }
 
 void Loop::watch_start() {
@@ -115,7 +122,7 @@ void Loop::watch_start() {
   step_.qpos0 = sim_.qpos();
   step_.qvel0 = sim_.qvel();
   step_.revolutions0 = sim_.revolutions();
-  step_.u = u_;
+  step_.u = sim_.torque();
 }
 
 void Loop::watch_end(StepStatus status) {
@@ -131,8 +138,7 @@ void Loop::watch_end(StepStatus status) {
 // a pulse ends exactly here: zero input from now on
 void Loop::end_hold() {
   if (sim_.time() < hold_until_) return;
-  u_.setZero();
-  sim_.set_ctrl(u_);
+  hold(Eigen::VectorXd::Zero(u_.size()));
   hold_until_ = kInf;
 }
 
@@ -155,19 +161,17 @@ bool Loop::cross() {
   } else {
     pulse.u = u_;
   }
-  u_ = pulse.u;
-  sim_.set_ctrl(u_);
+  hold(pulse.u);
   hold_until_ = x.t + pulse.duration;
   step_.active = pulse.active;
   if (largest(u_) > 0) {
-    step_.last_pulse = u_;
+    step_.last_pulse = sim_.torque();
     step_.last_pulse_t = sim_.time();
   }
-  rec.u = u_;
+  rec.u = sim_.torque();
   rec.active = pulse.active;
-  rec.saturated = pulse.saturated;
+  rec.saturated = pulse.saturated || rec.u != u_;
   rec.log = std::move(pulse.log);
-  r_.max_abs_u = std::max(r_.max_abs_u, largest(u_));
   r_.step_norm = rec.step_norm;
   converged_.sample(rec.t, rec.step_norm);
   r_.t_converged = converged_.settled() ? converged_.since : -1;
@@ -181,7 +185,8 @@ void Loop::log_sample(bool force) {
   if (!force && sim_.time() + 1e-12 < next_log_) return;
   if (!observers_.empty()) {
     const Eigen::VectorXd qpos = sim_.qpos(), qvel = sim_.qvel();
-    for (RunObserver* o : observers_) o->sample(sim_.time(), qpos, qvel, u_, sim_.revolutions());
+    for (RunObserver* o : observers_)
+      o->sample(sim_.time(), qpos, qvel, sim_.torque(), u_, sim_.revolutions());
   }
   const double log_dt = spec_.settings.log_dt;
   next_log_ = log_dt > 0 ? (std::floor(sim_.time() / log_dt + 1e-9) + 1) * log_dt : sim_.time();

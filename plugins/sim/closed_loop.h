@@ -28,7 +28,7 @@ struct SectionRecord {
   long k = 0;                  // crossing number, 1 for the first
   double t = 0;                // located crossing time [s]
   Eigen::VectorXd qpos, qvel;  // located state (section joint reduced to the level)
-  Eigen::VectorXd u;           // input held from this crossing on [N m]
+  Eigen::VectorXd u;           // joint torques applied from this crossing on [N m]
   double step_norm = 0;        // |x(k) - x(k-1)| over (q, qd); NaN for k = 1
   bool active = false;         // the section law acted
   bool saturated = false;      // the section law clipped an input
@@ -40,7 +40,7 @@ struct MotionStep {
   double t0 = 0, t1 = 0;                    // start and end of the step [s]
   Eigen::VectorXd qpos0, qvel0;             // state at t0 (section joint as simulated)
   Eigen::VectorXd qpos1, qvel1;             // state at t1 (after a crossing: reduced to the level)
-  Eigen::VectorXd u;                        // input held over the step [N m]
+  Eigen::VectorXd u;                        // joint torques applied over the step [N m]
   long revolutions0 = 0, revolutions1 = 0;  // net section crossings before and after
   long sections = 0;                        // crossings located up to t1
   bool crossed = false;                     // the step ends on a section crossing
@@ -62,7 +62,11 @@ struct RunResult {
   double step_norm = std::numeric_limits<double>::quiet_NaN();
   double t_converged = -1;  // first crossing of the final run of step_norm < tol, or the time
                             // from which the law's own criterion held (-1: none)
-  double max_abs_u = 0;     // [N m]
+  double max_abs_u = 0;     // largest applied joint torque [N m]
+  double max_abs_u_commanded = 0;  // largest torque the law commanded [N m]
+  long steps = 0;                  // steps taken
+  long saturated_steps = 0;        // steps on which an actuator limit bound (applied != commanded)
+  std::vector<std::string> notes;  // what the user should know about the model (contacts, ...)
   double energy_start = 0, energy_end = 0;  // [J]
   double wall_seconds = 0;
   bool singular = false;      // the law met a singular point, whether or not it stopped there
@@ -77,10 +81,12 @@ class RunObserver {
   virtual ~RunObserver() = default;
   // before the first sample: the names of the section law's extra columns
   virtual void begin(const std::vector<std::string>& section_log_names) { (void)section_log_names; }
-  // a trajectory sample: time, state (section joint as simulated, see revolutions), input
+  // a trajectory sample: time, state (section joint as simulated, see revolutions), the joint
+  // torques applied and those the law commanded (they differ where an actuator limit binds)
   virtual void sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
-                      const Eigen::VectorXd& u, long revolutions) {
-    (void)t, (void)qpos, (void)qvel, (void)u, (void)revolutions;
+                      const Eigen::VectorXd& u, const Eigen::VectorXd& u_commanded,
+                      long revolutions) {
+    (void)t, (void)qpos, (void)qvel, (void)u, (void)u_commanded, (void)revolutions;
   }
   // a step law's answer at the start of a step (also the answer that stops the run)
   virtual void law_output(const StepState& state, const StepCommand& command) {

@@ -22,7 +22,8 @@ void append(std::string& line, const Eigen::VectorXd& v) {
 
 }  // namespace
 
-RunFiles::RunFiles(const std::string& dir, int n, int nu) : dir_(dir), n_(n), nu_(nu) {
+RunFiles::RunFiles(const std::string& dir, int n, bool commanded)
+    : dir_(dir), n_(n), nu_(n - 1), commanded_(commanded) {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("cannot create " + dir_ + ": " + ec.message());
@@ -31,20 +32,25 @@ RunFiles::RunFiles(const std::string& dir, int n, int nu) : dir_(dir), n_(n), nu
 }
 
 void RunFiles::begin(const std::vector<std::string>& section_log_names) {
-  trajectory_->write(header("t", n_, nu_) + ",revolutions\n");
+  std::string commanded;
+  for (int i = n_ - nu_ + 1; commanded_ && i <= n_; ++i) commanded += fmt::format(",u{}_cmd", i);
+  trajectory_->write(header("t", n_, nu_) + ",revolutions" + commanded + "\n");
   std::string extra;
   for (const std::string& name : section_log_names) extra += "," + name;
   sections_->write(header("k,t", n_, nu_) + ",step_norm,active" + extra + "\n");
 }
 
 void RunFiles::sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
-                      const Eigen::VectorXd& u, long revolutions) {
+                      const Eigen::VectorXd& u, const Eigen::VectorXd& u_commanded,
+                      long revolutions) {
   line_.clear();
   fmt::format_to(std::back_inserter(line_), "{}", t);
   append(line_, qpos);
   append(line_, qvel);
   append(line_, u);
-  fmt::format_to(std::back_inserter(line_), ",{}\n", revolutions);
+  fmt::format_to(std::back_inserter(line_), ",{}", revolutions);
+  if (commanded_) append(line_, u_commanded);
+  line_ += "\n";
   trajectory_->write(line_);
 }
 

@@ -14,12 +14,15 @@ namespace gymsim {
 
 class RunFiles final : public RunObserver {
  public:
-  // Creates DIR if needed; throws std::runtime_error if it cannot write there.
-  RunFiles(const std::string& dir, int n, int nu);
+  // Creates DIR if needed; throws std::runtime_error if it cannot write there. A chain of n
+  // links has inputs u2..un (the joint torques applied); `commanded` adds u2_cmd..un_cmd after
+  // the revolutions, what the law commanded (for a model with actuator limits).
+  RunFiles(const std::string& dir, int n, bool commanded);
 
   void begin(const std::vector<std::string>& section_log_names) override;
   void sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
-              const Eigen::VectorXd& u, long revolutions) override;
+              const Eigen::VectorXd& u, const Eigen::VectorXd& u_commanded,
+              long revolutions) override;
   void section(const SectionRecord& record) override;
 
   // Renames the CSVs into place and writes summary.json.
@@ -28,6 +31,7 @@ class RunFiles final : public RunObserver {
  private:
   std::string dir_;
   int n_, nu_;
+  bool commanded_;
   std::unique_ptr<AtomicFile> trajectory_, sections_;
   std::string line_;
 };

@@ -53,7 +53,9 @@ Simulator::Simulator(const mjModel* model, const Section& section)
       d_(make_data(m_.get())),
       section_(section),
       dt_(model->opt.timestep),
-      u_hold_(Eigen::VectorXd::Zero(model->nu)) {
+      actuation_(model),
+      ctrl_hold_(Eigen::VectorXd::Zero(model->nu)),
+      applied_(Eigen::VectorXd::Zero(actuation_.size())) {
   install_mujoco_handlers();
   if (section_.enabled) section_.validate(m_->nq);
   if (m_->nq != m_->nv)
@@ -61,7 +63,7 @@ Simulator::Simulator(const mjModel* model, const Section& section)
   // the committed held input at every stage (zero-order hold)
   binding_ = std::make_unique<ControlBinding>(
       d_.get(), [this](double, const mjtNum*, const mjtNum*, mjtNum* ctrl) {
-        Eigen::Map<Eigen::VectorXd>(ctrl, m_->nu) = u_hold_;
+        Eigen::Map<Eigen::VectorXd>(ctrl, m_->nu) = ctrl_hold_;
       });
 }
 
@@ -85,10 +87,14 @@ void Simulator::set_state(double t, const Eigen::VectorXd& qpos, const Eigen::Ve
   divergence_.clear();
 }
 
-void Simulator::set_ctrl(const Eigen::VectorXd& u) {
-  if (u.size() != m_->nu) throw std::invalid_argument("ctrl has the wrong size");
-  if (!u.allFinite()) throw std::invalid_argument("ctrl has a non-finite entry");
-  u_hold_ = u;
+void Simulator::set_torque(const Eigen::VectorXd& tau) {
+  if (tau.size() != actuation_.size())
+    throw std::invalid_argument("the input has " + std::to_string(tau.size()) +
+                                " joint torques, the model drives " +
+                                std::to_string(actuation_.size()) + " joints");
+  if (!tau.allFinite()) throw std::invalid_argument("the input has a non-finite entry");
+  actuation_.to_ctrl(actuation_.saturate(tau), ctrl_hold_.data());
+  applied_ = actuation_.applied(m_.get(), ctrl_hold_.data());
 }
 
 void Simulator::save(Saved& s) const {

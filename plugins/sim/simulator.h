@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 
+#include "plugins/mujoco/actuation.h"
 #include "plugins/mujoco/control_binding.h"
 #include "plugins/mujoco/mujoco_handles.h"
 
@@ -52,10 +53,16 @@ class Simulator {
   // Sets the state; throws std::invalid_argument on a wrong size or a non-finite value.
   void set_state(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel);
 
-  // The held input (zero-order hold). Inputs reach MuJoCo only through the mjcb_control
-  // trampoline (mujoco/control_binding.h), which this simulator's binding answers with it at
-  // every RK4 stage.
-  void set_ctrl(const Eigen::VectorXd& u);
+  // The held input (zero-order hold): torques of the actuated joints (actuation(): q2..qn of a
+  // chain) [N m], saturated to the actuators' ranges and converted to ctrl. Inputs reach MuJoCo
+  // only through the mjcb_control trampoline (mujoco/control_binding.h), which this simulator's
+  // binding answers with that ctrl at every RK4 stage. Throws std::invalid_argument on a wrong
+  // size or a non-finite entry.
+  void set_torque(const Eigen::VectorXd& tau);
+  // The torques the actuators apply for the held input, computed as MuJoCo does (gain, ctrl and
+  // force clamps, gear): equal to qfrc_actuator of those joints after a step [N m].
+  const Eigen::VectorXd& torque() const { return applied_; }
+  const Actuation& actuation() const { return actuation_; }
 
   // One step of min(timestep, t_limit - t); if the trajectory crosses the
   // section within it, the step ends exactly on the crossing (StepStatus::crossed,
@@ -115,7 +122,8 @@ class Simulator {
   DataPtr d_;
   Section section_;
   double dt_;
-  Eigen::VectorXd u_hold_;
+  Actuation actuation_;
+  Eigen::VectorXd ctrl_hold_, applied_;
   std::unique_ptr<ControlBinding> binding_;
   Saved pre_, trial_;
   Crossing crossing_;
