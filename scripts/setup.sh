@@ -6,7 +6,7 @@ packages=(
   cmake g++ pkg-config
   libmujoco-dev libqhull-dev libeigen3-dev
   libosmesa6-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
-  libpng-dev
+  libpng-dev libtinyxml2-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libslicot-dev
   libopenmpi-dev openmpi-bin
   libgtest-dev libbenchmark-dev
