@@ -2,6 +2,8 @@
 
 #include <GL/osmesa.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -35,6 +37,20 @@ int font_scale(int height) {
 }
 
 }  // namespace
+
+Eigen::Matrix3d view_frame(const Eigen::Vector3d& axis, const Eigen::Vector3d& gravity) {
+  const Eigen::Vector3d forward = -axis.normalized();
+  Eigen::Vector3d up =
+      gravity.norm() > 0 ? Eigen::Vector3d(-gravity.normalized()) : Eigen::Vector3d::UnitZ();
+  up -= up.dot(forward) * forward;  // nothing to remove when the axis is horizontal
+  if (up.norm() < 1e-6) up = Eigen::Vector3d::UnitY();  // a vertical axis without gravity
+  up.normalize();
+  Eigen::Matrix3d frame;
+  frame.col(0) = forward.cross(up);
+  frame.col(1) = forward;
+  frame.col(2) = up;
+  return frame;
+}
 
 void RenderSettings::validate(const mjModel* m) const {
   validate_frame_size(width, height);
@@ -106,20 +122,52 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, const ChainInfo& chai
     scn->flags[mjRND_HAZE] = 0;
   }
 
-  // the pivot: joint 1's anchor at the reference pose
+  // looking along the hinge axis at the pivot: joint 1's anchor at the reference pose
+  const mjtNum* g = m_->opt.gravity;
+  view_ = view_frame(chain.axis, Eigen::Vector3d(g[0], g[1], g[2]));
   mj_kinematics(m_.get(), d_.get());
+  set_camera(Eigen::Vector3d(d_->xanchor[0], d_->xanchor[1], d_->xanchor[2]));
+}
+
+// The free camera when up is world +z: azimuth from the view direction, level.
+// Otherwise (the free camera cannot roll) user GL cameras built from view_, with
+// the free camera's frustum and eye separation; mjv_updateCamera leaves those alone.
+void OffscreenRenderer::set_camera(const Eigen::Vector3d& pivot) {
   mjv_defaultCamera(&cam_);
-  cam_.type = mjCAMERA_FREE;
-  for (int i = 0; i < 3; ++i) cam_.lookat[i] = d_->xanchor[i];
-  // side view: looking along +y (azimuth 90 deg), level; the circle of radius
-  // margin * reach around the pivot fits the narrower field of view
-  cam_.azimuth = 90;
-  cam_.elevation = 0;
+  for (int i = 0; i < 3; ++i) cam_.lookat[i] = pivot[i];
+  // the circle of radius margin * reach around the pivot fits the narrower field of view
   const double half_fovy = 0.5 * m_->vis.global.fovy * M_PI / 180;
-  const double aspect = static_cast<double>(settings.width) / settings.height;
+  const double aspect = static_cast<double>(width()) / height();
   const double half_fovx = std::atan(std::tan(half_fovy) * aspect);
-  const double radius = settings.margin * std::max(reach_, 1e-3);
+  const double radius = settings_.margin * std::max(reach_, 1e-3);
   cam_.distance = radius / std::tan(std::min(half_fovy, half_fovx));
+
+  const Eigen::Vector3d right = view_.col(0), forward = view_.col(1), up = view_.col(2);
+  if ((up - Eigen::Vector3d::UnitZ()).norm() < 1e-9) {
+    cam_.type = mjCAMERA_FREE;
+    cam_.azimuth = std::atan2(forward.y(), forward.x()) * 180 / M_PI;
+    cam_.elevation = 0;
+    return;
+  }
+  cam_.type = mjCAMERA_USER;
+  mjvScene* scn = scn_.get();
+  const double znear = m_->vis.map.znear * m_->stat.extent;
+  for (int view = 0; view < 2; ++view) {
+    const double side = (view ? 0.5 : -0.5) * m_->vis.global.ipd;
+    const Eigen::Vector3d eye = pivot - cam_.distance * forward + side * right;
+    mjvGLCamera& c = scn->camera[view];
+    for (int i = 0; i < 3; ++i) {
+      c.pos[i] = static_cast<float>(eye[i]);
+      c.forward[i] = static_cast<float>(forward[i]);
+      c.up[i] = static_cast<float>(up[i]);
+    }
+    c.frustum_center = 0;
+    c.frustum_top = static_cast<float>(znear * std::tan(half_fovy));
+    c.frustum_bottom = -c.frustum_top;
+    c.frustum_near = static_cast<float>(znear);
+    c.frustum_far = static_cast<float>(m_->vis.map.zfar * m_->stat.extent);
+  }
+  scn->enabletransform = 0;
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
@@ -147,10 +195,15 @@ void OffscreenRenderer::add_background() {
   const double half = 2 * depth * std::tan(0.5 * m_->vis.global.fovy * M_PI / 180) *
                       std::max(1.0, static_cast<double>(width()) / height());
   const mjtNum size[3] = {half, 0.01, half};
-  const mjtNum pos[3] = {cam_.lookat[0], cam_.lookat[1] + behind, cam_.lookat[2]};
+  // centred behind the pivot along the view, its axes those of the view (thin along forward)
+  mjtNum pos[3], mat[9];
+  for (int i = 0; i < 3; ++i) {
+    pos[i] = cam_.lookat[i] + behind * view_(i, 1);
+    for (int j = 0; j < 3; ++j) mat[3 * i + j] = view_(i, j);
+  }
   const float white[4] = {1, 1, 1, 1};
   mjvGeom* g = scn->geoms + scn->ngeom++;
-  mjv_initGeom(g, mjGEOM_BOX, size, pos, nullptr, white);
+  mjv_initGeom(g, mjGEOM_BOX, size, pos, mat, white);
   g->category = mjCAT_DECOR;
   g->emission = 1;
   g->specular = 0;

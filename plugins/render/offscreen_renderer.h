@@ -3,9 +3,11 @@
 //
 //   qpos => mj_kinematics => mjv_updateScene => mjr_render (+ overlay) => mjr_readPixels
 //
-// The camera is fixed and framed from the robot's reach: a side view along +y
-// (the hinge axis is world -y, so positive angles turn counter-clockwise on
-// screen), centred on the bar, with the whole circle the chain can sweep in view.
+// The camera is fixed and framed from the robot's reach: it looks along the hinge
+// axis at the plane of motion, the axis pointing at the viewer (positive angles
+// turn counter-clockwise on screen) and up against gravity, centred on the bar,
+// with the whole circle the chain can sweep in view. The shipped models (axis
+// world -y, gravity -z) are seen along +y, x to the right.
 // The background is plain white; shadows, reflections, skybox, fog and haze are off.
 // The GL context is current on the thread that made the renderer: use it there only.
 #pragma once
@@ -23,6 +25,11 @@
 struct osmesa_context;  // <GL/osmesa.h>'s OSMesaContext points to one
 
 namespace gymsim {
+
+// The picture's frame in world coordinates, columns (right, forward, up):
+// forward = -axis (into the picture), up = -g / |g| (+z without gravity), made
+// perpendicular to the axis, right = forward x up = up x axis.
+Eigen::Matrix3d view_frame(const Eigen::Vector3d& axis, const Eigen::Vector3d& gravity);
 
 struct RenderSettings {
   int width = 1280;     // width = 1280: picture width [pixels], even, <= the model's offwidth
@@ -111,6 +118,7 @@ class OffscreenRenderer {
 
  private:
   void pose(const Eigen::VectorXd& qpos);
+  void set_camera(const Eigen::Vector3d& pivot);
   void add_background();
   void render_scene(const Overlay* overlay);
 
@@ -121,7 +129,8 @@ class OffscreenRenderer {
   RenderContext con_;
   Scene scn_;
   mjvOption opt_;
-  mjvCamera cam_;
+  Eigen::Matrix3d view_;  // view_frame() of the chain
+  mjvCamera cam_;         // free, or user when up is not +z (scn_'s GL cameras set once)
   mjrRect viewport_;
   double reach_;
 };
