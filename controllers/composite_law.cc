@@ -91,6 +91,23 @@ Eigen::VectorXcd composite_predicted_poles(const CompositeParams& p, int n, doub
   return poles;
 }
 
+Eigen::Vector4d composite_placed_gain(const CompositeParams& p, double d11, double b1, double a1,
+                                      double a3) {
+  if (!finite_positive(d11)) reject("composite_placed_gain: d11 must be > 0");
+  const double T = p.theta;
+  const double c0 = p.k[0] / d11, c1 = T * T * T * p.k[1], c2 = T * T * p.k[2], c3 = T * p.k[3];
+  const double alpha = -b1 * a1 / d11, gamma = -b1 * a3 / d11, delta = 1 / d11;
+  const double det = delta + alpha * gamma;
+  if (!(std::abs(det) > 1e-12 * std::abs(delta)))
+    reject("the damped pivot makes the p loop uncontrollable at this target");
+  const double g4 = c3 + alpha;
+  const double g3 = c2 + alpha * g4;
+  // g1 delta - alpha g2 = c0 and g1 gamma + g2 = c1 + alpha g3
+  const double g2 = (delta * (c1 + alpha * g3) - gamma * c0) / det;
+  const double g1 = (c0 + alpha * g2) / delta;
+  return {g1, g2, g3, g4};
+}
+
 CompositeOutput composite_step(const CompositeParams& p, const CompositeInputs& in) {
   const Eigen::Index n = in.qd.size();
   if (n < 2 || in.q_err.size() != n || in.M.rows() != n || in.M.cols() != n ||
@@ -104,8 +121,12 @@ CompositeOutput composite_step(const CompositeParams& p, const CompositeInputs& 
 
   // eq. (33): the fast sigma loop with the slow p term
   const double T = p.theta;
-  out.w = -p.k[0] * in.xi[0] - T * T * T * p.k[1] * in.xi[1] - T * T * p.k[2] * in.xi[2] -
-          T * p.k[3] * in.xi[3];
+  if (in.w_gain.size() == 4) {
+    out.w = -in.w_gain.dot(in.xi);
+  } else {
+    out.w = -p.k[0] * in.xi[0] - T * T * T * p.k[1] * in.xi[1] - T * T * p.k[2] * in.xi[2] -
+            T * p.k[3] * in.xi[3];
+  }
 
   // Theorem 2: slow linear loops on the actuated joints other than the centre
   double rest = in.h[0];  // h1 + sum_{k != c} h_k v_k

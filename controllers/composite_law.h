@@ -90,15 +90,27 @@ Eigen::VectorXcd monic_roots(const Eigen::VectorXd& c);
 // the four roots of the ξ quartic with d11 = d11(q*), then a pair per slow joint (2n values).
 Eigen::VectorXcd composite_predicted_poles(const CompositeParams& params, int n, double d11);
 
+// The gains of w = −g·ξ that give the ξ loop the quartic of eq. (33) when the pivot is damped.
+// With damping b1 on q1 the law's ξ2 is σ_b = σ + b1 (q1 − q1*) (the chain of derivatives then
+// keeps its form), and ṗ = σ/d11 = (σ_b − b1 Δq1)/d11, where near the target
+// Δq1 = a1 ξ1 + a3 ξ3 (the slow joints held). The loop ξ̇1 = αξ1 + δξ2 + γξ3, ξ̇2 = ξ3, ξ̇3 = ξ4,
+// ξ̇4 = w (α = −b1 a1/d11, γ = −b1 a3/d11, δ = 1/d11) has the characteristic polynomial
+//   s⁴ + (g4 − α)s³ + (g3 − αg4)s² + (g1γ + g2 − αg3)s + (g1δ − αg2),
+// matched to s⁴ + ΘK4 s³ + Θ²K3 s² + Θ³K2 s + K1/d11. b1 = 0 gives (K1, Θ³K2, Θ²K3, ΘK4).
+// Throws std::invalid_argument where δ + αγ = 0 (the damped loop cannot be placed).
+Eigen::Vector4d composite_placed_gain(const CompositeParams& params, double d11, double b1,
+                                      double a1, double a3);
+
 // What the law needs at one sampled state (computed by the plugin from the model).
 struct CompositeInputs {
-  Eigen::Vector4d xi;     // (p − p*, σ, σ̇ − σ̇*, σ̈) [rad, kg m²/s, N m, N m/s]
-  Eigen::VectorXd q_err;  // q − q*, each wrapped to [−π, π] [rad] (n)
-  Eigen::VectorXd qd;     // q̇ [rad/s] (n)
-  Eigen::MatrixXd M;      // mass matrix [kg m²] (n × n)
-  Eigen::VectorXd bias;   // C q̇ + G [N m] (n)
-  Eigen::VectorXd h;      // σ⃛ = h(0) + Σ_{k≥1} h(k) q̈_k [N m/s², N m] (n)
-  double h_scale = 1;     // g M_tot reach [N m], what singular_tol is relative to
+  Eigen::Vector4d xi;      // (p − p*, σ, σ̇ − σ̇*, σ̈) [rad, kg m²/s, N m, N m/s]
+  Eigen::VectorXd q_err;   // q − q*, each wrapped to [−π, π] [rad] (n)
+  Eigen::VectorXd qd;      // q̇ [rad/s] (n)
+  Eigen::MatrixXd M;       // mass matrix [kg m²] (n × n)
+  Eigen::VectorXd bias;    // C q̇ + G [N m] (n)
+  Eigen::VectorXd h;       // σ⃛ = h(0) + Σ_{k≥1} h(k) q̈_k [N m/s², N m] (n)
+  double h_scale = 1;      // g M_tot reach [N m], what singular_tol is relative to
+  Eigen::VectorXd w_gain;  // empty: w of eq. (33); else w = −w_gain·ξ (composite_placed_gain)
 };
 
 struct CompositeOutput {

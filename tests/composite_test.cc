@@ -419,7 +419,8 @@ TEST(CompositeLaw, InverseDynamicsKeepsThePivotPassive) {
     CompositeCoordinates c(robot.model.get());
     const int n = c.n();
     CompositeParams p;
-    const CompositeTarget t = make_composite_target(c, 1, Eigen::VectorXd::Zero(n - 1));
+    const CompositeTarget t =
+        make_composite_target(c, CompositeParams{}, Eigen::VectorXd::Zero(n - 1));
     double worst = 0, worst_row = 0;
     for (int s = 0; s < 50; ++s) {
       CompositeValues v;
@@ -471,7 +472,7 @@ TEST(CompositeLaw, LinearisedClosedLoopIsStableForEveryShippedScenario) {
       std::vector<Eigen::VectorXd> joints = s.joint_targets(n);
       if (joints.empty()) joints.push_back(Eigen::VectorXd::Zero(n - 1));
       for (const Eigen::VectorXd& j : joints) {
-        const CompositeTarget t = make_composite_target(c, s.law.center, j);
+        const CompositeTarget t = make_composite_target(c, s.law, j);
         const Eigen::VectorXcd eig =
             Eigen::EigenSolver<Eigen::MatrixXd>(composite_closed_loop_jacobian(c, s.law, t), false)
                 .eigenvalues();
@@ -494,7 +495,7 @@ TEST(CompositeLaw, PrintedSignsOfXi1GiveAnUnstableLoop) {
   const Scenario sc = load_scenario(model_path("scenarios/composite-acrobot.xml"));
   const CompositeSettings s = read_composite(sc.params);
   CompositeCoordinates c(sc.model.get());
-  const CompositeTarget t = make_composite_target(c, 1, Eigen::VectorXd::Zero(1));
+  const CompositeTarget t = make_composite_target(c, CompositeParams{}, Eigen::VectorXd::Zero(1));
   auto largest_real = [&](const std::function<void(CompositeInputs&)>& map) {
     return Eigen::EigenSolver<Eigen::MatrixXd>(
                internal::composite_closed_loop_jacobian(c, s.law, t, map), false)

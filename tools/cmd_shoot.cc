@@ -14,7 +14,7 @@ namespace gymsim::tools {
 Command add_shoot(CLI::App& app) {
   struct Args {
     std::string model, guess;
-    double qd1 = 0;
+    double qd1 = 0, tol = 1e-6;
   };
   auto args = std::make_shared<Args>();
   CLI::App* c =
@@ -23,9 +23,12 @@ Command add_shoot(CLI::App& app) {
   c->add_option("--qd1", args->qd1, "qd1 at the handstand [rad/s]")->required();
   c->add_option("--guess", args->guess,
                 "start for qd2..qdn, comma-separated (default: grid search)");
+  c->add_option("--tol", args->tol,
+                "largest |P(x0) - x0| after a revolution of an orbit (default 1e-6)");
   auto run = [args] {
     const Scenario robot = load_robot(args->model);
     ShootOptions options;
+    options.return_tol = args->tol;
     if (!args->guess.empty()) {
       const std::vector<double> g = parse_numbers(args->guess);
       options.guess =
@@ -44,7 +47,7 @@ Command add_shoot(CLI::App& app) {
     std::cout << j.dump(2) << std::endl;
     return kExitOk;
   };
-  return {run, {}};
+  return {run, {{"return_tol", "--tol"}}};
 }
 
 }  // namespace gymsim::tools

@@ -28,6 +28,13 @@ std::map<std::string, std::string> ScenarioArgs::flags() {
 
 int report_run(const nlohmann::json& summary, const RunResult& r, const char* command) {
   std::cout << summary.dump(2) << std::endl;
+  for (const std::string& note : r.notes) std::fprintf(stderr, "gymsim: note: %s\n", note.c_str());
+  if (r.saturated_steps > 0) {
+    std::fprintf(stderr,
+                 "gymsim: note: an actuator limit bound on %ld of %ld steps (largest commanded "
+                 "|u| %.4g N m, applied %.4g N m)\n",
+                 r.saturated_steps, r.steps, r.max_abs_u_commanded, r.max_abs_u);
+  }
   if (r.status == RunStatus::ok) return kExitOk;
   std::fprintf(stderr, "gymsim: %s%s: %s\n", command, to_string(r.status), r.message.c_str());
   return kExitRunNotOk;

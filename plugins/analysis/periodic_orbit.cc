@@ -124,6 +124,37 @@ NewtonResult newton(HalfRevolution& F, Eigen::VectorXd z, const ShootOptions& op
   return {z, fz, it};
 }
 
+// The symmetric half revolution was found but the full one does not close: say why.
+[[noreturn]] void not_periodic(const mjModel* m, Simulator& sim, const PeriodicOrbit& orbit,
+                               const Eigen::VectorXd& x1, double tol) {
+  const int n = m->nq;
+  sim.set_state(0, orbit.x0.head(n), orbit.x0.tail(n));
+  const double e0 = sim.energy();
+  sim.set_state(0, x1.head(n), x1.tail(n));
+  const double change = sim.energy() - e0;
+  bool damped = false;
+  for (int i = 0; i < m->nv && !(m->opt.disableflags & mjDSBL_PASSIVE); ++i)
+    damped = damped || m->dof_damping[i] > 0;
+  std::string why;
+  if (damped) {
+    why = fmt::format(
+        "; the joint damping changes the energy by {:.3g} J per revolution, so the free motion "
+        "has no periodic orbit",
+        change);
+  } else if (m->opt.integrator == mjINT_EULER) {
+    why = fmt::format(
+        "; Euler's integration changes the energy by {:.3g} J per revolution, so the simulated "
+        "free motion has no periodic orbit (RK4 keeps it)",
+        change);
+  } else if (std::abs(change) > 1e-9 * std::max(1.0, std::abs(e0))) {
+    why = fmt::format("; the energy changes by {:.3g} J per revolution", change);
+  }
+  throw std::runtime_error(fmt::format(
+      "no periodic orbit: the symmetric swing from x0 = ({}) does not return to itself after "
+      "a revolution (|P(x0) - x0| = {:.3g} > `return_tol` = {:.3g}){}",
+      fmt::join(orbit.x0, ", "), orbit.residual, tol, why));
+}
+
 }  // namespace
 
 PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, double qd1,
@@ -135,6 +166,8 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
     throw FieldError("guess",
                      fmt::format("needs {} values (qd2..qd{}), got {}", dim, n, opt.guess->size()));
   }
+  if (!(opt.return_tol > 0)) throw FieldError("return_tol", "must be > 0");
+  require_smooth(m, "shooting");
   HalfRevolution F(m, chain, qd1, opt.max_time);
   double best = INFINITY;
   for (const Eigen::VectorXd& seed : seeds(F, dim, opt)) {
@@ -154,6 +187,7 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
     x1 << image->x.qpos, image->x.qvel;
     orbit.period = image->time;
     orbit.residual = (x1 - orbit.x0).norm();
+    if (orbit.residual > opt.return_tol) not_periodic(m, full, orbit, x1, opt.return_tol);
     return orbit;
   }
   if (opt.guess) {

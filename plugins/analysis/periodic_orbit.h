@@ -29,6 +29,7 @@ struct ShootOptions {
   int max_iterations = 40;   // Newton iterations per seed
   int max_seeds = 8;         // grid seeds tried, best first
   double max_time = 10;      // a half revolution longer than this counts as a miss [s]
+  double return_tol = 1e-6;  // |P(x0) - x0| above this: no periodic orbit (on this model)
 };
 
 struct PeriodicOrbit {
@@ -39,7 +40,11 @@ struct PeriodicOrbit {
   int iterations = 0;   // Newton iterations
 };
 
-// Throws std::runtime_error when no seed converges (with the best |F| reached).
+// Throws std::runtime_error when no seed converges (with the best |F| reached), or when the
+// solution does not come back to itself after a full revolution within return_tol (with the
+// residual and, where the free motion gains or loses energy, by how much per revolution: joint
+// damping or Euler's integration leave no periodic orbit of the free motion). Throws
+// std::invalid_argument for a model with contacts or limits (chain.h: require_smooth).
 PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, double qd1,
                                    const ShootOptions& options = {});
 

@@ -33,6 +33,7 @@ CompositeCoordinates::CompositeCoordinates(const mjModel* m)
   const bool passive = !(m_->opt.disableflags & mjDSBL_PASSIVE);
   stiffness_ = passive ? m_->jnt_stiffness[0] : 0.0;
   spring_ref_ = m_->qpos_spring[0];
+  damping_ = passive ? m_->dof_damping[0] : 0.0;
   h_scale_ = g_ * mass_ * chain_.reach;
   dense_.resize(static_cast<size_t>(chain_.n) * chain_.n);
 }

@@ -82,6 +82,9 @@ class CompositeCoordinates {
   int n() const { return chain_.n; }
   // g M_tot reach [N m]: the scale of ∂G1/∂q, what singular tolerances are relative to
   double h_scale() const { return h_scale_; }
+  // the pivot's damping b1 [N m s/rad] (0 with passive forces disabled)
+  double pivot_damping() const { return damping_; }
+  double pivot_stiffness() const { return stiffness_; }  // k1 [N m/rad]
 
   // Everything at (q, q̇); p too when `center` (1..n-1) is given (0: p left 0). Sizes n.
   CompositeValues evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, int center = 0);
@@ -121,6 +124,7 @@ class CompositeCoordinates {
   Eigen::Vector3d e_, up_;  // horizontal in-plane axis and up
   double g_ = 0, mass_ = 0, h_scale_ = 0;
   double stiffness_ = 0, spring_ref_ = 0;  // the pivot's spring [N m/rad], [rad]
+  double damping_ = 0;                     // the pivot's damping [N m s/rad]
   std::vector<mjtNum> dense_;              // mj_fullM buffer (row-major n x n)
 };
 

@@ -44,12 +44,24 @@ void CompositeSettings::validate(int n) const {
   law.validate(n);
 }
 
-CompositeTarget make_composite_target(CompositeCoordinates& coords, int center,
+CompositeTarget make_composite_target(CompositeCoordinates& coords, const CompositeParams& law,
                                       const Eigen::VectorXd& joint_angles) {
   CompositeTarget t;
   t.q = coords.balanced_posture(joint_angles);
-  t.p = coords.p(t.q, center);
-  t.sigma_d = coords.evaluate(t.q, Eigen::VectorXd::Zero(coords.n())).sigma_d;
+  t.p = coords.p(t.q, law.center);
+  const CompositeValues v = coords.evaluate(t.q, Eigen::VectorXd::Zero(coords.n()));
+  t.sigma_d = v.sigma_d;
+  t.damping = coords.pivot_damping();
+  if (t.damping > 0) {
+    // dq1 from (xi1, xi3) near the target, the slow joints held: xi1 = dq1 + (d1c/d11) dqc,
+    // xi3 = -(dG~1/dq1) dq1 - (dG~1/dqc) dqc
+    const int c = law.center;
+    const double r = v.M(0, c) / v.M(0, 0);
+    const double g1 = v.dG1[0] + coords.pivot_stiffness(), gc = v.dG1[c];
+    const double det = r * g1 - gc;
+    if (det == 0) throw std::invalid_argument("composite: the target is a singular point");
+    t.w_gain = composite_placed_gain(law, v.M(0, 0), t.damping, -gc / det, -r / det);
+  }
   return t;
 }
 
@@ -67,7 +79,10 @@ CompositeInputs composite_inputs(CompositeCoordinates& coords, int center,
   const Eigen::VectorXd qw = target.q + in.q_err;  // the copy of q the law works with
   CompositeValues v =
       stages ? coords.evaluate(*stages, qw, center) : coords.evaluate(qw, qd, center);
-  in.xi = Eigen::Vector4d(v.p - target.p, v.sigma, v.sigma_d - target.sigma_d, v.sigma_dd);
+  // xi2 = sigma_b = sigma + b1 (q1 - q1*) on a damped pivot (CompositeCoordinates)
+  const double sigma = target.damping > 0 ? v.sigma + target.damping * in.q_err[0] : v.sigma;
+  in.xi = Eigen::Vector4d(v.p - target.p, sigma, v.sigma_d - target.sigma_d, v.sigma_dd);
+  in.w_gain = target.w_gain;
   in.qd = qd;
   in.h_scale = coords.h_scale();
   if (values) {
@@ -183,7 +198,7 @@ CompositeDesign design_composite(const mjModel* m, CompositeCoordinates& coords,
   if (joints.empty()) joints.push_back(Eigen::VectorXd::Zero(n - 1));
   for (const Eigen::VectorXd& j : joints) {
     CompositeStage stage;
-    stage.target = make_composite_target(coords, settings.law.center, j);
+    stage.target = make_composite_target(coords, settings.law, j);
     // the linearised closed loop at the target must be stable
     const Eigen::MatrixXd J = composite_closed_loop_jacobian(coords, settings.law, stage.target);
     stage.linearized = Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();

@@ -44,12 +44,15 @@ Eigen::VectorXd angle_error(const Eigen::VectorXd& q, const Eigen::VectorXd& tar
 
 // One target posture and its constants.
 struct CompositeTarget {
-  Eigen::VectorXd q;   // full posture, centre of mass over the pivot [rad]
-  double p = 0;        // p(q*) [rad]
-  double sigma_d = 0;  // σ̇(q*) = −G1(q*) (0 up to rounding) [N m]
+  Eigen::VectorXd q;       // full posture, centre of mass over the pivot [rad]
+  double p = 0;            // p(q*) [rad]
+  double sigma_d = 0;      // σ̇(q*) = −G1(q*) (0 up to rounding) [N m]
+  double damping = 0;      // the pivot's damping b1: ξ2 = σ + b1 (q1 − q1*) [N m s/rad]
+  Eigen::VectorXd w_gain;  // composite_placed_gain where b1 > 0 (empty: eq. 33 as printed)
 };
 
-CompositeTarget make_composite_target(CompositeCoordinates& coords, int center,
+// The balanced posture with joint angles q2..qn = joint_angles and its constants for `law`.
+CompositeTarget make_composite_target(CompositeCoordinates& coords, const CompositeParams& law,
                                       const Eigen::VectorXd& joint_angles);
 
 // The law's inputs at (q, q̇) for a target; q is mapped to the copy nearest the target first.

@@ -137,6 +137,7 @@ nlohmann::json CompositeReport::summary() const {
                        {"predicted_poles", spectrum_json(design.predicted)},
                        {"linearized_poles", spectrum_json(design.linearized)},
                        {"sampled_poles", spectrum_json(design.sampled)}});
+    if (design.target.w_gain.size()) targets.back()["w_gain"] = vector_json(design.target.w_gain);
   }
   j["targets"] = targets;
   j["poles"] = fmt::format(

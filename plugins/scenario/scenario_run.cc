@@ -33,6 +33,18 @@ nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
   j["time_to_converge"] =
       r.t_converged >= 0 ? nlohmann::json(r.t_converged) : nlohmann::json(nullptr);
   j["max_abs_u"] = r.max_abs_u;
+  j["max_abs_u_commanded"] = r.max_abs_u_commanded;
+  j["steps"] = r.steps;
+  j["saturated_steps"] = r.saturated_steps;
+  if (scenario.chain.u_limited) {
+    nlohmann::json lower = nlohmann::json::array(), upper = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < scenario.chain.u_lower.size(); ++i) {
+      lower.push_back(number_or_null(scenario.chain.u_lower[i]));
+      upper.push_back(number_or_null(scenario.chain.u_upper[i]));
+    }
+    j["torque_range"] = {{"lower", lower}, {"upper", upper}};
+  }
+  if (!r.notes.empty()) j["notes"] = r.notes;
   j["energy_start"] = r.energy_start;
   j["energy_end"] = r.energy_end;
   j["wall_seconds"] = r.wall_seconds;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "plugins/mujoco/chain.h"
 #include "plugins/sim/settle_clock.h"
 
 namespace gymsim {
@@ -14,6 +15,15 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double largest(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
+// samples fall on step ends, so an interval that is not a whole number of steps h is rounded up
+// to one (else the samples would sit irregularly: 0.006, 0.010, 0.016 s for 5 ms and h = 2 ms)
+double sample_interval(double log_dt, double h) {
+  if (!(log_dt > 0) || !(h > 0)) return log_dt;
+  const double steps = log_dt / h;
+  if (std::abs(steps - std::round(steps)) <= 1e-9 * std::max(1.0, steps)) return log_dt;
+  return std::ceil(steps) * h;
+}
+
 // One run of the loop. The state a run carries from step to step (the held input, the end of
 // the hold, the last section state, the next sample time) lives here, in one place.
 class Loop {
@@ -23,7 +33,8 @@ class Loop {
         law_(law),
         observers_(observers),
         sim_(spec.model, spec.section),
-        converged_{spec.settings.converge_tol} {}
+        converged_{spec.settings.converge_tol},
+        log_dt_(sample_interval(spec.settings.log_dt, spec.model->opt.timestep)) {}
 
   RunResult run(const Progress& progress);
 
@@ -49,6 +60,7 @@ class Loop {
   SettleClock converged_;     // step_norm below converge_tol since [s]
   MotionStep step_;
   StepCommand command_;
+  double log_dt_;  // the trajectory's sample interval, a whole number of steps
 };
 
 RunResult Loop::run(const Progress& progress) {
@@ -58,6 +70,13 @@ RunResult Loop::run(const Progress& progress) {
   const std::vector<std::string> names =
       section_law ? (*section_law)->log_names() : std::vector<std::string>{};
   for (RunObserver* o : observers_) o->begin(names);
+  if (log_dt_ != spec_.settings.log_dt) {
+    r_.notes.push_back("run.log_dt = " + std::to_string(spec_.settings.log_dt) +
+                       " s is not a whole number of model steps; the trajectory is sampled every " +
+                       std::to_string(log_dt_) + " s");
+  }
+  for (const std::string& c : nonsmooth_constraints(spec_.model))
+    r_.notes.push_back("MuJoCo simulates it, but no law or prediction here models it: " + c);
   r_.energy_start = sim_.energy();
   u_ = Eigen::VectorXd::Zero(sim_.actuation().size());
   log_sample(true);
@@ -188,7 +207,7 @@ void Loop::log_sample(bool force) {
     for (RunObserver* o : observers_)
       o->sample(sim_.time(), qpos, qvel, sim_.torque(), u_, sim_.revolutions());
   }
-  const double log_dt = spec_.settings.log_dt;
+  const double log_dt = log_dt_;
   next_log_ = log_dt > 0 ? (std::floor(sim_.time() / log_dt + 1e-9) + 1) * log_dt : sim_.time();
 }
 
