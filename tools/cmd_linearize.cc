@@ -23,6 +23,9 @@ Command add_linearize(CLI::App& app) {
   c->add_option("--state", args->state, "section state q1..qn,qd1..qdn (use --state=-3.14,...)")
       ->required();
   c->add_option("--tau", args->options.tau, "pulse length [s]")->capture_default_str();
+  c->add_option("--input-step", args->options.input_step,
+                "input difference [N m] (at most half the actuator's room)")
+      ->capture_default_str();
   c->add_flag("--full", args->options.full, "keep q1 (the paper's 2n coordinates) instead of 2n-1");
   c->add_option("--threads", args->options.threads, "rollout threads (0: one per core)")
       ->capture_default_str();
@@ -44,6 +47,7 @@ Command add_linearize(CLI::App& app) {
     j["coordinates"] = lin.coords.names();
     j["A"] = matrix_json(lin.A);
     j["B"] = matrix_json(lin.B);
+    j["input_steps"] = vector_json(lin.input_steps);
     j["eigenvalues"] = eigenvalues_json(lin.A);
     j["return_time"] = lin.return_time;
     j["tau"] = args->options.tau;

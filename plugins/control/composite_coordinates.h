@@ -43,8 +43,10 @@
 // equation of q1 is σ̇ = −G1 − k1(q1 − q1_ref) − b1 q̇1, and the damping term would put q̈1 (so
 // τ) into σ̈. With σ_b = σ + b1 q1 the chain keeps its form with G~1 = G1 + k1(q1 − q1_ref):
 //   σ̇_b = −G~1,  σ̈_b = −(∂G~1/∂q) q̇,  σ⃛_b = −q̇ᵀ(∂²G1/∂q²)q̇ − (∂G~1/∂q) q̈,
-// which sigma_d, sigma_dd, alpha, beta and h are. sigma stays the momentum σ: ṗ = σ/d11 + ...
-// is kinematics, so the law feeding σ (not σ_b) into eq. (33) keeps the p loop's slow pole.
+// which sigma_d, sigma_dd, alpha, beta and h are; sigma stays the momentum σ. The law's ξ2 is
+// then σ_b (composite_inputs), and ṗ = σ/d11 = (σ_b − b1 Δq1)/d11 couples back into ξ1, which
+// the placed gains of composite_placed_gain (controllers/composite_law.h) undo, so the ξ loop
+// keeps the designed quartic.
 // Not thread-safe (one private mjData); one instance per controller or thread.
 #pragma once
 

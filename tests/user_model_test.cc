@@ -1,0 +1,350 @@
+// Models users bring: hinge chains written the way MuJoCo users write them (gear, actuator
+// limits, damping, armature, springs, any step and integrator, any hinge axis, includes from
+// another folder, contacts). Each either works, with numbers checked against an independent
+// expectation (MuJoCo's own actuator forces, the undamped chain, the decay measured from the
+// trajectory), or is refused in one line.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "plugins/analysis/linearize.h"
+#include "plugins/analysis/periodic_orbit.h"
+#include "plugins/mujoco/chain.h"
+#include "plugins/scenario/controller_factory.h"
+#include "plugins/scenario/scenario.h"
+#include "plugins/scenario/scenario_run.h"
+#include "plugins/sim/simulator.h"
+#include "tests/support/cli_support.h"
+#include "tests/support/test_support.h"
+
+namespace gymsim {
+namespace {
+
+using testing::CliTest;
+using testing::model_path;
+using testing::slurp;
+using testing::vec;
+
+std::string tests_model(const std::string& relative) {
+  return (testing::fs::path(__FILE__).parent_path() / "models" / relative).string();
+}
+
+// replaces `from` (which must occur) by `to` in `text`
+std::string edit(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The slope of log max_i |q_i - q_i*| (q* = 0, every joint modulo 2 pi) over [t0, t1]: the
+// measured slow decay [1/s].
+class DecayMeter final : public RunObserver {
+ public:
+  DecayMeter(double t0, double t1) : t0_(t0), t1_(t1) {}
+  void sample(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&, const Eigen::VectorXd&,
+              const Eigen::VectorXd&, long) override {
+    if (t < t0_ || t > t1_) return;
+    double e = 0;
+    for (Eigen::Index i = 0; i < q.size(); ++i)
+      e = std::max(e, std::abs(std::remainder(q[i], 2 * M_PI)));
+    if (e > 0) t_.push_back(t), y_.push_back(std::log(e));
+  }
+  double slope() const {
+    const double n = static_cast<double>(t_.size());
+    double mt = 0, my = 0;
+    for (size_t i = 0; i < t_.size(); ++i) mt += t_[i] / n, my += y_[i] / n;
+    double sxy = 0, sxx = 0;
+    for (size_t i = 0; i < t_.size(); ++i) {
+      sxy += (t_[i] - mt) * (y_[i] - my);
+      sxx += (t_[i] - mt) * (t_[i] - mt);
+    }
+    return sxy / sxx;
+  }
+
+ private:
+  double t0_, t1_;
+  std::vector<double> t_, y_;
+};
+
+// the slowest pole (largest real part) of a summary's spectrum
+double slowest(const nlohmann::json& poles) {
+  double s = -INFINITY;
+  for (const auto& p : poles) s = std::max(s, p[0].get<double>());
+  return s;
+}
+
+struct Decay {
+  RunResult r;
+  double measured = 0, sampled = 0, predicted = 0;
+};
+
+Decay composite_decay(const std::string& scenario, const std::vector<std::string>& set = {}) {
+  const Scenario sc = load_scenario(scenario, set);
+  DecayMeter meter(30, 55);
+  Decay d;
+  d.r = run_scenario(sc, {&meter});
+  d.measured = meter.slope();
+  const auto& target = d.r.controller["targets"].back();
+  d.sampled = slowest(target["sampled_poles"]);
+  d.predicted = slowest(target["predicted_poles"]);
+  return d;
+}
+
+class ModelVariants : public CliTest {
+ protected:
+  // models/acrobot.xml edited by `change`, and the composite Acrobot scenario on it
+  std::string acrobot(const std::string& name,
+                      const std::function<std::string(std::string)>& change) {
+    write(name + ".xml", change(slurp(model_path("acrobot.xml"))));
+    const std::string scenario = slurp(model_path("scenarios/composite-acrobot.xml"));
+    return write(name + "-scenario.xml", edit(scenario, "../acrobot.xml", name + ".xml")).string();
+  }
+  std::string gymnast(const std::string& name, const std::string& from, const std::string& to) {
+    return write(name + ".xml", edit(slurp(model_path("gymnast-grm1.xml")), from, to)).string();
+  }
+};
+
+TEST(UserModel, AcrobotFromAnotherFolderLoadsWithItsOwnIncludes) {
+  const Scenario sc = load_scenario(tests_model("user-scenarios/composite-user-acrobot.xml"));
+  const mjModel* m = sc.model.get();
+  EXPECT_EQ(sc.chain.n, 2);
+  EXPECT_EQ(sc.chain.convention, Convention::chain);
+  EXPECT_NEAR((sc.chain.axis - Eigen::Vector3d(0, 1, 0)).norm(), 0, 1e-15);
+  EXPECT_EQ(m->opt.timestep, 0.01);
+  EXPECT_GE(m->nmat, 2);                    // from common/materials.xml
+  EXPECT_GE(m->ntex, 2);                    // the skybox and the floor's grid
+  EXPECT_EQ(m->vis.global.offwidth, 1280);  // common/visual.xml
+  // gear 2, ctrlrange +-1: +-2 N m at the elbow
+  EXPECT_EQ(sc.chain.u_lower[0], -2);
+  EXPECT_EQ(sc.chain.u_upper[0], 2);
+  EXPECT_TRUE(sc.chain.u_limited);
+  // the floor is there, but the constraint solver is off: nothing non-smooth
+  EXPECT_TRUE(nonsmooth_constraints(m).empty());
+  EXPECT_EQ(m->dof_damping[0], 0.05);
+}
+
+// joint torque = gear x gain x ctrl within ctrlrange and forcerange, several motors adding up;
+// Simulator::torque() against MuJoCo's own qfrc_actuator after a step
+TEST(UserModel, TheAppliedTorqueIsMujocosActuatorForce) {
+  const Scenario sc = load_scenario(tests_model("user-scenarios/composite-user-acrobot.xml"));
+  Section none;
+  none.enabled = false;
+  Simulator sim(sc.model.get(), none);
+  for (double tau : {1.5, 5.0, -7.0, 0.0, -0.3}) {
+    sim.set_state(0, vec({0.1, 0.2}), vec({0, 0}));
+    sim.set_torque(vec({tau}));
+    EXPECT_EQ(sim.torque()[0], std::clamp(tau, -2.0, 2.0));
+    sim.step();
+    EXPECT_EQ(sim.ctrl()[0], std::clamp(tau, -2.0, 2.0) / 2);
+    EXPECT_EQ(sim.data()->qfrc_actuator[1], sim.torque()[0]) << tau;
+  }
+  // gear 3 with forcerange +-0.5 beside a gear -1 motor with ctrlrange [0, 2] on one joint
+  std::string xml = slurp(model_path("acrobot.xml"));
+  xml = edit(xml, R"(<motor name="u2" joint="q2"/>)",
+             R"(<motor joint="q2" gear="3" forcelimited="true" forcerange="-0.5 0.5"/>
+                <motor joint="q2" gear="-1" ctrllimited="true" ctrlrange="0 2"/>)");
+  const ModelPtr m = load_model_from_string(xml, "two motors");
+  const ChainInfo chain = inspect_chain(m.get());
+  EXPECT_EQ(chain.u_lower[0], -3.5);
+  EXPECT_EQ(chain.u_upper[0], 1.5);
+  Simulator two(m.get(), none);
+  for (double tau : {1.0, -3.0, -9.0, 4.0}) {
+    two.set_state(0, vec({0.1, 0.2}), vec({0, 0}));
+    two.set_torque(vec({tau}));
+    EXPECT_NEAR(two.torque()[0], std::clamp(tau, -3.5, 1.5), 1e-15) << tau;
+    two.step();
+    EXPECT_EQ(two.data()->qfrc_actuator[1], two.torque()[0]) << tau;
+  }
+}
+
+// the issue's 10 ms figure: the law held over 10 ms decays at the sampled loop's slow pole
+// (-0.824 /s), not at the continuous one (-0.866 /s)
+TEST(UserModel, CompositeDecaysAtTheSampledLoopsPoleAtTenMilliseconds) {
+  const Decay d = composite_decay(tests_model("user-scenarios/composite-user-acrobot.xml"));
+  std::printf("user acrobot: measured %.4f /s, sampled %.4f /s, continuous %.4f /s\n", d.measured,
+              d.sampled, d.predicted);
+  EXPECT_EQ(d.r.status, RunStatus::ok);
+  EXPECT_TRUE(d.r.converged);
+  EXPECT_LE(d.r.max_abs_u, 2.0);
+  EXPECT_NEAR(d.measured, d.sampled, 0.01 * std::abs(d.sampled));
+  EXPECT_GT(std::abs(d.measured - d.predicted), 0.03 * std::abs(d.predicted));
+}
+
+// damping 0.1 and 1.0 on both joints, the passive pivot included: the same slow decay as the
+// undamped Acrobot (the law compensates), and each decay the one its sampled poles predict
+TEST_F(ModelVariants, DampingKeepsTheUndampedSlowDecay) {
+  const std::vector<std::string> start = {"initial.qpos=0.1,0.2"};
+  const Decay plain = composite_decay(acrobot("plain", [](std::string s) { return s; }), start);
+  for (const char* b : {"0.1", "1.0"}) {
+    const Decay d = composite_decay(acrobot(fmt::format("damped{}", b),
+                                            [&](std::string s) {
+                                              return edit(s, R"(damping="0")",
+                                                          fmt::format(R"(damping="{}")", b));
+                                            }),
+                                    start);
+    std::printf("damping %s: measured %.4f /s (undamped %.4f), sampled %.4f /s\n", b, d.measured,
+                plain.measured, d.sampled);
+    EXPECT_EQ(d.r.status, RunStatus::ok) << d.r.message;
+    EXPECT_NEAR(d.measured, plain.measured, 0.05 * std::abs(plain.measured)) << b;
+    EXPECT_NEAR(d.measured, d.sampled, 0.01 * std::abs(d.sampled)) << b;
+  }
+}
+
+// steps of 2 and 10 ms, Euler, armature, a spring on the elbow, gear 2: each converges, decays at
+// its sampled slow pole; gear 2 is the same motion as gear 1 to the bit (ctrl = tau/2 is exact)
+TEST_F(ModelVariants, AnyStepIntegratorArmatureSpringOrGear) {
+  using Change = std::function<std::string(std::string)>;
+  const std::vector<std::pair<std::string, Change>> variants = {
+      {"h2", [](std::string s) { return edit(s, R"(timestep="0.001")", R"(timestep="0.002")"); }},
+      {"h10", [](std::string s) { return edit(s, R"(timestep="0.001")", R"(timestep="0.01")"); }},
+      {"euler",
+       [](std::string s) { return edit(s, R"(integrator="RK4")", R"(integrator="Euler")"); }},
+      {"armature", [](std::string s) { return edit(s, R"(armature="0")", R"(armature="0.1")"); }},
+      {"spring",
+       [](std::string s) {
+         return edit(s, R"(<joint name="q2"/>)", R"(<joint name="q2" stiffness="5"/>)");
+       }},
+      {"gear2", [](std::string s) { return edit(s, R"(<motor gear="1")", R"(<motor gear="2")"); }},
+  };
+  const Decay plain = composite_decay(acrobot("plain", [](std::string s) { return s; }));
+  for (const auto& [name, change] : variants) {
+    const Decay d = composite_decay(acrobot(name, change));
+    std::printf("%s: measured %.4f /s, sampled %.4f /s, max |u| %.1f N m\n", name.c_str(),
+                d.measured, d.sampled, d.r.max_abs_u);
+    EXPECT_EQ(d.r.status, RunStatus::ok) << name << ": " << d.r.message;
+    EXPECT_TRUE(d.r.converged) << name;
+    EXPECT_NEAR(d.measured, d.sampled, 0.01 * std::abs(d.sampled)) << name;
+    if (name == "gear2") EXPECT_EQ(d.r.final_state, plain.r.final_state);
+  }
+}
+
+// hinges about x instead of -y (the model turned 90 degrees about z): the same motion in q
+TEST_F(ModelVariants, AnyHingeAxisGivesTheSameMotion) {
+  const Decay plain = composite_decay(acrobot("plain", [](std::string s) { return s; }));
+  const Decay turned = composite_decay(acrobot("axis-x", [](std::string s) {
+    s = edit(s, R"(axis="0 -1 0")", R"(axis="1 0 0")");
+    return edit(s, R"(fromto="0 -0.08 0 0 0.08 0")", R"(fromto="-0.08 0 0 0.08 0 0")");
+  }));
+  EXPECT_EQ(turned.r.status, RunStatus::ok);
+  EXPECT_LT((turned.r.final_state - plain.r.final_state).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// a +-50 N m motor cannot do the Fig. 7 transient: the run says the actuators are too weak, the
+// applied torque stays within the range, the commanded one is logged beside it
+TEST_F(ModelVariants, TooWeakActuatorsAreNamedNotSingular) {
+  const std::string scenario = acrobot("weak", [](std::string s) {
+    return edit(s, R"(<motor gear="1" ctrllimited="false"/>)",
+                R"(<motor gear="1" ctrllimited="true" ctrlrange="-50 50"/>)");
+  });
+  const Decay d = composite_decay(scenario);
+  EXPECT_NE(d.r.status, RunStatus::ok);
+  EXPECT_NE(d.r.message.find("too weak"), std::string::npos) << d.r.message;
+  EXPECT_EQ(d.r.controller["failure"], "actuator_limit");
+  EXPECT_LE(d.r.max_abs_u, 50);
+  EXPECT_GT(d.r.max_abs_u_commanded, 50);
+  EXPECT_GT(d.r.saturated_steps, 0);
+  const auto out = dir_ / "weak-run";
+  const testing::Result r = gymsim("run " + scenario + " --out " + out.string());
+  EXPECT_EQ(r.code, 3);
+  const std::string csv = slurp(out / "trajectory.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,q1,q2,qd1,qd2,u2,revolutions,u2_cmd");
+  // a law limit above the model's is refused
+  expect_one_line_error("run " + scenario + " --set composite.u_max=80", "beyond the torque range");
+}
+
+TEST_F(ModelVariants, ShootFailsWhereThereIsNoOrbitAndSaysWhy) {
+  expect_one_line_error(
+      "shoot " + gymnast("damped", R"(damping="0")", R"(damping="0.1")") + " --qd1 7.483",
+      "joint damping");
+  expect_one_line_error("shoot " +
+                            gymnast("euler", R"(integrator="RK4")", R"(integrator="Euler")") +
+                            " --qd1 7.483 --guess=-0.278,4.383",
+                        "Euler");
+  expect_one_line_error("shoot " + model_path("gymnast-grm1.xml") + " --qd1 7.483 --tol 1e-15",
+                        "--tol");
+  const testing::Result ok = gymsim("shoot " + model_path("gymnast-grm1.xml") + " --qd1 7.483");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  // a 2 ms step keeps the orbit
+  EXPECT_EQ(gymsim("shoot " + gymnast("h2", R"(timestep="0.001")", R"(timestep="0.002")") +
+                   " --qd1 7.483")
+                .code,
+            0);
+}
+
+TEST_F(ModelVariants, ContactsAreReportedAndRefusedWhereTheMapMustBeSmooth) {
+  const std::string model =
+      write("contacts.xml", edit(slurp(tests_model("user-acrobot/acrobot.xml")),
+                                 R"(<flag constraint="disable"/>)", ""))
+          .string();
+  // the file moved, so its includes must be found: copy common/ beside it
+  testing::fs::copy(tests_model("user-acrobot/common"), dir_ / "common");
+  const std::vector<std::string> found = nonsmooth_constraints(load_model(model).get());
+  ASSERT_FALSE(found.empty());
+  EXPECT_NE(found.front().find("contacts can act between geoms"), std::string::npos)
+      << found.front();
+  expect_one_line_error("shoot " + model + " --qd1 6", "needs a smooth model");
+  const testing::Result r = gymsim("run " + model + " --duration 1 --out " + (dir_ / "r").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("note: MuJoCo simulates it"), std::string::npos) << r.err;
+  EXPECT_NE(slurp(dir_ / "r" / "summary.json").find("contacts can act"), std::string::npos);
+}
+
+// the input difference stays inside a +-0.05 N m range: B is the unlimited model's B
+TEST_F(ModelVariants, LinearizeDifferencesInsideTheActuatorRange) {
+  const ModelPtr plain = load_model(model_path("gymnast-grm1.xml"));
+  const ChainInfo chain = inspect_chain(plain.get());
+  const PeriodicOrbit orbit = find_symmetric_orbit(plain.get(), chain, 7.483);
+  const ModelPtr limited =
+      load_model(gymnast("limited", R"(<motor gear="1" ctrllimited="false"/>)",
+                         R"(<motor gear="1" ctrllimited="true" ctrlrange="-0.05 0.05"/>)"));
+  const Section section{0, chain.top_angle, 1};
+  LinearizeOptions o;
+  o.tau = 0.005;
+  const PoincareLinearization a = linearize_poincare_map(plain.get(), section, orbit.x0, o);
+  const PoincareLinearization b = linearize_poincare_map(limited.get(), section, orbit.x0, o);
+  EXPECT_EQ(b.input_steps.maxCoeff(), 0.025);
+  EXPECT_LT((a.B - b.B).norm(), 1e-4 * a.B.norm()) << a.B << "\n" << b.B;
+  EXPECT_LT((a.A - b.A).norm(), 1e-9 * a.A.norm());
+}
+
+// DDFC's pulses are joint torques: on gear 2 the run is the gear-1 run to the bit
+TEST_F(ModelVariants, DdfcCommandsJointTorquesWhateverTheGear) {
+  const std::string model = gymnast("gear2", R"(<motor gear="1" ctrllimited="false"/>)",
+                                    R"(<motor gear="2" ctrllimited="false"/>)");
+  const std::string scenario =
+      write("ddfc-gear2.xml",
+            edit(slurp(model_path("scenarios/ddfc-grm1-case1.xml")), "../gymnast-grm1.xml", model))
+          .string();
+  const RunResult one =
+      run_scenario(load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"), {"run.duration=20"}));
+  const RunResult two = run_scenario(load_scenario(scenario, {"run.duration=20"}));
+  EXPECT_GT(one.max_abs_u, 0);
+  EXPECT_EQ(one.final_state, two.final_state);
+  EXPECT_EQ(one.max_abs_u, two.max_abs_u);
+  // a law limit beyond the model's +-10 N m is refused
+  const std::string weak = gymnast("gear2-limited", R"(<motor gear="1" ctrllimited="false"/>)",
+                                   R"(<motor gear="2" ctrllimited="true" ctrlrange="-5 5"/>)");
+  const std::string limited =
+      write("ddfc-limited.xml", edit(slurp(scenario), model, weak)).string();
+  expect_one_line_error("run " + limited + " --set ddfc.u_max=50", "ddfc.u_max");
+}
+
+TEST_F(ModelVariants, ActuatorsThatAreNotMotorsAreRefusedInOneLine) {
+  const std::string xml = slurp(model_path("acrobot.xml"));
+  const auto servo = write("servo.xml", edit(xml, R"(<motor name="u2" joint="q2"/>)",
+                                             R"(<position name="u2" joint="q2" kp="10"/>)"));
+  expect_one_line_error("shoot " + servo.string() + " --qd1 6", "is not a motor");
+  const auto pivot =
+      write("pivot.xml", edit(xml, R"(<motor name="u2" joint="q2"/>)",
+                              R"(<motor name="u2" joint="q2"/><motor joint="q1"/>)"));
+  expect_one_line_error("shoot " + pivot.string() + " --qd1 6", "first joint must be passive");
+  const auto none = write("none.xml", edit(xml, R"(<motor name="u2" joint="q2"/>)", ""));
+  expect_one_line_error("shoot " + none.string() + " --qd1 6", "joint 2 has no actuator");
+}
+
+}  // namespace
+}  // namespace gymsim
