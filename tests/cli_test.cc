@@ -42,7 +42,7 @@ TEST_F(Cli, RunWritesTrajectorySectionsAndSummary) {
   std::istringstream sections(slurp(out / "sections.csv"));
   std::string line;
   std::getline(sections, line);
-  EXPECT_EQ(line, "k,t,q1,q2,q3,qd1,qd2,qd3,u2,u3,step_norm,active");
+  EXPECT_EQ(line, "k,t,q1,q2,q3,qd1,qd2,qd3,u2,u3,step_norm,active,saturated");
   int rows = 0;
   while (std::getline(sections, line)) {
     ++rows;

@@ -179,10 +179,10 @@ TEST(Shooting, FindsCaseIIAndGrm2FromTheirGuesses) {
 
 // A step begun with begin_step() (MuJoCo's position and velocity stages computed first, the
 // input committed after them) ends bit-identical to a plain mj_step with that input: under
-// RK4 (finished by hand) and Euler (mj_step2), across section crossings and a final
+// RK4 (finished by hand), Euler and implicit (mj_step2), across section crossings and a final
 // fractional step.
 TEST(Simulation, BegunStepEqualsPlainStep) {
-  for (const int integrator : {int(mjINT_RK4), int(mjINT_EULER)}) {
+  for (const int integrator : {int(mjINT_RK4), int(mjINT_EULER), int(mjINT_IMPLICIT)}) {
     const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
     ModelPtr model = copy_model(robot.model.get());
     model->opt.integrator = integrator;

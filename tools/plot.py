@@ -4,7 +4,7 @@
     plot.py RUNDIR [--from S] [--to S] [--out DIR]
 
 Reads RUNDIR/trajectory.csv (t, q1..qn, qd1..qdn, u.., revolutions),
-RUNDIR/sections.csv (k, t, q.., qd.., u.., step_norm, active[, controller
+RUNDIR/sections.csv (k, t, q.., qd.., u.., step_norm, active, saturated[, controller
 columns]) and RUNDIR/summary.json, and writes PNGs into DIR (default
 RUNDIR/figures):
 

@@ -37,7 +37,7 @@ void RunFiles::begin(const std::vector<std::string>& section_log_names) {
   trajectory_->write(header("t", n_, nu_) + ",revolutions" + commanded + "\n");
   std::string extra;
   for (const std::string& name : section_log_names) extra += "," + name;
-  sections_->write(header("k,t", n_, nu_) + ",step_norm,active" + extra + "\n");
+  sections_->write(header("k,t", n_, nu_) + ",step_norm,active,saturated" + extra + "\n");
 }
 
 void RunFiles::sample(double t, const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel,
@@ -65,6 +65,7 @@ void RunFiles::section(const SectionRecord& r) {
   } else {
     fmt::format_to(std::back_inserter(line_), ",,{}", r.active ? 1 : 0);
   }
+  line_ += r.saturated ? ",1" : ",0";
   for (Eigen::Index i = 0; i < r.log.size(); ++i) {
     if (std::isfinite(r.log[i])) {
       fmt::format_to(std::back_inserter(line_), ",{}", r.log[i]);
