@@ -218,7 +218,9 @@ TEST_F(ModelVariants, AnyStepIntegratorArmatureSpringOrGear) {
     EXPECT_EQ(d.r.status, RunStatus::ok) << name << ": " << d.r.message;
     EXPECT_TRUE(d.r.converged) << name;
     EXPECT_NEAR(d.measured, d.sampled, 0.01 * std::abs(d.sampled)) << name;
-    if (name == "gear2") EXPECT_EQ(d.r.final_state, plain.r.final_state);
+    if (name == "gear2") {
+      EXPECT_EQ(d.r.final_state, plain.r.final_state);
+    }
   }
 }
 

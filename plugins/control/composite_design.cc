@@ -18,6 +18,22 @@ namespace {
 
 constexpr double kJacobianStep = 1e-6;
 
+// d map / d (q, qd) at the target at rest, by central differences of step kJacobianStep
+template <class Map>
+Eigen::MatrixXd jacobian_at_rest(const Map& map, const CompositeTarget& target) {
+  const Eigen::Index n = target.q.size();
+  Eigen::VectorXd x0(2 * n);
+  x0 << target.q, Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd J(2 * n, 2 * n);
+  for (Eigen::Index j = 0; j < 2 * n; ++j) {
+    Eigen::VectorXd a = x0, b = x0;
+    a[j] += kJacobianStep;
+    b[j] -= kJacobianStep;
+    J.col(j) = (map(a) - map(b)) / (2 * kJacobianStep);
+  }
+  return J;
+}
+
 }  // namespace
 
 Eigen::VectorXd angle_error(const Eigen::VectorXd& q, const Eigen::VectorXd& target) {
@@ -122,16 +138,7 @@ Eigen::MatrixXd composite_closed_loop_jacobian(
     f << x.tail(n), composite_qdd(v, out.tau);
     return f;
   };
-  Eigen::VectorXd x0(2 * n);
-  x0 << target.q, Eigen::VectorXd::Zero(n);
-  Eigen::MatrixXd J(2 * n, 2 * n);
-  for (int j = 0; j < 2 * n; ++j) {
-    Eigen::VectorXd a = x0, b = x0;
-    a[j] += kJacobianStep;
-    b[j] -= kJacobianStep;
-    J.col(j) = (field(a) - field(b)) / (2 * kJacobianStep);
-  }
-  return J;
+  return jacobian_at_rest(field, target);
 }
 
 }  // namespace internal
@@ -166,15 +173,7 @@ Eigen::VectorXcd composite_sampled_poles(const mjModel* m, CompositeCoordinates&
     next << sim.qpos(), sim.qvel();
     return next;
   };
-  Eigen::VectorXd x0(2 * n);
-  x0 << target.q, Eigen::VectorXd::Zero(n);
-  Eigen::MatrixXd J(2 * n, 2 * n);
-  for (int j = 0; j < 2 * n; ++j) {
-    Eigen::VectorXd a = x0, b = x0;
-    a[j] += kJacobianStep;
-    b[j] -= kJacobianStep;
-    J.col(j) = (step(a) - step(b)) / (2 * kJacobianStep);
-  }
+  const Eigen::MatrixXd J = jacobian_at_rest(step, target);
   const Eigen::VectorXcd mu = Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();
   Eigen::VectorXcd s(mu.size());
   for (Eigen::Index i = 0; i < mu.size(); ++i) s[i] = std::log(mu[i]) / sim.timestep();
