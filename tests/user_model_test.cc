@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -44,13 +45,16 @@ std::string edit(std::string text, const std::string& from, const std::string& t
 // measured slow decay [1/s].
 class DecayMeter final : public RunObserver {
  public:
-  DecayMeter(double t0, double t1) : t0_(t0), t1_(t1) {}
+  DecayMeter(double t0, double t1, Eigen::VectorXd target = {})
+      : t0_(t0), t1_(t1), target_(std::move(target)) {}
   void sample(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&, const Eigen::VectorXd&,
               const Eigen::VectorXd&, long) override {
     if (t < t0_ || t > t1_) return;
     double e = 0;
-    for (Eigen::Index i = 0; i < q.size(); ++i)
-      e = std::max(e, std::abs(std::remainder(q[i], 2 * M_PI)));
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      const double at = target_.size() ? target_[i] : 0.0;
+      e = std::max(e, std::abs(std::remainder(q[i] - at, 2 * M_PI)));
+    }
     if (e > 0) t_.push_back(t), y_.push_back(std::log(e));
   }
   double slope() const {
@@ -67,6 +71,7 @@ class DecayMeter final : public RunObserver {
 
  private:
   double t0_, t1_;
+  Eigen::VectorXd target_;  // q* (empty: 0)
   std::vector<double> t_, y_;
 };
 
@@ -82,9 +87,10 @@ struct Decay {
   double measured = 0, sampled = 0, predicted = 0;
 };
 
-Decay composite_decay(const std::string& scenario, const std::vector<std::string>& set = {}) {
+Decay composite_decay(const std::string& scenario, const std::vector<std::string>& set = {},
+                      const Eigen::VectorXd& q_target = {}) {
   const Scenario sc = load_scenario(scenario, set);
-  DecayMeter meter(30, 55);
+  DecayMeter meter(30, 55, q_target);
   Decay d;
   d.r = run_scenario(sc, {&meter});
   d.measured = meter.slope();
@@ -346,6 +352,88 @@ TEST_F(ModelVariants, ActuatorsThatAreNotMotorsAreRefusedInOneLine) {
   expect_one_line_error("shoot " + pivot.string() + " --qd1 6", "first joint must be passive");
   const auto none = write("none.xml", edit(xml, R"(<motor name="u2" joint="q2"/>)", ""));
   expect_one_line_error("shoot " + none.string() + " --qd1 6", "joint 2 has no actuator");
+}
+
+}  // namespace
+}  // namespace gymsim
+
+namespace gymsim {
+namespace {
+
+// The free Acrobot's symmetric orbit through the top (qd1 = 6) and its A, B on each variant:
+// gear, limits and the axis change nothing (the same x0, A and B); armature and a spring change
+// the orbit; damping and Euler have none; a 10 ms RK4 step closes it only to 4e-6.
+TEST_F(ModelVariants, ShootAndLinearizeOnEveryAcrobotVariant) {
+  const std::string xml = slurp(model_path("acrobot.xml"));
+  auto model = [&](const std::string& from, const std::string& to) {
+    return load_model_from_string(from.empty() ? xml : edit(xml, from, to), "variant");
+  };
+  ShootOptions shoot;
+  shoot.guess = vec({-0.915});
+  LinearizeOptions lin;
+  lin.tau = 0.005;
+  const ModelPtr plain = model("", "");
+  const ChainInfo chain = inspect_chain(plain.get());
+  const Section top{0, chain.top_angle, 1};
+  const PeriodicOrbit reference = find_symmetric_orbit(plain.get(), chain, 6, shoot);
+  const PoincareLinearization at = linearize_poincare_map(plain.get(), top, reference.x0, lin);
+  const std::vector<std::pair<std::string, std::string>> same = {
+      {R"(<motor gear="1")", R"(<motor gear="2")"},
+      {R"(<motor gear="1" ctrllimited="false"/>)",
+       R"(<motor gear="1" ctrllimited="true" ctrlrange="-50 50"/>)"},
+      {R"(axis="0 -1 0")", R"(axis="1 0 0")"}};
+  for (const auto& [from, to] : same) {
+    const ModelPtr m = model(from, to);
+    const PeriodicOrbit o = find_symmetric_orbit(m.get(), inspect_chain(m.get()), 6, shoot);
+    EXPECT_LT((o.x0 - reference.x0).cwiseAbs().maxCoeff(), 1e-9) << to;
+    const PoincareLinearization l = linearize_poincare_map(m.get(), top, o.x0, lin);
+    EXPECT_LT((l.B - at.B).norm(), 1e-6 * at.B.norm()) << to;
+    EXPECT_LT((l.A - at.A).norm(), 1e-6 * at.A.norm()) << to;
+  }
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {R"(armature="0")", R"(armature="0.1")"},
+           {R"(<joint name="q2"/>)", R"(<joint name="q2" stiffness="5"/>)"},
+           {R"(timestep="0.001")", R"(timestep="0.002")"}}) {
+    const ModelPtr m = model(from, to);
+    const PeriodicOrbit o = find_symmetric_orbit(m.get(), inspect_chain(m.get()), 6, shoot);
+    EXPECT_LT(o.residual, 1e-6) << to;
+    if (to.find("timestep") == std::string::npos) {
+      EXPECT_GT(std::abs(o.x0[3] - reference.x0[3]), 0.1) << to;  // another chain, another orbit
+    } else {
+      EXPECT_LT(std::abs(o.x0[3] - reference.x0[3]), 1e-4);  // the same orbit, a coarser step
+    }
+  }
+  for (const auto& [from, to, says] : std::vector<std::array<std::string, 3>>{
+           {R"(damping="0")", R"(damping="0.1")", "joint damping"},
+           {R"(integrator="RK4")", R"(integrator="Euler")", "Euler"},
+           {R"(timestep="0.001")", R"(timestep="0.01")", "shorten the step"}}) {
+    const ModelPtr m = model(from, to);
+    try {
+      find_symmetric_orbit(m.get(), inspect_chain(m.get()), 6, shoot);
+      ADD_FAILURE() << to << " has no orbit, but shooting found one";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  }
+}
+
+// a spring on the pivot (k1 = 2 N m/rad about 0.1 rad): the upright target leans so gravity
+// holds the spring, 3 g sin q1 = k1 (q1 - 0.1) for the point-mass Acrobot (V = 3 g cos q1), and
+// the law still converges there at its sampled slow pole
+TEST_F(ModelVariants, APivotSpringMovesTheBalanceWhereGravityHoldsIt) {
+  const std::string scenario = acrobot("pivot-spring", [](std::string s) {
+    return edit(s, R"(<joint name="q1"/>)", R"(<joint name="q1" stiffness="2" springref="0.1"/>)");
+  });
+  double q1 = 0;  // Newton on 3 g sin q1 - 2 (q1 - 0.1) = 0
+  for (int i = 0; i < 20; ++i)
+    q1 -= (3 * 9.81 * std::sin(q1) - 2 * (q1 - 0.1)) / (3 * 9.81 * std::cos(q1) - 2);
+  const Decay d = composite_decay(scenario, {"initial.qpos=0.1,0.2"}, vec({q1, 0}));
+  EXPECT_EQ(d.r.status, RunStatus::ok);
+  const auto& target = d.r.controller["targets"][0]["q"];
+  EXPECT_NEAR(target[0].get<double>(), q1, 1e-9);
+  EXPECT_NEAR(target[1].get<double>(), 0, 1e-15);
+  EXPECT_NEAR(d.r.final_state[0], q1, 1e-6);
+  EXPECT_NEAR(d.measured, d.sampled, 0.01 * std::abs(d.sampled));
 }
 
 }  // namespace

@@ -146,8 +146,13 @@ NewtonResult newton(HalfRevolution& F, Eigen::VectorXd z, const ShootOptions& op
         "; Euler's integration changes the energy by {:.3g} J per revolution, so the simulated "
         "free motion has no periodic orbit (RK4 keeps it)",
         change);
-  } else if (std::abs(change) > 1e-9 * std::max(1.0, std::abs(e0))) {
-    why = fmt::format("; the energy changes by {:.3g} J per revolution", change);
+  } else {
+    // a conservative chain: the symmetric half revolution closes only as far as the integrator
+    // keeps the time symmetry (q, qd, t) -> (-q, qd, -t)
+    why = fmt::format(
+        "; the energy changes by {:.3g} J per revolution: the {} s step keeps the time symmetry "
+        "the shooting relies on only to this residual, so shorten the step or raise `return_tol`",
+        change, m->opt.timestep);
   }
   throw std::runtime_error(fmt::format(
       "no periodic orbit: the symmetric swing from x0 = ({}) does not return to itself after "
