@@ -76,10 +76,6 @@ Actuation::Actuation(const mjModel* m) : nu_(m->nu) {
   limited_ = (lower_.array() > -kInf).any() || (upper_.array() < kInf).any();
 }
 
-Eigen::VectorXd Actuation::saturate(const Eigen::VectorXd& tau) const {
-  return tau.cwiseMax(lower_).cwiseMin(upper_);
-}
-
 void Actuation::to_ctrl(const Eigen::VectorXd& tau, mjtNum* ctrl) const {
   for (int a = 0; a < nu_; ++a) ctrl[a] = 0;
   for (int j = 0; j < size(); ++j) {
@@ -92,9 +88,9 @@ void Actuation::to_ctrl(const Eigen::VectorXd& tau, mjtNum* ctrl) const {
   }
 }
 
-Eigen::VectorXd Actuation::applied(const mjModel* m, const mjtNum* ctrl) const {
+void Actuation::applied(const mjModel* m, const mjtNum* ctrl, Eigen::VectorXd& tau) const {
   const bool clamp_ctrl = !(m->opt.disableflags & mjDSBL_CLAMPCTRL);
-  Eigen::VectorXd tau = Eigen::VectorXd::Zero(size());
+  tau.setZero(size());
   for (int j = 0; j < size(); ++j) {
     for (const Motor& motor : motors_[j]) {
       const int a = motor.id;
@@ -107,7 +103,6 @@ Eigen::VectorXd Actuation::applied(const mjModel* m, const mjtNum* ctrl) const {
       tau[j] += m->actuator_gear[6 * a] * force;
     }
   }
-  return tau;
 }
 
 }  // namespace gymsim

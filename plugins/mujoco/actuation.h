@@ -31,13 +31,12 @@ class Actuation {
   const Eigen::VectorXd& upper() const { return upper_; }
   bool limited() const { return limited_; }  // some range is finite
 
-  // τ clamped to the ranges (sizes size())
-  Eigen::VectorXd saturate(const Eigen::VectorXd& tau) const;
   // the controls that apply the torques τ (already inside the ranges) into ctrl[nu]
   void to_ctrl(const Eigen::VectorXd& tau, mjtNum* ctrl) const;
   // the joint torques MuJoCo applies for ctrl[nu], computed as its actuation stage does (ctrl
   // clamped, times gain, force clamped, times gear, summed per joint) [N m]
-  Eigen::VectorXd applied(const mjModel* m, const mjtNum* ctrl) const;
+  // into `tau` (sized size(), no allocation on the step loop's path)
+  void applied(const mjModel* m, const mjtNum* ctrl, Eigen::VectorXd& tau) const;
 
  private:
   struct Motor {

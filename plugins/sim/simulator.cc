@@ -93,8 +93,9 @@ void Simulator::set_torque(const Eigen::VectorXd& tau) {
                                 " joint torques, the model drives " +
                                 std::to_string(actuation_.size()) + " joints");
   if (!tau.allFinite()) throw std::invalid_argument("the input has a non-finite entry");
-  actuation_.to_ctrl(actuation_.saturate(tau), ctrl_hold_.data());
-  applied_ = actuation_.applied(m_.get(), ctrl_hold_.data());
+  saturated_ = tau.cwiseMax(actuation_.lower()).cwiseMin(actuation_.upper());
+  actuation_.to_ctrl(saturated_, ctrl_hold_.data());
+  actuation_.applied(m_.get(), ctrl_hold_.data(), applied_);
 }
 
 void Simulator::save(Saved& s) const {

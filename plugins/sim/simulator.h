@@ -123,7 +123,7 @@ class Simulator {
   Section section_;
   double dt_;
   Actuation actuation_;
-  Eigen::VectorXd ctrl_hold_, applied_;
+  Eigen::VectorXd ctrl_hold_, applied_, saturated_;
   std::unique_ptr<ControlBinding> binding_;
   Saved pre_, trial_;
   Crossing crossing_;
