@@ -98,8 +98,8 @@ void CompositeReport::end(RunResult& r) {
   const double err = std::max(angle_error(q, design_.stages[now].target.q).cwiseAbs().maxCoeff(),
                               qd.cwiseAbs().maxCoeff());
   r.converged = r.status == RunStatus::ok && !stopped_ && err < kConvergeTol;
-  if (!r.converged && saturated_steps_ > 0 && chain_.u_limited) {
-    // the chain fell because the motors could not give what the law asked for
+  if ((stopped_ || r.status != RunStatus::ok) && saturated_steps_ > 0 && chain_.u_limited) {
+    // the run ended early after the motors could not give what the law asked for
     const double limit = std::min(chain_.u_upper.minCoeff(), -chain_.u_lower.maxCoeff());
     r.message = fmt::format(
         "composite: the actuators are too weak for this start: the commanded torque exceeded "

@@ -5,8 +5,8 @@
 // The law answers each step with the joint torques it wants (clipped to composite.u_max; the
 // loop clips them to the actuators' ranges and logs both), flags a step where an actuator's
 // range binds, or asks the loop to stop at a singular point (composite.on_singular = stop);
-// what it saw there is its last() sample. A run that ends unconverged or singular after a limit
-// bound says the actuators are too weak. The report,
+// what it saw there is its last() sample. A run that ends early (a singular point, a divergence)
+// after a limit bound says the actuators are too weak. The report,
 // fed by the loop at every sample, turns those into the summary keys: the gains, the targets (each
 // with its settle times for 1e-2 and 1e-6: the first sample after which |q − q*|∞ and |q̇|∞ stayed
 // below), predicted and linearised poles, max_abs_u (and per joint), min_h_ratio, singular (and
