@@ -74,7 +74,11 @@ Command add_render(CLI::App& app) {
     parse_size(args->size, s.render);
     const Scenario scenario = args->scenario.load();
     s.duration = scenario.settings().duration;
-    if (args->snapshot_time) s.snapshot_time = *args->snapshot_time;
+    if (args->snapshot_time) {
+      if (!std::isfinite(*args->snapshot_time))
+        throw FieldError("snapshot_time", "must be a finite time [s]");
+      s.snapshot_time = *args->snapshot_time;
+    }
     s.validate();
     s.render.validate(scenario.model.get());
     probe(s.video);
@@ -144,8 +148,7 @@ Command add_stick(CLI::App& app) {
     j["revolution"] = {r.t_from, r.t_to};
     j["period"] = r.t_to - r.t_from;
     j["instants"] = r.instants;
-    std::cout << j.dump(2) << std::endl;
-    return kExitOk;
+    return report_run(j, r, "stick: the run ");
   };
   Command command{run, ScenarioArgs::flags()};
   command.flags["path"] = "-o";

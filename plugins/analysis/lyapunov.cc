@@ -37,8 +37,12 @@ Eigen::VectorXd LyapunovAccumulator::spectrum() const {
 }
 
 void LyapunovOptions::validate() const {
-  if (!(duration > 0) || !std::isfinite(duration)) throw FieldError("duration", "must be > 0");
-  if (!(transient >= 0) || !std::isfinite(transient)) throw FieldError("transient", "must be >= 0");
+  // the cap of a run's duration: beyond it a call would run for days
+  constexpr double kMaxTime = 1e7;
+  if (!(duration > 0) || !(duration <= kMaxTime))
+    throw FieldError("duration", "must be in (0, 1e7] s");
+  if (!(transient >= 0) || !(transient <= kMaxTime))
+    throw FieldError("transient", "must be in [0, 1e7] s");
   if (!(history_every > 0))
     throw std::invalid_argument("lyapunov: the history interval must be > 0");
 }

@@ -14,9 +14,50 @@ namespace {
   throw std::invalid_argument("not a planar chain of hinges with a passive first joint: " + why);
 }
 
+// the first model number that is NaN or infinite, named ("body 2 pos"), or "" if none
+std::string non_finite(const mjModel* m) {
+  struct Field {
+    const char* what;
+    const mjtNum* data;
+    int count, per;
+  };
+  const Field fields[] = {{"option gravity", m->opt.gravity, 1, 3},
+                          {"body pos", m->body_pos, m->nbody, 3},
+                          {"body quat", m->body_quat, m->nbody, 4},
+                          {"body ipos", m->body_ipos, m->nbody, 3},
+                          {"body iquat", m->body_iquat, m->nbody, 4},
+                          {"body mass", m->body_mass, m->nbody, 1},
+                          {"body inertia", m->body_inertia, m->nbody, 3},
+                          {"joint pos", m->jnt_pos, m->njnt, 3},
+                          {"joint axis", m->jnt_axis, m->njnt, 3},
+                          {"joint stiffness", m->jnt_stiffness, m->njnt, 1},
+                          {"joint springref", m->qpos_spring, m->nq, 1},
+                          {"joint damping", m->dof_damping, m->nv, 1},
+                          {"joint armature", m->dof_armature, m->nv, 1},
+                          {"actuator gear", m->actuator_gear, m->nu, 6},
+                          {"actuator ctrlrange", m->actuator_ctrlrange, m->nu, 2},
+                          {"actuator forcerange", m->actuator_forcerange, m->nu, 2},
+                          {"geom size", m->geom_size, m->ngeom, 3},
+                          {"geom pos", m->geom_pos, m->ngeom, 3}};
+  for (const Field& f : fields) {
+    for (int i = 0; i < f.count * f.per; ++i) {
+      if (!std::isfinite(f.data[i]))
+        return std::string(f.what) + " of element " + std::to_string(i / f.per);
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 ChainInfo inspect_chain(const mjModel* m) {
+  // numbers first: MuJoCo compiles NaN and infinities without a word, and a run then diverges at 0
+  if (!(m->opt.timestep > 0) || !std::isfinite(m->opt.timestep)) {
+    throw std::invalid_argument("the model's timestep must be a positive, finite time [s], it is " +
+                                std::to_string(m->opt.timestep));
+  }
+  const std::string bad = non_finite(m);
+  if (!bad.empty()) throw std::invalid_argument("the model has a non-finite number: " + bad);
   ChainInfo info;
   const int n = m->njnt;
   if (n < 2) reject("it has " + std::to_string(n) + " joint(s), at least 2 are needed");

@@ -69,8 +69,14 @@ ModelPtr compile(const std::string& xml, const std::string& label, std::string& 
   const int i = mj_findFileVFS(vfs.get(), name.c_str());
   std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[i]));
   std::array<char, 1024> buffer{};
+  last_warning.clear();
   ModelPtr m(mj_loadXML(name.c_str(), vfs.get(), buffer.data(), static_cast<int>(buffer.size())));
   if (!m) error = buffer.data();
+  // MuJoCo 2.2 warns of a NaN in the XML and reads some of them (a body pos) as 0
+  if (m && last_warning.find("NaN") != std::string::npos) {
+    error = "it contains a NaN (MuJoCo would read some as 0)";
+    m.reset();
+  }
   return m;
 }
 

@@ -145,6 +145,7 @@ void Simulator::finish_step() {
 }
 
 bool Simulator::advance(double h) {
+  const double t0 = d_->time;  // MuJoCo's reset on a bad state sets the time back to 0
   const bool begun = begun_ && h == dt_;
   const int warnings = begun_ ? begun_warnings_ : warning_count(d_.get());
   begun_ = false;
@@ -157,7 +158,7 @@ bool Simulator::advance(double h) {
   m_->opt.timestep = dt_;
   // MuJoCo resets the data (and warns) when the state or acceleration goes bad
   if (warning_count(d_.get()) != warnings) {
-    divergence_ = "the state became non-finite or too large at t = " + std::to_string(d_->time) +
+    divergence_ = "the state became non-finite or too large at t = " + std::to_string(t0 + h) +
                   " (MuJoCo: " + last_mujoco_warning() + ")";
     return false;
   }
