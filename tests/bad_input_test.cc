@@ -64,5 +64,12 @@ TEST_F(BadInput, TimesThatWouldRunForeverOrAreNotNumbers) {
                         "--snapshot-time", png);
 }
 
+// an empty output name is an error, not the default directory
+TEST_F(BadInput, AnEmptyOutputNameIsNotTheDefault) {
+  expect_one_line_error(
+      "run " + model_path("scenarios/free-grm1-case1.xml") + " --duration 1 --out ''",
+      "--out must name a directory");
+}
+
 }  // namespace
 }  // namespace gymsim

@@ -1,6 +1,8 @@
 // gymsim run SCENARIO.xml [--duration S] [--set K=V]... [--out DIR]
 #include <cstdio>
+#include <optional>
 
+#include "plugins/base/field_error.h"
 #include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/run_files.h"
@@ -11,7 +13,7 @@ namespace gymsim::tools {
 Command add_run(CLI::App& app) {
   struct Args {
     ScenarioArgs scenario;
-    std::string out;
+    std::optional<std::string> out;
   };
   auto args = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand(
@@ -19,8 +21,9 @@ Command add_run(CLI::App& app) {
   args->scenario.add_to(c);
   c->add_option("--out", args->out, "output directory (default runs/<scenario>)");
   auto run = [args] {
+    if (args->out && args->out->empty()) throw FieldError("out", "must name a directory");
     const Scenario scenario = args->scenario.load();
-    const std::string out = args->out.empty() ? "runs/" + scenario.name : args->out;
+    const std::string out = args->out ? *args->out : "runs/" + scenario.name;
     // the controller's design (which may refuse) comes before any output
     Controller controller = make_controller(scenario, notes_to_stderr());
     RunFiles files(out, scenario.chain.n, scenario.chain.u_limited);
