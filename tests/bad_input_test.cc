@@ -64,6 +64,18 @@ TEST_F(BadInput, TimesThatWouldRunForeverOrAreNotNumbers) {
                         "--snapshot-time", png);
 }
 
+// every point of a sweep is checked before the first run, not only the first one
+TEST_F(BadInput, EverySweepPointIsCheckedBeforeAnyRun) {
+  const auto csv = dir_ / "sweep.csv";
+  const std::string sweep =
+      "sweep " + model_path("scenarios/free-grm1-case1.xml") + " --duration 1 -o " + csv.string();
+  expect_one_line_error(sweep + " --vary section.joint=0:5:3", "sweep point 1 (section.joint=2.5)",
+                        csv);
+  expect_one_line_error(sweep + " --vary run.duration=1:-1:3", "sweep point 2 (run.duration=-1)",
+                        csv);
+  expect_one_line_error(sweep + " --vary run.log_dt=0:-1:2", "sweep point 1 (run.log_dt=-1)", csv);
+}
+
 // an empty output name is an error, not the default directory
 TEST_F(BadInput, AnEmptyOutputNameIsNotTheDefault) {
   expect_one_line_error(

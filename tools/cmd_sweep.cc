@@ -65,6 +65,7 @@ std::function<void(long, long)> sweep_progress() {
 int run_sweep_command(const Args& args) {
   const MpiSession mpi;
   const SweepOptions options = sweep_options(args, mpi);
+  check_sweep(args.scenario, options);  // every point before a line is printed
   std::unique_ptr<AtomicFile> out;
   if (mpi.rank() == 0) out = std::make_unique<AtomicFile>(args.out);
   const auto [first, last] = shard_range(options.size(), options.shard_index, options.shard_count);

@@ -1,6 +1,7 @@
 #include "plugins/batch/sweep.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cstdint>
 #include <mutex>
@@ -96,18 +97,48 @@ std::pair<long, long> shard_range(long size, int index, int count) {
   return {size * index / count, size * (index + 1) / count};
 }
 
+namespace {
+
+// "name=value" for each axis at one point
+std::vector<std::string> point_overrides(const SweepOptions& options,
+                                         const std::vector<double>& values) {
+  std::vector<std::string> sets;
+  for (size_t a = 0; a < options.axes.size(); ++a)
+    sets.push_back(fmt::format("{}={}", options.axes[a].name, values[a]));
+  return sets;
+}
+
+// every point of the whole grid (or every sample) must be a valid scenario before any run:
+// its parameters, the section and the run settings (a controller's design is checked per run)
+void check_every_point(const Scenario& base, const SweepOptions& options) {
+  Scenario check = base.copy();
+  for (long i = 0; i < options.size(); ++i) {
+    const std::vector<std::string> sets = point_overrides(options, options.point(i));
+    check.params = base.params;
+    try {
+      apply_overrides(check, sets);
+      check.settings();
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(
+          fmt::format("sweep point {} ({}): {}", i, fmt::join(sets, ", "), e.what()));
+    }
+  }
+}
+
+}  // namespace
+
+void check_sweep(const std::string& scenario_path, const SweepOptions& options) {
+  options.validate();
+  check_every_point(load_scenario(scenario_path, options.overrides), options);
+}
+
 std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOptions& options,
                                 const std::function<void(long, long)>& progress,
                                 const Notify& notify) {
   options.validate();
   // parse the scenario once; check every axis name before any work
   const Scenario base = load_scenario(scenario_path, options.overrides);
-  {
-    Scenario check = base.copy();
-    std::vector<std::string> sets;
-    for (const SweepAxis& a : options.axes) sets.push_back(fmt::format("{}={}", a.name, a.lo));
-    apply_overrides(check, sets);
-  }
+  check_every_point(base, options);
   const auto [first, last] = shard_range(options.size(), options.shard_index, options.shard_count);
   std::vector<SweepRow> rows(static_cast<size_t>(last - first));
   std::mutex progress_mutex, notify_mutex;
@@ -123,10 +154,7 @@ std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOpt
         SweepRow& row = rows[static_cast<size_t>(i)];
         row.index = first + i;
         row.values = options.point(row.index);
-        std::vector<std::string> sets;
-        for (size_t a = 0; a < options.axes.size(); ++a) {
-          sets.push_back(fmt::format("{}={}", options.axes[a].name, row.values[a]));
-        }
+        const std::vector<std::string> sets = point_overrides(options, row.values);
         try {
           Scenario scenario = base.copy();
           apply_overrides(scenario, sets);
