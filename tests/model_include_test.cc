@@ -3,7 +3,6 @@
 // the same mjModel as MuJoCo compiles them itself.
 #include <gtest/gtest.h>
 #include <mujoco/mjxmacro.h>
-#include <unistd.h>
 
 #include <array>
 #include <cstring>
@@ -14,6 +13,7 @@
 
 #include "plugins/mujoco/mujoco_handles.h"
 #include "plugins/render/png_file.h"
+#include "tests/support/cli_support.h"
 #include "tests/support/test_support.h"
 
 namespace gymsim {
@@ -22,26 +22,9 @@ namespace {
 namespace fs = std::filesystem;
 using testing::model_path;
 
-// a private temporary directory of MJCF files
-class ModelInclude : public ::testing::Test {
+// a private temporary directory of MJCF files (CliTest's)
+class ModelInclude : public testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gymsim_include_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // writes `text` to dir_/relative, making its directories; returns the absolute path
-  std::string write(const std::string& relative, const std::string& text) {
-    const fs::path p = dir_ / relative;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
-  }
-
   // a binary STL tetrahedron of 0.1 m edges (4 vertices, 4 faces)
   std::string write_stl(const std::string& relative) {
     const fs::path p = dir_ / relative;
@@ -82,8 +65,6 @@ class ModelInclude : public ::testing::Test {
     ADD_FAILURE() << path << " loaded";
     return "";
   }
-
-  fs::path dir_;
 };
 
 const char* const kMaterials = R"(<mujoco>
