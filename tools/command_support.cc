@@ -52,6 +52,10 @@ void progress_done() {
   if (isatty(fileno(stderr))) std::fprintf(stderr, "\n");
 }
 
+void progress_clear() {
+  if (isatty(fileno(stderr))) std::fprintf(stderr, "\r\033[K");
+}
+
 Progress progress_for(const char* what) {
   return [what](double t, double duration, long sections) {
     progress_line(fmt::format("{}: t = {:.1f} / {:.1f} s ({:.0f}%), {} sections", what, t, duration,
@@ -60,7 +64,9 @@ Progress progress_for(const char* what) {
 }
 
 Notify notes_to_stderr() {
-  return [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  return [](const std::string& line) {
+    if (isatty(fileno(stderr))) progress_line(line);
+  };
 }
 
 }  // namespace gymsim::tools

@@ -56,9 +56,12 @@ int report_run(const nlohmann::json& summary, const RunResult& result, const cha
 // One-line progress on stderr, overwritten in place when stderr is a terminal.
 void progress_line(const std::string& text);
 void progress_done();
+// erases a progress line left on a terminal, so that an error line stands alone
+void progress_clear();
 // "WHAT: t = .. / .. s (..%), N sections"
 Progress progress_for(const char* what);
-// each line of news on stderr, as it comes
+// each line of news (a design candidate tried) as a progress line on a terminal, and nowhere
+// else: a log keeps one line per outcome, and the summary or the error line lists them all
 Notify notes_to_stderr();
 
 // Runs a matplotlib script of tools/ with python3 ($GYMSIM_PYTHON overrides); its exit

@@ -1,6 +1,7 @@
 // gymsim: simulation and control of underactuated link chains on MuJoCo.
 // Parses the command line, runs one subcommand, turns every error into one line on stderr and a
 // non-zero exit, naming the flags where the library names its fields.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <map>
@@ -40,6 +41,9 @@ std::string with_flags(const std::string& message, const CLI::App& sub, const Co
 
 int main(int argc, char** argv) {
   using namespace gymsim::tools;
+  // a file grown past the size limit (ulimit -f) fails its write with EFBIG, reported as one
+  // line and with the old output kept, instead of killing gymsim
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"gymsim: simulation and control of underactuated link chains (MuJoCo 2.2)",
                "gymsim"};
   app.require_subcommand(1);
@@ -66,6 +70,7 @@ int main(int argc, char** argv) {
     try {
       return command.run();
     } catch (const std::exception& e) {
+      progress_clear();
       std::fprintf(stderr, "gymsim: %s\n", with_flags(e.what(), *sub, command).c_str());
       return gymsim::kExitError;
     }

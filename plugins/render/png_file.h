@@ -1,5 +1,5 @@
-// PNG files through libpng's simplified API, written as NAME.partial and renamed when complete
-// (base/atomic_file.h).
+// PNG files through libpng's simplified API, written under a temporary name and renamed when
+// complete (base/atomic_file.h).
 #pragma once
 
 #include <string>

@@ -46,7 +46,7 @@ struct RecordResult : RunResult {
   std::string encoder;      // the H.264 encoder used (libx264)
 };
 
-// Renders the scenario's motion. Every output is written under NAME.partial and renamed when
+// Renders the scenario's motion. Every output is written under a temporary name and renamed when
 // complete; a bad path or setting throws before any simulation.
 RecordResult record(const Scenario& scenario, Controller& controller,
                     const RecordSettings& settings, const Progress& progress = {});

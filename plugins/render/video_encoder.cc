@@ -11,6 +11,7 @@ extern "C" {
 #include <filesystem>
 #include <stdexcept>
 
+#include "plugins/base/atomic_file.h"
 #include "plugins/base/field_error.h"
 
 namespace gymsim {
@@ -52,8 +53,15 @@ void EncoderSettings::validate() const {
 }
 
 void check_video_path(const std::string& path) {
-  if (!av_guess_format(nullptr, path.c_str(), nullptr))
+  check_output_file(path);
+  const AVOutputFormat* format = av_guess_format(nullptr, path.c_str(), nullptr);
+  if (!format)
     throw std::invalid_argument("cannot write " + path + ": unknown container (use .mp4)");
+  // image muxers (.png, .jpg) write one file per frame, and some containers cannot hold H.264
+  if ((format->flags & AVFMT_NOFILE) ||
+      avformat_query_codec(format, AV_CODEC_ID_H264, FF_COMPLIANCE_NORMAL) != 1)
+    throw std::invalid_argument("cannot write " + path + ": " + format->name +
+                                " is not a container for H.264 video (use .mp4 or .mkv)");
 }
 
 void VideoEncoder::fail(const std::string& what, int error) const {
@@ -62,9 +70,13 @@ void VideoEncoder::fail(const std::string& what, int error) const {
 }
 
 VideoEncoder::VideoEncoder(std::string path, const EncoderSettings& settings)
-    : path_(std::move(path)), partial_(path_ + ".partial"), settings_(settings) {
+    : path_(std::move(path)), settings_(settings) {
   settings_.validate();
-  av_log_set_level(AV_LOG_ERROR);
+  check_output_file(path_);
+  remove_stale_temporaries(path_);
+  partial_ = temporary_name(path_);
+  // errors reach the user through fail(), as one line; FFmpeg's and x264's logs would add more
+  av_log_set_level(AV_LOG_QUIET);
 
   // container from the final name (the partial name has no known extension)
   const AVOutputFormat* oformat = av_guess_format(nullptr, path_.c_str(), nullptr);
@@ -187,10 +199,8 @@ void VideoEncoder::finish() {
   if ((e = av_write_trailer(format_.get())) < 0) fail("av_write_trailer", e);
   AVFormatContext* fc = format_.get();
   if (fc->pb && (e = avio_closep(&fc->pb)) < 0) fail("avio_close", e);
-  std::error_code ec;
-  std::filesystem::rename(partial_, path_, ec);
-  if (ec) fail("rename: " + ec.message(), 0);
-  finished_ = true;
+  finished_ = true;  // the temporary is gone either way
+  publish_file(partial_, path_);
 }
 
 }  // namespace gymsim

@@ -3,8 +3,8 @@
 //   RGB24 frame => libswscale => yuv420p => libavcodec (libx264) => libavformat (MP4)
 //
 // Frame k gets pts = k in a time base of 1/fps, and lasts one tick, so the file
-// lasts frames / fps. The file is written as NAME.partial and renamed to NAME
-// by finish(); destroyed unfinished, the encoder removes the partial file.
+// lasts frames / fps. The file is written under a temporary name (base/atomic_file.h)
+// and renamed to NAME by finish(); destroyed unfinished, the encoder removes it.
 #pragma once
 
 #include <memory>
@@ -56,9 +56,9 @@ void check_video_path(const std::string& path);
 
 class VideoEncoder {
  public:
-  // Opens PATH.partial; the container follows PATH's extension (.mp4, .mkv, ...).
-  // Throws std::runtime_error "cannot write PATH: reason" (unwritable path,
-  // no H.264 encoder) or std::invalid_argument for bad settings.
+  // Opens a temporary of PATH (base/atomic_file.h); the container follows PATH's extension (.mp4,
+  // .mkv, ...). Throws std::runtime_error "cannot write PATH: reason" (unwritable path, no H.264
+  // encoder) or std::invalid_argument for bad settings.
   VideoEncoder(std::string path, const EncoderSettings& settings);
   ~VideoEncoder();
   VideoEncoder(const VideoEncoder&) = delete;

@@ -1,5 +1,6 @@
 #include "plugins/scenario/parameter_table.h"
 
+#include <cmath>
 #include <functional>
 #include <stdexcept>
 #include <type_traits>
@@ -157,7 +158,7 @@ std::vector<ParameterSpec> initial_state_parameters() {
 const Bindings<Section>& section_parameters() {
   static const Bindings<Section> b = {
       whole<Section>("section.joint", &Section::joint, 0, kInf, "joint whose angle defines the Poincare section (0: q1)"),
-      derived<Section>("section.level", &Section::level, "rad", "section angle mod 2 pi (default: the handstand, -pi gymnast, 0 chain)"),
+      derived<Section>("section.level", &Section::level, "rad", "section angle, reduced mod 2 pi to [-pi, pi) (default: the handstand, -pi gymnast, 0 chain)"),
       whole<Section>("section.direction", &Section::direction, -1, 1, "+1: crossed while increasing, -1: while decreasing"),
   };
   return b;
@@ -244,7 +245,14 @@ ControllerKind read_controller_kind(const Parameters& p) {
 Section read_section(const Parameters& p, double top_angle) {
   Section s;
   s.level = top_angle;
-  return read_all(section_parameters(), p, s);
+  s = read_all(section_parameters(), p, s);
+  // one section, however it is written: the level reduced to [-pi, pi), so that -pi, pi and
+  // 3 pi count the same revolutions; beyond a few hundred turns the reduction loses digits
+  if (!(std::abs(s.level) <= 1000))
+    throw std::invalid_argument("section.level must be an angle in [-1000, 1000] rad");
+  s.level -= 2 * M_PI * std::floor((s.level + M_PI) / (2 * M_PI));
+  if (s.level >= M_PI) s.level -= 2 * M_PI;
+  return s;
 }
 
 ClosedLoopSettings read_closed_loop(const Parameters& p) {

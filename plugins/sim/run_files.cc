@@ -20,15 +20,20 @@ void append(std::string& line, const Eigen::VectorXd& v) {
   for (Eigen::Index i = 0; i < v.size(); ++i) fmt::format_to(std::back_inserter(line), ",{}", v[i]);
 }
 
+// what a run directory holds: its files, and the figures `gymsim plot` draws into it
+bool run_file(const std::string& name, bool is_directory) {
+  if (is_directory) return name == "figures";
+  return name == "trajectory.csv" || name == "sections.csv" || name == "summary.json";
+}
+
 }  // namespace
 
 RunFiles::RunFiles(const std::string& dir, int n, bool commanded)
-    : dir_(dir), n_(n), nu_(n - 1), commanded_(commanded) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir_, ec);
-  if (ec) throw std::runtime_error("cannot create " + dir_ + ": " + ec.message());
-  trajectory_ = std::make_unique<AtomicFile>(dir_ + "/trajectory.csv");
-  sections_ = std::make_unique<AtomicFile>(dir_ + "/sections.csv");
+    : dir_(dir, run_file), n_(n), nu_(n - 1), commanded_(commanded) {
+  trajectory_ = std::make_unique<AtomicFile>(dir_.staging() + "/trajectory.csv",
+                                             dir_.path() + "/trajectory.csv");
+  sections_ =
+      std::make_unique<AtomicFile>(dir_.staging() + "/sections.csv", dir_.path() + "/sections.csv");
 }
 
 void RunFiles::begin(const std::vector<std::string>& section_log_names) {
@@ -80,9 +85,10 @@ void RunFiles::section(const SectionRecord& r) {
 void RunFiles::commit(const nlohmann::json& summary) {
   trajectory_->commit();
   sections_->commit();
-  AtomicFile s(dir_ + "/summary.json");
+  AtomicFile s(dir_.staging() + "/summary.json", dir_.path() + "/summary.json");
   s.write(summary.dump(2) + "\n");
   s.commit();
+  dir_.commit();
 }
 
 }  // namespace gymsim

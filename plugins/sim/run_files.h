@@ -1,5 +1,6 @@
-// The files of a run directory: trajectory.csv, sections.csv, summary.json, each written
-// under a temporary name and renamed into place only when complete (base/atomic_file.h).
+// The files of a run directory: trajectory.csv, sections.csv, summary.json. The directory is
+// built under a temporary name and published whole by commit(), replacing the old run as one
+// (base/atomic_file.h); a run that fails or is killed leaves the old directory as it was.
 // RunFiles observes the closed loop (sim/closed_loop.h) and writes the CSVs as it goes.
 #pragma once
 
@@ -14,7 +15,8 @@ namespace gymsim {
 
 class RunFiles final : public RunObserver {
  public:
-  // Creates DIR if needed; throws std::runtime_error if it cannot write there. A chain of n
+  // Throws std::runtime_error if it cannot write DIR, or DIR exists and holds files other than
+  // a run's (its CSVs, summary.json and figures/). A chain of n
   // links has inputs u2..un (the joint torques applied); `commanded` adds u2_cmd..un_cmd after
   // the revolutions, what the law commanded (for a model with actuator limits).
   RunFiles(const std::string& dir, int n, bool commanded);
@@ -25,11 +27,11 @@ class RunFiles final : public RunObserver {
               long revolutions) override;
   void section(const SectionRecord& record) override;
 
-  // Renames the CSVs into place and writes summary.json.
+  // Finishes the CSVs, writes summary.json and publishes the directory.
   void commit(const nlohmann::json& summary);
 
  private:
-  std::string dir_;
+  AtomicDirectory dir_;  // first member: destroyed after the files in it
   int n_, nu_;
   bool commanded_;
   std::unique_ptr<AtomicFile> trajectory_, sections_;
