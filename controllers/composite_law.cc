@@ -1,6 +1,7 @@
 #include "controllers/composite_law.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -143,14 +144,15 @@ CompositeOutput composite_step(const CompositeParams& p, const CompositeInputs& 
   const bool inputs_finite = in.xi.allFinite() && in.q_err.allFinite() && in.qd.allFinite() &&
                              in.M.allFinite() && in.bias.allFinite() && in.h.allFinite() &&
                              std::isfinite(out.w) && finite_positive(in.h_scale);
-  out.singular = !inputs_finite || !(out.h_ratio >= p.singular_tol) || hc == 0;
+  const double tol = std::max(p.singular_tol, CompositeParams::kMinHRatio);
+  out.singular = !inputs_finite || !(out.h_ratio >= tol) || hc == 0;
   if (out.singular) {
     if (p.on_singular == CompositeParams::OnSingular::stop || !inputs_finite) {
       out.qdd.setZero();
       return out;  // tau = 0; the caller stops
     }
     // saturate: the smallest admissible |h_c|, with h_c's sign (+ when it is exactly 0)
-    const double floor = std::max(p.singular_tol, 1e-12) * in.h_scale;
+    const double floor = tol * in.h_scale;
     hc = std::signbit(hc) ? -floor : floor;
   }
   out.qdd[c] = (out.w - rest) / hc;
@@ -162,8 +164,9 @@ CompositeOutput composite_step(const CompositeParams& p, const CompositeInputs& 
   const Eigen::VectorXd tau = in.M * out.qdd + in.bias;  // tau[0] = 0 up to rounding
   out.tau = tau.tail(n - 1);
 
-  if (p.u_max > 0 && out.tau.cwiseAbs().maxCoeff() > p.u_max) {
-    out.tau = out.tau.cwiseMax(-p.u_max).cwiseMin(p.u_max);
+  const double u_max = p.u_max > 0 ? p.u_max : CompositeParams::kMaxTorque;
+  if (out.tau.cwiseAbs().maxCoeff() > u_max) {
+    out.tau = out.tau.cwiseMax(-u_max).cwiseMin(u_max);
     out.saturated = true;
   }
   if (!out.tau.allFinite()) {  // cannot happen with finite inputs and h_c != 0; never pass NaN on

@@ -59,6 +59,7 @@ namespace gymsim {
 //            centre; two values (shared) or 2(n − 2) (one pair per joint, in joint order)
 //   u_max = 0: per-joint torque limit [N m] (0: none); torques are clipped to ±u_max
 //   singular_tol = 1e-2: [1], |h_c| / h_scale below which the state counts as singular
+//            (never below kMinHRatio)
 //   on_singular = stop: stop (flag and command zero, the caller stops the run) or saturate
 //            (use h_c = ±singular_tol·h_scale, then the torque limit, and keep going)
 struct CompositeParams {
@@ -69,6 +70,9 @@ struct CompositeParams {
   Eigen::VectorXd k_slow = Eigen::Vector2d(1, 2);
   double u_max = 0;
   double singular_tol = 1e-2;
+  // Whatever singular_tol says, |h_c| / h_scale below kMinHRatio counts as singular, and no
+  // torque beyond kMaxTorque is commanded: a smaller h_c would give torques MuJoCo rejects.
+  static constexpr double kMinHRatio = 1e-6, kMaxTorque = 1e9;
   OnSingular on_singular = OnSingular::stop;
 
   // Throws std::invalid_argument (one line, naming the parameter) for a chain of n links.
@@ -119,7 +123,7 @@ struct CompositeOutput {
   Eigen::VectorXd tau;     // joint torques of q2..qn [N m] (n − 1), clipped if u_max > 0
   double h_ratio = 0;      // |h_c| / h_scale
   bool singular = false;   // h_ratio < singular_tol (or a non-finite input)
-  bool saturated = false;  // a torque was clipped to ±u_max
+  bool saturated = false;  // a torque was clipped to ±u_max (or ±kMaxTorque)
 };
 
 // One evaluation of the law. Never returns a non-finite torque: a singular or non-finite

@@ -2,6 +2,7 @@
 // the output that must not appear. Each must exit non-zero with exactly one line.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,8 @@ namespace gymsim {
 namespace {
 
 using testing::CliTest;
+using testing::Result;
+namespace fs = std::filesystem;
 using testing::model_path;
 using testing::slurp;
 
@@ -81,6 +84,73 @@ TEST_F(BadInput, AnEmptyOutputNameIsNotTheDefault) {
   expect_one_line_error(
       "run " + model_path("scenarios/free-grm1-case1.xml") + " --duration 1 --out ''",
       "--out must name a directory");
+}
+
+// an output that cannot be published is refused before any work, and nothing is left behind
+TEST_F(BadInput, OutputsThatCannotBePublished) {
+  const std::string free = model_path("scenarios/free-grm1-case1.xml");
+  const std::string state = " --state=-3.14159265358979,0,0,7.483,-0.278,4.383";
+  const auto folder = dir_ / "folder";
+  write("folder/keep.txt", "a user's file");
+  write("r1/summary.json/inside", "a directory named like a run file");
+  const std::string taken = folder.string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"render " + free + " --duration 0.1 -o " + taken, "it is a directory"},
+      {"render " + free + " --duration 0.1 -o " + (dir_ / "v.png").string(),
+       "not a container for H.264 video"},
+      {"render " + free + " --duration 0.1 --snapshot " + taken, "it is a directory"},
+      {"stick " + free + " --duration 0.5 -o " + taken, "it is a directory"},
+      {"sweep " + free + " --duration 0.1 --vary initial.qvel.0=7:8:2 -o " + taken,
+       "it is a directory"},
+      {"lyapunov " + model_path("gymnast-grm1.xml") + state + " --duration 1 --history " + taken,
+       "it is a directory"},
+      {"genmodel --links \"1,0.1,1,0.5;1,0.1,1,0.5\" -o " + taken, "it is a directory"},
+      {"run " + free + " --duration 0.1 --out " + taken, "it holds keep.txt"},
+      {"run " + free + " --duration 0.1 --out " + (dir_ / "r1").string(), "it holds summary.json"},
+      {"run " + free + " --duration 0.1 --out " + (folder / "keep.txt").string(),
+       "it is not a directory"},
+  };
+  for (const auto& [args, says] : cases) expect_one_line_error(args, says);
+  EXPECT_EQ(slurp(folder / "keep.txt"), "a user's file");
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
+  for (const auto& e : fs::recursive_directory_iterator(dir_))
+    EXPECT_NE(e.path().extension(), ".partial") << e.path();
+}
+
+// the section is an angle mod 2 pi: one section however it is written, and no level whose
+// reduction would lose the angle
+TEST_F(BadInput, TheSectionLevelIsAnAngle) {
+  const std::string free = model_path("scenarios/free-grm1-case1.xml");
+  std::vector<std::string> summaries;
+  for (const char* level : {"-3.141592653589793", "3.141592653589793", "9.42477796076938"}) {
+    const auto out = dir_ / ("level" + std::string(level));
+    const Result r = gymsim("run " + free + " --duration 10 --set section.level=" + level +
+                            " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    summaries.push_back(j["revolutions"].dump() + " " + j["sections"].dump() + " " +
+                        j["final_state"].dump());
+  }
+  EXPECT_EQ(summaries[0], summaries[1]);
+  EXPECT_EQ(summaries[0], summaries[2]);
+  for (const char* level : {"1e10", "1e300", "-1001", "nan", "inf"}) {
+    const auto out = dir_ / "refused";
+    expect_one_line_error("run " + free + " --duration 1 --set section.level=" +
+                              std::string(level) + " --out " + out.string(),
+                          "section.level", out);
+  }
+}
+
+// no tolerance makes the composite law command a torque MuJoCo would call huge
+TEST_F(BadInput, AZeroSingularToleranceGivesNoHugeTorque) {
+  const auto out = dir_ / "run";
+  const Result r = gymsim("run " + model_path("scenarios/composite-acrobot-singular.xml") +
+                          " --duration 1 --set composite.singular_tol=0 --set "
+                          "composite.on_singular=saturate --out " +
+                          out.string());
+  const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_LE(j["max_abs_u"].get<double>(), 1e9) << r.err;
+  EXPECT_EQ(r.err.find("huge value in CTRL"), std::string::npos) << r.err;
 }
 
 }  // namespace

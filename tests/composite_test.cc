@@ -408,6 +408,18 @@ TEST(CompositeLaw, NeverReturnsNaN) {
   out = composite_step(p, in);
   EXPECT_TRUE(out.singular);
   EXPECT_TRUE(out.tau.allFinite());
+  // a zero tolerance and no torque limit: a tiny h_c still counts as singular, and the
+  // torque stays within what MuJoCo accepts
+  p.singular_tol = 0;
+  p.u_max = 0;
+  in.xi[0] = 1;
+  in.h = vec({0, 1e-17});
+  for (auto mode : {CompositeParams::OnSingular::stop, CompositeParams::OnSingular::saturate}) {
+    p.on_singular = mode;
+    out = composite_step(p, in);
+    EXPECT_TRUE(out.singular);
+    EXPECT_LE(out.tau.cwiseAbs().maxCoeff(), CompositeParams::kMaxTorque);
+  }
 }
 
 // The law's torques realise the accelerations it asks for (q1'' from the passive constraint)

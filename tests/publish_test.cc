@@ -17,8 +17,8 @@ namespace gymsim {
 namespace {
 
 using testing::CliTest;
-using testing::Result;
 using testing::model_path;
+using testing::Result;
 using testing::slurp;
 namespace fs = std::filesystem;
 
