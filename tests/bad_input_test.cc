@@ -141,6 +141,15 @@ TEST_F(BadInput, TheSectionLevelIsAnAngle) {
   }
 }
 
+// a design that fails is one line, its candidates in it, whatever each tried
+TEST_F(BadInput, AFailedAutoDesignIsOneLine) {
+  const auto out = dir_ / "run";
+  expect_one_line_error("run " + model_path("scenarios/ddfc-grm1-case1.xml") +
+                            " --set ddfc.design=auto --duration 1 --out " + out.string(),
+                        "no candidate design converges (radial 0.8 eps 0.5: does not converge;",
+                        out);
+}
+
 // no tolerance makes the composite law command a torque MuJoCo would call huge
 TEST_F(BadInput, AZeroSingularToleranceGivesNoHugeTorque) {
   const auto out = dir_ / "run";
