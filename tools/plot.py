@@ -24,6 +24,7 @@ import argparse
 import json
 import math
 import os
+from types import SimpleNamespace
 
 from figure_support import fail, np, plt, save_png
 
@@ -76,20 +77,8 @@ def label(name):
     return rf"${name[0]}_{{{name[1:]}}}$"
 
 
-def save(fig, out, name, written):
-    path = os.path.join(out, name)
-    save_png(fig, path)
-    written.append(path)
-
-
-def main():
-    p = argparse.ArgumentParser(description="figures of a gymsim run directory")
-    p.add_argument("rundir")
-    p.add_argument("--from", dest="t_from", type=float, default=None, help="window start [s]")
-    p.add_argument("--to", dest="t_to", type=float, default=None, help="window end [s]")
-    p.add_argument("--out", default=None, help="output directory (default RUNDIR/figures)")
-    a = p.parse_args()
-
+def read_run(a):
+    """the run's logs, its summary and the window --from..--to"""
     if not os.path.isdir(a.rundir):
         fail(f"{a.rundir}: no such run directory")
     traj = read_csv(os.path.join(a.rundir, "trajectory.csv"))
@@ -113,6 +102,149 @@ def main():
     window = (t >= t_from) & (t <= t_to)
     if window.sum() < 2:
         fail(f"the window {t_from}..{t_to} s holds fewer than two samples (run: {t[0]}..{t[-1]} s)")
+    return SimpleNamespace(
+        traj=traj, sections=sections, q=q, qd=qd, u=u, t=t, t_from=t_from, t_to=t_to, window=window,
+        title=summary.get("scenario", os.path.basename(os.path.normpath(a.rundir))),
+        controller=summary.get("controller", "none"))
+
+
+def phase(r):
+    """phase portraits (paper 1, Fig. 3a/b)"""
+    n = len(r.q)
+    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 4), squeeze=False)
+    for i in range(n):
+        ax = axes[0, i]
+        x = r.traj[r.q[i]][r.window]
+        y = r.traj[r.qd[i]][r.window]
+        if i == 0:
+            x, y = broken(wrap(x), y)
+            ax.set_xlim(-math.pi, math.pi)
+        ax.plot(x, y, lw=0.6)
+        ax.set_xlabel(label(r.q[i]) + " [rad]")
+        ax.set_ylabel(label(r.qd[i]) + " [rad/s]")
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"{r.title}: phase portraits, t = {r.t_from:g}..{r.t_to:g} s")
+    return fig
+
+
+def inputs(r):
+    """control inputs (Fig. 3c/d)"""
+    if not r.u:
+        return "the robot has no actuators"
+    fig, axes = plt.subplots(len(r.u), 1, figsize=(8, 2.2 * len(r.u) + 0.6), squeeze=False,
+                             sharex=True)
+    for i, name in enumerate(r.u):
+        ax = axes[i, 0]
+        ax.plot(r.t[r.window], r.traj[name][r.window], lw=0.7)
+        ax.set_ylabel(label(name) + " [N m]")
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"{r.title}: control inputs ({r.controller})")
+    return fig
+
+
+def period(r):
+    """one period: the last revolution between two crossings (Fig. 5a/b)"""
+    tk = r.sections.get("t", np.array([]))
+    tk = tk[np.isfinite(tk)] if len(tk) else tk
+    if len(tk) < 2:
+        return f"fewer than two section crossings ({len(tk)})"
+    ta, tb = tk[-2], tk[-1]
+    span = (r.t >= ta) & (r.t <= tb)
+    if span.sum() < 2:
+        return "the trajectory log is too sparse for the last revolution"
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for name in r.q:
+        # unwrapped: the log holds q1 reduced to the section level at tb
+        axes[0].plot(r.t[span] - ta, np.unwrap(r.traj[name][span]), label=label(name))
+    for name in r.qd:
+        axes[1].plot(r.t[span] - ta, r.traj[name][span], label=label(name))
+    axes[0].set_ylabel("angle [rad]")
+    axes[1].set_ylabel("angular velocity [rad/s]")
+    axes[1].set_xlabel(f"t - {ta:.3f} s")
+    for ax in axes:
+        ax.legend(loc="best", fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"{r.title}: one period, T = {tb - ta:.4f} s (crossings {len(tk) - 1}, {len(tk)})")
+    return fig
+
+
+def poincare(r):
+    """the Poincare iterates (one panel per section coordinate) and step_norm"""
+    sections = r.sections
+    k = sections.get("k", np.array([]))
+    if len(k) < 1:
+        return "no section crossings"
+    # all but the section angle, constant up to rounding
+    sq = [c for c in names(sections, "q")
+          if np.nanmax(sections[c]) - np.nanmin(sections[c]) > 1e-9]
+    sqd = names(sections, "qd")
+    rows = max(len(sq), len(sqd))
+    fig = plt.figure(figsize=(9, 1.7 * rows + 2.6))
+    grid = fig.add_gridspec(rows + 1, 2, height_ratios=[1] * rows + [1.4])
+    for col, group in enumerate((sq, sqd)):
+        for row, name in enumerate(group):
+            ax = fig.add_subplot(grid[row, col])
+            ax.plot(k, sections[name], ".-", ms=3, lw=0.6)
+            ax.set_ylabel(label(name))
+            ax.grid(alpha=0.3)
+            ax.ticklabel_format(axis="y", useOffset=False)
+    step_norm_panel(fig.add_subplot(grid[rows, :]), sections, k)
+    fig.suptitle(f"{r.title}: Poincare iterates x(k), per crossing")
+    return fig
+
+
+def step_norm_panel(ax, sections, k):
+    """step_norm per crossing on a log axis, the crossings with control active circled"""
+    norm = sections.get("step_norm", np.full(len(k), np.nan))
+    ok = np.isfinite(norm) & (norm > 0)
+    if ok.any():
+        ax.semilogy(k[ok], norm[ok], ".-", ms=3, lw=0.6)
+    active = sections.get("active")
+    if active is not None and ok.any() and np.nanmax(active) > 0:
+        on = ok & (active > 0)
+        ax.semilogy(k[on], norm[on], "o", ms=4, mfc="none", label="control active")
+        ax.legend(loc="best", fontsize=8)
+    ax.set_ylabel(r"$\|x(k) - x(k-1)\|$")
+    ax.set_xlabel("section crossing k")
+    ax.grid(alpha=0.3, which="both")
+
+
+def composite(r):
+    """composite control: states and torques against time (paper 2, Fig. 6-7)"""
+    if r.controller != "composite":
+        return None
+    rows = 3 if r.u else 2
+    fig, axes = plt.subplots(rows, 1, figsize=(8, 2.4 * rows + 0.6), sharex=True)
+    for panel, group in enumerate((r.q, r.qd, r.u)[:rows]):
+        for name in group:
+            axes[panel].plot(r.t[r.window], r.traj[name][r.window], lw=0.8, label=label(name))
+    axes[0].set_ylabel("angle [rad]")
+    axes[1].set_ylabel("angular velocity [rad/s]")
+    if r.u:
+        axes[2].set_ylabel("torque [N m]")
+    for ax in axes:
+        ax.legend(loc="best", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle(f"{r.title}: composite control")
+    return fig
+
+
+# each figure's file and the function drawing it: a Figure, the reason it was skipped, or None
+# when it does not apply to the run
+FIGURES = [("phase.png", phase), ("inputs.png", inputs), ("period.png", period),
+           ("poincare.png", poincare), ("composite.png", composite)]
+
+
+def main():
+    p = argparse.ArgumentParser(description="figures of a gymsim run directory")
+    p.add_argument("rundir")
+    p.add_argument("--from", dest="t_from", type=float, default=None, help="window start [s]")
+    p.add_argument("--to", dest="t_to", type=float, default=None, help="window end [s]")
+    p.add_argument("--out", default=None, help="output directory (default RUNDIR/figures)")
+    a = p.parse_args()
+    r = read_run(a)
 
     out = a.out or os.path.join(a.rundir, "figures")
     try:
@@ -121,130 +253,18 @@ def main():
         fail(f"cannot create {out}: {e.strerror}")
     if not os.access(out, os.W_OK):
         fail(f"cannot write {out}: permission denied")
-    title = summary.get("scenario", os.path.basename(os.path.normpath(a.rundir)))
-    controller = summary.get("controller", "none")
     written, skipped = [], {}
-    n = len(q)
-
-    # phase portraits (paper 1, Fig. 3a/b)
-    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 4), squeeze=False)
-    for i in range(n):
-        ax = axes[0, i]
-        x = traj[q[i]][window]
-        y = traj[qd[i]][window]
-        if i == 0:
-            x, y = broken(wrap(x), y)
-            ax.set_xlim(-math.pi, math.pi)
-        ax.plot(x, y, lw=0.6)
-        ax.set_xlabel(label(q[i]) + " [rad]")
-        ax.set_ylabel(label(qd[i]) + " [rad/s]")
-        ax.grid(alpha=0.3)
-    fig.suptitle(f"{title}: phase portraits, t = {t_from:g}..{t_to:g} s")
-    fig.tight_layout()
-    save(fig, out, "phase.png", written)
-
-    # control inputs (Fig. 3c/d)
-    if u:
-        fig, axes = plt.subplots(len(u), 1, figsize=(8, 2.2 * len(u) + 0.6), squeeze=False,
-                                 sharex=True)
-        for i, name in enumerate(u):
-            ax = axes[i, 0]
-            ax.plot(t[window], traj[name][window], lw=0.7)
-            ax.set_ylabel(label(name) + " [N m]")
-            ax.grid(alpha=0.3)
-        axes[-1, 0].set_xlabel("t [s]")
-        fig.suptitle(f"{title}: control inputs ({controller})")
-        fig.tight_layout()
-        save(fig, out, "inputs.png", written)
-    else:
-        skipped["inputs.png"] = "the robot has no actuators"
-
-    # one period: the last revolution between two crossings (Fig. 5a/b)
-    tk = sections.get("t", np.array([]))
-    tk = tk[np.isfinite(tk)] if len(tk) else tk
-    if len(tk) >= 2:
-        ta, tb = tk[-2], tk[-1]
-        period = (t >= ta) & (t <= tb)
-        if period.sum() >= 2:
-            fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-            for name in q:
-                # unwrapped: the log holds q1 reduced to the section level at tb
-                axes[0].plot(t[period] - ta, np.unwrap(traj[name][period]), label=label(name))
-            for name in qd:
-                axes[1].plot(t[period] - ta, traj[name][period], label=label(name))
-            axes[0].set_ylabel("angle [rad]")
-            axes[1].set_ylabel("angular velocity [rad/s]")
-            axes[1].set_xlabel(f"t - {ta:.3f} s")
-            for ax in axes:
-                ax.legend(loc="best", fontsize=8)
-                ax.grid(alpha=0.3)
-            fig.suptitle(f"{title}: one period, T = {tb - ta:.4f} s (crossings {len(tk) - 1}, {len(tk)})")
+    for name, draw in FIGURES:
+        fig = draw(r)
+        if isinstance(fig, str):
+            skipped[name] = fig
+        elif fig is not None:
             fig.tight_layout()
-            save(fig, out, "period.png", written)
-        else:
-            skipped["period.png"] = "the trajectory log is too sparse for the last revolution"
-    else:
-        skipped["period.png"] = f"fewer than two section crossings ({len(tk)})"
+            path = os.path.join(out, name)
+            save_png(fig, path)
+            written.append(path)
 
-    # Poincare iterates (one panel per section coordinate) and step_norm
-    k = sections.get("k", np.array([]))
-    if len(k) >= 1:
-        # all but the section angle, constant up to rounding
-        sq = [c for c in names(sections, "q")
-              if np.nanmax(sections[c]) - np.nanmin(sections[c]) > 1e-9]
-        sqd = names(sections, "qd")
-        rows = max(len(sq), len(sqd))
-        fig = plt.figure(figsize=(9, 1.7 * rows + 2.6))
-        grid = fig.add_gridspec(rows + 1, 2, height_ratios=[1] * rows + [1.4])
-        for col, group in enumerate((sq, sqd)):
-            for row, name in enumerate(group):
-                ax = fig.add_subplot(grid[row, col])
-                ax.plot(k, sections[name], ".-", ms=3, lw=0.6)
-                ax.set_ylabel(label(name))
-                ax.grid(alpha=0.3)
-                ax.ticklabel_format(axis="y", useOffset=False)
-        ax = fig.add_subplot(grid[rows, :])
-        norm = sections.get("step_norm", np.full(len(k), np.nan))
-        ok = np.isfinite(norm) & (norm > 0)
-        if ok.any():
-            ax.semilogy(k[ok], norm[ok], ".-", ms=3, lw=0.6)
-        active = sections.get("active")
-        if active is not None and ok.any() and np.nanmax(active) > 0:
-            on = ok & (active > 0)
-            ax.semilogy(k[on], norm[on], "o", ms=4, mfc="none", label="control active")
-            ax.legend(loc="best", fontsize=8)
-        ax.set_ylabel(r"$\|x(k) - x(k-1)\|$")
-        ax.set_xlabel("section crossing k")
-        ax.grid(alpha=0.3, which="both")
-        fig.suptitle(f"{title}: Poincare iterates x(k), per crossing")
-        fig.tight_layout()
-        save(fig, out, "poincare.png", written)
-    else:
-        skipped["poincare.png"] = "no section crossings"
-
-    # composite control: states and torques against time (paper 2, Fig. 6-7)
-    if controller == "composite":
-        rows = 3 if u else 2
-        fig, axes = plt.subplots(rows, 1, figsize=(8, 2.4 * rows + 0.6), sharex=True)
-        for name in q:
-            axes[0].plot(t[window], traj[name][window], lw=0.8, label=label(name))
-        for name in qd:
-            axes[1].plot(t[window], traj[name][window], lw=0.8, label=label(name))
-        axes[0].set_ylabel("angle [rad]")
-        axes[1].set_ylabel("angular velocity [rad/s]")
-        if u:
-            for name in u:
-                axes[2].plot(t[window], traj[name][window], lw=0.8, label=label(name))
-            axes[2].set_ylabel("torque [N m]")
-        for ax in axes:
-            ax.legend(loc="best", fontsize=8)
-            ax.grid(alpha=0.3)
-        axes[-1].set_xlabel("t [s]")
-        fig.suptitle(f"{title}: composite control")
-        fig.tight_layout()
-        save(fig, out, "composite.png", written)
-
-    print(json.dumps({"figures": written, "skipped": skipped, "window": [float(t_from), float(t_to)]},
+    print(json.dumps({"figures": written, "skipped": skipped, "window": [float(r.t_from), float(r.t_to)]},
                      indent=2))
 
 
