@@ -20,35 +20,86 @@ RUNDIR/figures):
 Prints {"figures": [...], "skipped": {...}, "window": [from, to]} as JSON.
 Bad input: one line on stderr, exit status 1 (2 if matplotlib is missing).
 """
-import argparse
 import json
 import math
 import os
+import re
 from types import SimpleNamespace
 
-from figure_support import fail, np, plt, save_png
+from figure_support import Arguments, fail, np, plt, run_main, save_png
 
 
-def read_csv(path):
-    """columns by name; empty cells are NaN"""
+# the columns of sections.csv that gymsim run always fills (step_norm and a controller's columns
+# may be empty)
+SECTION_COLUMNS = re.compile(r"k|t|q\d+|qd\d+|u\d+|active|saturated")
+
+
+def read_csv(path, must_fill=lambda name: True):
+    """columns by name: each cell a finite number, or empty (NaN) in a column must_fill allows"""
     if not os.path.isfile(path):
         fail(f"{path}: no such file")
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-        rows = [line.rstrip("\n").split(",") for line in f if line.strip()]
-    if not header or header == [""]:
+    try:
+        with open(path) as f:
+            lines = f.read().rstrip().split("\n")  # blank lines at the end are no rows
+            header, rows = lines[0].strip().split(","), [line.split(",") for line in lines[1:]]
+    except UnicodeDecodeError:
+        fail(f"{path}: not a text file")
+    if header == [""]:
         fail(f"{path}: empty file")
     data = np.full((len(rows), len(header)), np.nan)
-    for i, row in enumerate(rows):
+    for i, row in enumerate(rows):  # row i on line i + 2
         if len(row) != len(header):
-            fail(f"{path}: row {i + 2} has {len(row)} cells, the header {len(header)}")
+            fail(f"{path}: line {i + 2} has {len(row)} cells, the header {len(header)}")
         for j, cell in enumerate(row):
-            if cell:
-                try:
-                    data[i, j] = float(cell)
-                except ValueError:
-                    fail(f"{path}: row {i + 2}: '{cell}' is not a number")
+            data[i, j] = number(cell, must_fill(header[j]), f"{path}: line {i + 2}, column {header[j]}")
     return {name: data[:, j] for j, name in enumerate(header)}
+
+
+def number(cell, must_fill, where):
+    """the cell's number (NaN when empty and allowed); a failure says `where` the cell is"""
+    if not cell:
+        if must_fill:
+            fail(f"{where}: the cell is empty")
+        return math.nan
+    try:
+        value = float(cell)
+    except ValueError:
+        fail(f"{where}: '{cell}' is not a number")
+    if not math.isfinite(value):
+        fail(f"{where}: '{cell}' is not a finite number")
+    return value
+
+
+def check_time(columns, path):
+    """refuses a log whose t does not increase from row to row (row i on line i + 2)"""
+    t = columns["t"]
+    back = np.nonzero(np.diff(t) <= 0)[0]
+    if len(back):
+        i = back[0] + 1
+        fail(f"{path}: line {i + 2}, column t: {t[i]} s is not after {t[i - 1]} s of line {i + 1} "
+             "(time must increase)")
+
+
+def read_summary(path):
+    """the run's summary.json, an object"""
+    if not os.path.isfile(path):
+        fail(f"{path}: no such file")
+    try:
+        with open(path) as f:
+            summary = json.load(f)
+    except ValueError:  # not JSON, or not text
+        fail(f"{path}: not valid JSON")
+    if not isinstance(summary, dict):
+        fail(f"{path}: not a JSON object")
+    return summary
+
+
+def finite(text):
+    """a finite number, for argparse"""
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(text)
+    return value
 
 
 def names(columns, prefix):
@@ -77,35 +128,49 @@ def label(name):
     return rf"${name[0]}_{{{name[1:]}}}$"
 
 
-def read_run(a):
-    """the run's logs, its summary and the window --from..--to"""
-    if not os.path.isdir(a.rundir):
-        fail(f"{a.rundir}: no such run directory")
-    traj = read_csv(os.path.join(a.rundir, "trajectory.csv"))
-    sections = read_csv(os.path.join(a.rundir, "sections.csv"))
-    summary_path = os.path.join(a.rundir, "summary.json")
-    summary = {}
-    if os.path.isfile(summary_path):
-        with open(summary_path) as f:
-            summary = json.load(f)
-    q, qd, u = names(traj, "q"), names(traj, "qd"), names(traj, "u")
+def read_logs(rundir):
+    """trajectory.csv and sections.csv of the run, checked"""
+    path = os.path.join(rundir, "trajectory.csv")
+    traj = read_csv(path)
+    q, qd = names(traj, "q"), names(traj, "qd")
     if "t" not in traj or not q or len(q) != len(qd):
-        fail("trajectory.csv lacks t, q1..qn, qd1..qdn")
-    t = traj["t"]
-    if len(t) < 2:
-        fail("trajectory.csv has fewer than two samples")
+        fail(f"{path} lacks the columns t, q1..qn, qd1..qdn")
+    if len(traj["t"]) < 2:
+        fail(f"{path} has fewer than two samples")
+    check_time(traj, path)
+    path = os.path.join(rundir, "sections.csv")
+    sections = read_csv(path, SECTION_COLUMNS.fullmatch)
+    if "k" not in sections or "t" not in sections:
+        fail(f"{path} lacks the columns k and t")
+    check_time(sections, path)
+    return traj, sections
 
-    t_from = t[0] if a.t_from is None else a.t_from
-    t_to = t[-1] if a.t_to is None else a.t_to
+
+def time_window(t, t_from, t_to):
+    """--from..--to (default: the whole log) and the samples inside"""
+    t_from = t[0] if t_from is None else t_from
+    t_to = t[-1] if t_to is None else t_to
     if not (t_from < t_to):
         fail(f"--from {t_from} must be before --to {t_to}")
     window = (t >= t_from) & (t <= t_to)
     if window.sum() < 2:
         fail(f"the window {t_from}..{t_to} s holds fewer than two samples (run: {t[0]}..{t[-1]} s)")
+    return float(t_from), float(t_to), window
+
+
+def read_run(a):
+    """the run's logs, its summary and the window --from..--to"""
+    if not os.path.isdir(a.rundir):
+        fail(f"{a.rundir}: no such run directory")
+    traj, sections = read_logs(a.rundir)
+    summary = read_summary(os.path.join(a.rundir, "summary.json"))
+    t = traj["t"]
+    t_from, t_to, window = time_window(t, a.t_from, a.t_to)
     return SimpleNamespace(
-        traj=traj, sections=sections, q=q, qd=qd, u=u, t=t, t_from=t_from, t_to=t_to, window=window,
-        title=summary.get("scenario", os.path.basename(os.path.normpath(a.rundir))),
-        controller=summary.get("controller", "none"))
+        traj=traj, sections=sections, q=names(traj, "q"), qd=names(traj, "qd"), u=names(traj, "u"), t=t,
+        t_from=t_from, t_to=t_to, window=window,
+        title=str(summary.get("scenario", os.path.basename(os.path.normpath(a.rundir)))),
+        controller=str(summary.get("controller", "none")))
 
 
 def phase(r):
@@ -145,8 +210,7 @@ def inputs(r):
 
 def period(r):
     """one period: the last revolution between two crossings (Fig. 5a/b)"""
-    tk = r.sections.get("t", np.array([]))
-    tk = tk[np.isfinite(tk)] if len(tk) else tk
+    tk = r.sections["t"]
     if len(tk) < 2:
         return f"fewer than two section crossings ({len(tk)})"
     ta, tb = tk[-2], tk[-1]
@@ -172,7 +236,7 @@ def period(r):
 def poincare(r):
     """the Poincare iterates (one panel per section coordinate) and step_norm"""
     sections = r.sections
-    k = sections.get("k", np.array([]))
+    k = sections["k"]
     if len(k) < 1:
         return "no section crossings"
     # all but the section angle, constant up to rounding
@@ -238,10 +302,10 @@ FIGURES = [("phase.png", phase), ("inputs.png", inputs), ("period.png", period),
 
 
 def main():
-    p = argparse.ArgumentParser(description="figures of a gymsim run directory")
+    p = Arguments(description="figures of a gymsim run directory")
     p.add_argument("rundir")
-    p.add_argument("--from", dest="t_from", type=float, default=None, help="window start [s]")
-    p.add_argument("--to", dest="t_to", type=float, default=None, help="window end [s]")
+    p.add_argument("--from", dest="t_from", type=finite, default=None, help="window start [s]")
+    p.add_argument("--to", dest="t_to", type=finite, default=None, help="window end [s]")
     p.add_argument("--out", default=None, help="output directory (default RUNDIR/figures)")
     a = p.parse_args()
     r = read_run(a)
@@ -264,14 +328,9 @@ def main():
             save_png(fig, path)
             written.append(path)
 
-    print(json.dumps({"figures": written, "skipped": skipped, "window": [float(r.t_from), float(r.t_to)]},
-                     indent=2))
+    print(json.dumps({"figures": written, "skipped": skipped, "window": [r.t_from, r.t_to]},
+                     indent=2, allow_nan=False))
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except SystemExit:
-        raise
-    except Exception as e:  # one line, whatever went wrong
-        fail(f"{type(e).__name__}: {e}")
+    run_main(main)

@@ -12,10 +12,9 @@
 
 Bad input: one line on stderr, exit status 1 (2 if matplotlib is missing).
 """
-import argparse
 import csv
 
-from figure_support import fail, np, plt, save_png
+from figure_support import Arguments, fail, np, plt, run_main, save_png
 
 
 def read(path):
@@ -95,7 +94,7 @@ def lyapunov(path, out):
 
 
 def main():
-    p = argparse.ArgumentParser(description="figures of gymsim's analyses")
+    p = Arguments(description="figures of gymsim's analyses")
     p.add_argument("kind", choices=["basin", "lyapunov"])
     p.add_argument("csv")
     p.add_argument("-o", "--output", required=True)
@@ -107,4 +106,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)
