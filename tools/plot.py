@@ -17,6 +17,10 @@ RUNDIR/figures):
     composite.png states and torques against time, for a run whose summary
                   says controller "composite" (paper 2, Fig. 6-7)
 
+The set is published whole: drawn into DIR.HOST.PID.HEX8.partial next to DIR,
+which then replaces DIR in one step. An existing DIR, being replaced, must hold
+nothing but PNG files.
+
 Prints {"figures": [...], "skipped": {...}, "window": [from, to]} as JSON.
 Bad input: one line on stderr, exit status 1 (2 if matplotlib is missing).
 """
@@ -26,7 +30,7 @@ import os
 import re
 from types import SimpleNamespace
 
-from figure_support import Arguments, fail, np, plt, run_main, save_png
+from figure_support import Arguments, fail, figure_set, np, plt, run_main, write_png
 
 
 # the columns of sections.csv that gymsim run always fills (step_norm and a controller's columns
@@ -311,23 +315,17 @@ def main():
     r = read_run(a)
 
     out = a.out or os.path.join(a.rundir, "figures")
-    try:
-        os.makedirs(out, exist_ok=True)
-    except OSError as e:
-        fail(f"cannot create {out}: {e.strerror}")
-    if not os.access(out, os.W_OK):
-        fail(f"cannot write {out}: permission denied")
     written, skipped = [], {}
-    for name, draw in FIGURES:
-        fig = draw(r)
-        if isinstance(fig, str):
-            skipped[name] = fig
-        elif fig is not None:
-            fig.tight_layout()
-            path = os.path.join(out, name)
-            save_png(fig, path)
-            written.append(path)
-
+    with figure_set(os.path.realpath(out)) as folder:
+        for name, draw in FIGURES:
+            fig = draw(r)
+            if isinstance(fig, str):
+                skipped[name] = fig
+            elif fig is not None:
+                fig.tight_layout()
+                path = os.path.join(out, name)
+                write_png(fig, os.path.join(folder, name), path)
+                written.append(path)
     print(json.dumps({"figures": written, "skipped": skipped, "window": [r.t_from, r.t_to]},
                      indent=2, allow_nan=False))
 
