@@ -80,10 +80,8 @@ Command add_lyapunov(CLI::App& app) {
       history->commit();
       j["history"] = args->history;
       if (!args->png.empty()) {
-        std::cout.flush();
-        if (run_figure_script(GYMSIM_ANALYSIS_SCRIPT,
-                              {"lyapunov", args->history, "-o", args->png, "--quiet"}) != 0)
-          return kExitError;
+        run_figure_script(GYMSIM_ANALYSIS_SCRIPT,
+                          {"lyapunov", args->history, "-o", args->png, "--quiet"});
         j["png"] = args->png;
       }
     }

@@ -61,8 +61,10 @@ Progress progress_for(const char* what);
 // each line of news on stderr, as it comes
 Notify notes_to_stderr();
 
-// Runs a matplotlib script of tools/ with python3 ($GYMSIM_PYTHON overrides); its exit
-// status. Throws when python3 cannot be started.
-int run_figure_script(const std::string& script, const std::vector<std::string>& args);
+// Runs a matplotlib script of tools/ with python3 ($GYMSIM_PYTHON overrides); what it printed on
+// stdout. Throws one line when it did not succeed: the script's own `gymsim: ` line when it
+// wrote just that on stderr, else what went wrong (python3 could not be started, exited non-zero
+// without that line, was killed, wrote anything on stderr).
+std::string run_figure_script(const std::string& script, const std::vector<std::string>& args);
 
 }  // namespace gymsim::tools
