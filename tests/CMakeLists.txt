@@ -19,6 +19,8 @@ foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
   gymsim_test(${name})
 endforeach()
+# the python3 gymsim plot runs, for the interpreters the plot tests wrap around it
+target_compile_definitions(plot_reliability_test PRIVATE GYMSIM_PYTHON="${GYMSIM_PYTHON3}")
 
 # sweeps across 2 MPI ranks against one process (needs OpenMPI's mpiexec)
 if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)

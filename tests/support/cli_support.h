@@ -58,9 +58,9 @@ class CliTest : public ::testing::Test {
   }
 
   // bad input: non-zero exit, exactly one line on stderr saying what is wrong,
-  // and (when given) neither `file` nor file.partial left behind
-  void expect_one_line_error(const std::string& args, const std::string& says,
-                             const fs::path& file = {}) {
+  // and (when given) neither `file` nor file.partial left behind; the result, to check further
+  Result expect_one_line_error(const std::string& args, const std::string& says,
+                               const fs::path& file = {}) {
     const Result r = gymsim(args);
     EXPECT_NE(r.code, 0) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\nstderr: " << r.err;
@@ -70,6 +70,7 @@ class CliTest : public ::testing::Test {
       EXPECT_FALSE(fs::exists(file)) << args;
       EXPECT_FALSE(fs::exists(file.string() + ".partial")) << args;
     }
+    return r;
   }
 
   fs::path dir_;
