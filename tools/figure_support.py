@@ -1,7 +1,7 @@
 """What gymsim's figure scripts (plot.py, plot_analysis.py) share: the one-line
 failure (nothing else reaches stderr), matplotlib on the Agg backend, writing a PNG
-whole (NAME.partial, then renamed, so no half-written figure is left under the real
-name) and publishing a folder of figures whole (drawn into a temporary folder next to
+whole (under a temporary name, then renamed, so no half-written figure is left under the
+real name) and publishing a folder of figures whole (drawn into a temporary folder next to
 it, then swapped in)."""
 import argparse
 import contextlib
@@ -77,8 +77,12 @@ def write_png(fig, path, name=None):
 
 
 def save_png(fig, path):
-    """fig as a PNG at path, whole: written as path.partial, then renamed"""
-    partial = path + ".partial"
+    """fig as a PNG at path, whole: written under a temporary name of this writer's own
+    (temporary_name below), then renamed"""
+    if os.path.isdir(path):
+        fail(f"cannot write {path}: it is a directory")
+    remove_stale(path)
+    partial = temporary_name(path)
     try:
         write_png(fig, partial, path)
     except SystemExit:
