@@ -7,7 +7,8 @@ two writers on one output and kill -9 at random moments, checking gymsim's promi
 - a job that fails or is killed leaves its output as it was before, byte for byte;
 - a job that succeeds leaves a whole output: every CSV row as long as its header, JSON that
   parses, no NaN or infinity in any output;
-- when everything has ended, no temporary (*.partial) is left anywhere.
+- when everything has ended, no temporary (*.partial) is left, but those of killed writers;
+  and the next writer of such a name removes them.
 
 Usage: scripts/soak.py [--cases N] [--jobs J] [--seed S] [--gymsim PATH] [--keep DIR]
 Prints one line per finding and a summary line; exits 1 if anything broke a promise.
@@ -161,7 +162,7 @@ class Soak:
         self.work = args.keep or tempfile.mkdtemp(prefix="gymsim_soak_")
         os.makedirs(self.work, exist_ok=True)
         self.lock = threading.Lock()
-        self.findings, self.counts = [], {}
+        self.findings, self.counts, self.killed = [], {}, []
 
     def found(self, text):
         with self.lock:
@@ -201,6 +202,8 @@ class Soak:
             self.found(f"exit {code} left {own}: {line}")
         if code == -signal.SIGKILL and killed:
             self.count("killed")
+            with self.lock:
+                self.killed.append((argv[0], target))
             return
         if code < 0 or code not in (0, 1, 2, 3):
             self.found(f"exit {code} (signal?) from: {line}")
@@ -216,12 +219,32 @@ class Soak:
             if problem:
                 self.found(f"{problem} after: {line}")
 
+    def clean_up_after_the_killed(self):
+        """a valid job of the same kind on each killed writer's name: it must remove the
+        temporary the killed one left"""
+        free = scenario("free-grm1-case1")
+        good = {"run": ["run", free, "--duration", "0.2", "--out"],
+                "render": ["render", free, "--duration", "0.1", "--size", "160x120", "-o"],
+                "stick": ["stick", free, "--duration", "1", "--size", "160x120", "-o"],
+                "sweep": ["sweep", free, "--duration", "0.1", "--vary", "initial.qvel.0=7:8:2",
+                          "-o"],
+                "lyapunov": ["lyapunov", model("gymnast-grm1.xml"), STATE, "--duration", "0.5",
+                             "--history"],
+                "genmodel": ["genmodel", "--links", "1,0.1,1,0.5;1,0.1,1,0.5", "-o"]}
+        for kind, target in self.killed:
+            if kind in good and target:
+                r = subprocess.run([self.args.gymsim] + good[kind] + [target], cwd=self.work,
+                                   capture_output=True)
+                if r.returncode != 0:
+                    self.found(f"the clean-up {kind} into {target} failed: {r.stderr!r}")
+
     def run(self):
         start = time.time()
         with concurrent.futures.ThreadPoolExecutor(self.args.jobs) as pool:
             for f in concurrent.futures.as_completed(
                     [pool.submit(self.one, i) for i in range(self.args.cases)]):
                 f.result()
+        self.clean_up_after_the_killed()
         for folder, dirs, names in os.walk(self.work):
             for name in dirs + names:
                 if name.endswith(".partial"):
