@@ -1,4 +1,6 @@
 // gymsim genmodel --links "m,I,l,a;..." [--convention gymnast|chain] -o FILE.xml
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <filesystem>
 
@@ -19,15 +21,22 @@ Command add_genmodel(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand("genmodel", "write a robot MJCF from link parameters");
+  using L = ChainLimits;
   c->add_option("--links", args->links,
-                "m,I,l,a per link (kg, kg m^2, m, m), links separated by ';'")
+                fmt::format("m,I,l,a per link (kg, kg m^2, m, m), links separated by ';': 2 to "
+                            "{} links, m in [{:g}, {:g}], I in [0, {:g}], l in [{:g}, {:g}], a in "
+                            "[0, l]",
+                            L::links_max, L::mass_min, L::mass_max, L::inertia_max, L::length_min,
+                            L::length_max))
       ->required();
   c->add_option("--convention", args->convention,
                 "gymnast (q = 0 hangs down) or chain (q = 0 upright)")
       ->capture_default_str();
   c->add_option("-o,--output", args->out, "output MJCF file")->required();
   c->add_option("--name", args->name, "model name (default: the file's stem)");
-  c->add_option("--gravity", args->spec.gravity, "|g| [m/s^2]")->capture_default_str();
+  c->add_option("--gravity", args->spec.gravity,
+                fmt::format("|g| [m/s^2], in (0, {:g}]", L::gravity_max))
+      ->capture_default_str();
   c->add_option("--source", args->spec.source,
                 "where the numbers come from (written into the file)");
   auto run = [args] {
@@ -39,6 +48,7 @@ Command add_genmodel(CLI::App& app) {
     // check that MuJoCo compiles it into the chain we meant before writing it
     ModelPtr m = load_model_from_string(xml, args->out);
     inspect_chain(m.get());
+    check_free_swing(m.get());
     AtomicFile f(args->out);
     f.write(xml);
     f.commit();
