@@ -4,13 +4,18 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <memory>
 #include <optional>
 
 #include "plugins/base/atomic_file.h"
 #include "plugins/base/exit_status.h"
+#include "plugins/base/field_error.h"
 #include "plugins/base/progress.h"
 #include "plugins/base/text.h"
 #include "plugins/batch/mpi_sweep.h"
@@ -28,17 +33,45 @@ struct Args {
   SweepOptions options;  // threads, samples, seed, overrides (--set)
 };
 
+// digits within 64 bits (CLI11 alone would read -1 as 2^64 - 1)
+CLI::Validator seed_check() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        errno = 0;
+        if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos &&
+            (std::strtoull(text.c_str(), nullptr, 10), errno != ERANGE))
+          return "";
+        return text + " is not a seed: a whole number from 0 to " +
+               std::to_string(std::numeric_limits<unsigned long>::max());
+      },
+      "");
+}
+
+// --shard I/N into the options; an error shows it as typed
+void parse_shard(const std::string& text, SweepOptions& options) {
+  const FieldError bad("shard", text + ": expected I/N, whole numbers with 0 <= I < N");
+  const std::vector<std::string> p = split(text, '/');
+  if (p.size() != 2) throw bad;
+  double i = 0, n = 0;
+  try {
+    i = parse_number(p[0]);
+    n = parse_number(p[1]);
+  } catch (const std::invalid_argument&) {
+    throw bad;
+  }
+  if (i != std::floor(i) || n != std::floor(n) || !(i >= 0 && i < n) ||
+      n > std::numeric_limits<int>::max())
+    throw bad;
+  options.shard_index = static_cast<int>(i);
+  options.shard_count = static_cast<int>(n);
+}
+
 // the options from the arguments; under mpirun each rank runs its block of the points
 SweepOptions sweep_options(const Args& args, const MpiSession& mpi) {
   SweepOptions options = args.options;
   for (const std::string& v : args.vary) options.axes.push_back(parse_axis(v));
   if (args.duration) options.overrides.push_back(fmt::format("run.duration={}", *args.duration));
-  if (!args.shard.empty()) {
-    const std::vector<std::string> p = split(args.shard, '/');
-    if (p.size() != 2) throw std::invalid_argument("--shard expects I/N, got '" + args.shard + "'");
-    options.shard_index = static_cast<int>(parse_number(p[0]));
-    options.shard_count = static_cast<int>(parse_number(p[1]));
-  }
+  if (!args.shard.empty()) parse_shard(args.shard, options);
   if (mpi.active()) {
     if (!args.shard.empty()) throw std::invalid_argument("--shard and mpirun do not go together");
     options.shard_index = mpi.rank();
@@ -111,11 +144,15 @@ Command add_sweep(CLI::App& app) {
       ->required();
   c->add_option("--samples", o.samples,
                 "run M random points, each --vary uniform on [LO, HI], instead of the grid");
-  c->add_option("--seed", o.seed, "seed of the random points")->capture_default_str();
+  c->add_option("--seed", o.seed, "seed of the random points, 0 to 2^64 - 1")
+      ->check(seed_check())
+      ->capture_default_str();
   c->add_option("--duration", args->duration, "simulated time of each run [s] (run.duration)");
   c->add_option("--set", o.overrides,
                 "override a parameter for every run, name=value (repeatable)");
-  c->add_option("--threads", o.threads, "worker threads (0: one per core)")->capture_default_str();
+  c->add_option("--threads", o.threads,
+                fmt::format("worker threads, at most {} (0: one per core)", max_threads()))
+      ->capture_default_str();
   c->add_option("--shard", args->shard, "run only block I of N of the grid, as I/N");
   c->add_option("-o,--output", args->out, "output CSV")->required();
   c->add_option("--png", args->png,

@@ -43,7 +43,7 @@ void SweepOptions::validate() const {
   if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {
     throw FieldError("shard", fmt::format("{}/{}: need 0 <= I < N", shard_index, shard_count));
   }
-  if (threads < 0) throw FieldError("threads", "must be >= 0");
+  check_threads(threads);
   if (samples < 0 || samples > 100'000'000)
     throw FieldError("samples", "must be from 1 to 1e8 (0: the grid)");
   for (const SweepAxis& a : axes) {

@@ -11,11 +11,25 @@
 #include <thread>
 #include <vector>
 
+#include "plugins/base/field_error.h"
+
 namespace gymsim {
 
 inline int resolve_threads(int threads) {
   if (threads > 0) return threads;
   return std::max(1u, std::thread::hardware_concurrency());
+}
+
+// The most worker threads a job may ask for: 256, or one per core where there are more.
+// Threads beyond the cores only take turns on them (each with its own mjData).
+inline int max_threads() { return std::max(256, resolve_threads(0)); }
+
+// throws FieldError (`threads`) unless threads is 0 (one per core) to max_threads()
+inline void check_threads(int threads) {
+  if (threads < 0 || threads > max_threads()) {
+    throw FieldError("threads", "= " + std::to_string(threads) + " must be from 1 to " +
+                                    std::to_string(max_threads()) + " (0: one per core)");
+  }
 }
 
 template <class MakeWorker, class Fn>
