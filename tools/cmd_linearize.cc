@@ -1,4 +1,6 @@
 // gymsim linearize MODEL.xml --state x1,..,x2n [--tau S] [--full] [--threads N] [--variational]
+#include <fmt/format.h>
+
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -7,6 +9,7 @@
 #include "plugins/base/json_output.h"
 #include "plugins/base/text.h"
 #include "plugins/scenario/scenario.h"
+#include "plugins/sim/parallel.h"
 #include "tools/commands.h"
 
 namespace gymsim::tools {
@@ -22,12 +25,17 @@ Command add_linearize(CLI::App& app) {
   c->add_option("model", args->model, "robot (or scenario) MJCF file")->required();
   c->add_option("--state", args->state, "section state q1..qn,qd1..qdn (use --state=-3.14,...)")
       ->required();
-  c->add_option("--tau", args->options.tau, "pulse length [s]")->capture_default_str();
+  c->add_option("--tau", args->options.tau,
+                fmt::format("pulse length [s], from one model timestep to {} s and shorter than "
+                            "the return time",
+                            kMaxPulse))
+      ->capture_default_str();
   c->add_option("--input-step", args->options.input_step,
                 "input difference [N m] (at most half the actuator's room)")
       ->capture_default_str();
   c->add_flag("--full", args->options.full, "keep q1 (the paper's 2n coordinates) instead of 2n-1");
-  c->add_option("--threads", args->options.threads, "rollout threads (0: one per core)")
+  c->add_option("--threads", args->options.threads,
+                fmt::format("rollout threads, at most {} (0: one per core)", max_threads()))
       ->capture_default_str();
   c->add_flag("--variational", args->variational,
               "also the variational A (per-step transition Jacobians) and its difference");

@@ -22,9 +22,7 @@ Scenario ScenarioArgs::load() const {
   return load_scenario(path, overrides);
 }
 
-std::map<std::string, std::string> ScenarioArgs::flags() {
-  return {{"overrides", "--set"}, {"guess", "ddfc.orbit_guess"}, {"qd1", "ddfc.orbit_qd1"}};
-}
+std::map<std::string, std::string> ScenarioArgs::flags() { return {{"overrides", "--set"}}; }
 
 int report_run(const nlohmann::json& summary, const RunResult& r, const char* command) {
   std::cout << summary.dump(2) << std::endl;

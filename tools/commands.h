@@ -44,8 +44,8 @@ struct ScenarioArgs {
   void add_to(CLI::App* c);
   Scenario load() const;  // with --duration as run.duration
 
-  // the flags of the fields a scenario's errors name: overrides (--set), and the DDFC design
-  // orbit's qd1 and guess (the parameters ddfc.orbit_qd1, ddfc.orbit_guess there)
+  // the flags of the fields a scenario's errors name: overrides (--set); its parameters
+  // (`ddfc.orbit_qd1`, say) are named as they are
   static std::map<std::string, std::string> flags();
 };
 

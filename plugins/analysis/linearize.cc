@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "plugins/base/field_error.h"
 #include "plugins/mujoco/chain.h"
 #include "plugins/sim/parallel.h"
 #include "plugins/sim/poincare_map.h"
@@ -35,6 +36,13 @@ std::vector<std::string> SectionCoordinates::names() const {
     out.push_back(i < n ? fmt::format("q{}", i + 1) : fmt::format("qd{}", i - n + 1));
   }
   return out;
+}
+
+void check_pulse_length(double tau, double timestep) {
+  if (!(tau >= timestep && tau <= kMaxPulse)) {
+    throw FieldError("tau", fmt::format("= {} s must be from one model timestep ({} s) to {} s",
+                                        tau, timestep, kMaxPulse));
+  }
 }
 
 namespace {
@@ -103,9 +111,12 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
   require_smooth(m, "linearize");
   const Actuation actuation(m);
   const int nu = actuation.size();
-  if (!(opt.tau >= 0) || !(opt.state_step > 0) || !(opt.input_step > 0)) {
-    throw std::invalid_argument("linearize: tau must be >= 0 and the steps > 0");
-  }
+  check_pulse_length(opt.tau, m->opt.timestep);
+  if (!(opt.state_step > 0) || !std::isfinite(opt.state_step))
+    throw FieldError("state_step", "must be a positive, finite step");
+  if (!(opt.input_step > 0) || !std::isfinite(opt.input_step))
+    throw FieldError("input_step", "must be a positive, finite torque [N m]");
+  check_threads(opt.threads);
   PoincareLinearization lin;
   lin.coords = SectionCoordinates{n, section, opt.full};
   lin.x = x;
@@ -154,6 +165,11 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
 
   lin.image = images[0];
   lin.return_time = times[0];
+  if (opt.tau >= lin.return_time) {
+    throw FieldError("tau", fmt::format("= {} s must be shorter than the return time to the "
+                                        "section, T = {:.6f} s",
+                                        opt.tau, lin.return_time));
+  }
   lin.A.resize(nz, nz);
   lin.B.resize(nz, nu);
   for (int c = 0; c < nz + nu; ++c) {

@@ -35,13 +35,21 @@
 namespace gymsim {
 
 struct LinearizeOptions {
-  double tau = 0.005;        // pulse length [s] (paper 1, sec. 5: 5 ms)
+  double tau = 0.005;        // pulse length [s] (paper 1, sec. 5: 5 ms); shorter than the return
+                             // time, see also check_pulse_length
   double state_step = 1e-5;  // finite-difference step for states (relative for |x| > 1)
   double input_step = 0.1;   // finite-difference step for inputs [N m]
   bool full = false;         // keep the section joint's angle (the paper's 2n coordinates)
-  int threads = 0;           // rollout threads (0: one per core)
+  int threads = 0;           // rollout threads (0: one per core), see check_threads
   double max_time = 20;      // a rollout without a crossing by then fails [s]
 };
+
+// The longest pulse [s]: a revolution of the paper's robots takes about 0.7 s.
+inline constexpr double kMaxPulse = 1.0;
+
+// throws FieldError (`tau`) unless the pulse length tau is from one timestep of the model
+// (a shorter pulse acts on a fraction of one step, and its B is ~0) to kMaxPulse
+void check_pulse_length(double tau, double timestep);
 
 // maps between full states x = (q, qd) and section coordinates z
 struct SectionCoordinates {

@@ -21,6 +21,8 @@ class FieldError : public std::invalid_argument {
 
   const std::string& field() const { return field_; }
   const std::string& message() const { return message_; }  // what() without the field
+  // the same error about `field` (a caller's name for it: a parameter that filled it, say)
+  FieldError renamed(std::string field) const { return FieldError(std::move(field), message_); }
 
  private:
   std::string field_, message_;

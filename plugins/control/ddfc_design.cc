@@ -4,10 +4,12 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 #include "controllers/lqr.h"
 #include "controllers/pole_placement.h"
+#include "plugins/base/field_error.h"
 #include "plugins/base/json_output.h"
 
 namespace gymsim {
@@ -167,6 +169,27 @@ void design_projected(DdfcDesign& d) {
   design_gains(d);
 }
 
+// the design orbit and A, B there; an error about the shooting's or the linearization's
+// fields names the ddfc.* parameter that filled it
+void orbit_and_jacobians(DdfcDesign& d, const mjModel* m, const ChainInfo& chain,
+                         const Section& section) {
+  ShootOptions shoot;
+  shoot.guess = d.settings.orbit_guess;
+  LinearizeOptions lo;
+  lo.tau = d.settings.tau;
+  lo.full = d.settings.design == DdfcDesignKind::paper;
+  try {
+    d.orbit = find_symmetric_orbit(m, chain, d.settings.orbit_qd1, shoot);
+    d.lin = linearize_poincare_map(m, section, d.orbit.x0, lo);
+  } catch (const FieldError& e) {
+    static const std::map<std::string, std::string> parameters = {
+        {"qd1", "ddfc.orbit_qd1"}, {"guess", "ddfc.orbit_guess"}, {"tau", "ddfc.tau"}};
+    const auto p = parameters.find(e.field());
+    if (p == parameters.end()) throw;
+    throw e.renamed(p->second);
+  }
+}
+
 }  // namespace
 
 nlohmann::json DdfcDesign::to_json() const {
@@ -206,14 +229,8 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
   d.settings = s;
   d.u_lower = chain.u_lower;
   d.u_upper = chain.u_upper;
-  ShootOptions shoot;
-  shoot.guess = s.orbit_guess;
-  d.orbit = find_symmetric_orbit(m, chain, s.orbit_qd1, shoot);
-  LinearizeOptions lo;
-  lo.tau = s.tau;
-  lo.full = s.design == DdfcDesignKind::paper;
-  d.lin = linearize_poincare_map(m, section, d.orbit.x0, lo);
-  if (lo.full) {
+  orbit_and_jacobians(d, m, chain, section);
+  if (s.design == DdfcDesignKind::paper) {
     design_paper(d);
   } else {
     design_projected(d);

@@ -181,7 +181,7 @@ const Bindings<DdfcSettings>& ddfc_parameters() {
       choice<S>("ddfc.gains", &S::gains, std::vector<DdfcGains>{DdfcGains::poles, DdfcGains::radial, DdfcGains::lqr}, "projected design: poles (ddfc.poles), radial (ddfc.radius) or lqr"),
       whole<S>("ddfc.mu", &S::mu, -1, 1, "sign of the delayed difference y = mu (x(k) - x(k-1)) (eq. 24)"),
       number<S>("ddfc.epsilon", &S::epsilon, "rad, rad/s", 0, kInf, "capture radius: the law acts only while |x(k) - x(k-1)| < epsilon"),
-      number<S>("ddfc.tau", &S::tau, "s", 1e-6, 1, "control period: each pulse lasts tau after its crossing (eq. 23)"),
+      number<S>("ddfc.tau", &S::tau, "s", -kInf, kInf, "control period: each pulse lasts tau after its crossing (eq. 23); from one model timestep to 1 s (checked with the model, scenario/scenario.cc)"),
       vector_read<S>("ddfc.poles", "", "closed-loop poles as re,im pairs", [](const std::vector<double>& v, S& s) {
         if (v.size() % 2 != 0) throw std::invalid_argument("ddfc.poles must list re,im pairs");
         s.poles.resize(static_cast<Eigen::Index>(v.size() / 2));

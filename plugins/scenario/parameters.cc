@@ -17,26 +17,27 @@ const ParameterSpec& parameter_spec(const std::string& name) {
   throw std::invalid_argument("unknown parameter '" + name + "' (known: " + known + ")");
 }
 
-void Parameters::check(const ParameterSpec& spec, const std::vector<double>& v) const {
+void Parameters::check(const ParameterSpec& spec, const std::vector<double>& v,
+                       const std::string& label) const {
   const int want = spec.kind == ParameterSpec::Kind::number ? 1
                    : spec.length > 0                        ? spec.length
                    : lengths_.count(spec.name)              ? lengths_.at(spec.name)
                                                             : -1;
   if (want >= 0 && static_cast<int>(v.size()) != want) {
     throw std::invalid_argument(
-        fmt::format("parameter {} needs {} value(s), got {}", spec.name, want, v.size()));
+        fmt::format("parameter {} needs {} value(s), got {}", label, want, v.size()));
   }
-  for (double x : v) {
-    if (!std::isfinite(x))
-      throw std::invalid_argument("parameter " + spec.name + " must be finite");
-    if (x < spec.lo || x > spec.hi) {
-      throw std::invalid_argument(
-          fmt::format("parameter {} = {} is outside [{}, {}]", spec.name, x, spec.lo, spec.hi));
-    }
-    if (spec.integer && x != std::round(x)) {
-      throw std::invalid_argument(
-          fmt::format("parameter {} = {} must be a whole number", spec.name, x));
-    }
+  for (double x : v) check_value(spec, x, label);
+}
+
+void Parameters::check_value(const ParameterSpec& spec, double x, const std::string& label) const {
+  if (!std::isfinite(x)) throw std::invalid_argument("parameter " + label + " must be finite");
+  if (x < spec.lo || x > spec.hi) {
+    throw std::invalid_argument(
+        fmt::format("parameter {} = {} is outside [{}, {}]", label, x, spec.lo, spec.hi));
+  }
+  if (spec.integer && x != std::round(x)) {
+    throw std::invalid_argument(fmt::format("parameter {} = {} must be a whole number", label, x));
   }
 }
 
@@ -45,19 +46,7 @@ void Parameters::set(const std::string& name, const std::string& value) {
   const auto dot = name.find_last_of('.');
   if (dot != std::string::npos && dot + 1 < name.size() &&
       name.find_first_not_of("0123456789", dot + 1) == std::string::npos) {
-    const std::string base = name.substr(0, dot);
-    const ParameterSpec& spec = parameter_spec(base);
-    if (spec.kind != ParameterSpec::Kind::vector)
-      throw std::invalid_argument("parameter " + base + " is not a vector");
-    if (!numbers_.count(base))
-      throw std::invalid_argument("parameter " + base + " has no value to change a component of");
-    std::vector<double> v = numbers_.at(base);
-    const size_t i = std::stoul(name.substr(dot + 1));
-    if (i >= v.size())
-      throw std::invalid_argument(
-          fmt::format("{}: component {} is out of range (size {})", base, i, v.size()));
-    v[i] = parse_number(value);
-    set_vector(base, v);
+    set_component(name.substr(0, dot), name.substr(dot + 1), value);
     return;
   }
   const ParameterSpec& spec = parameter_spec(name);
@@ -72,26 +61,48 @@ void Parameters::set(const std::string& name, const std::string& value) {
     texts_[name] = t;
     return;
   }
+  std::vector<double> v;
   try {
-    set_vector(name, parse_numbers(value));
+    v = parse_numbers(value);
   } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    if (what.rfind("parameter ", 0) == 0) throw;
-    throw std::invalid_argument("parameter " + name + ": " + what);
+    throw std::invalid_argument("parameter " + name + ": " + e.what());
   }
+  set_vector(name, v);
+}
+
+void Parameters::set_component(const std::string& base, const std::string& index,
+                               const std::string& value) {
+  const std::string name = base + "." + index;
+  const ParameterSpec& spec = parameter_spec(base);
+  if (spec.kind != ParameterSpec::Kind::vector)
+    throw std::invalid_argument("parameter " + base + " is not a vector");
+  if (!numbers_.count(base))
+    throw std::invalid_argument("parameter " + base + " has no value to change a component of");
+  std::vector<double> v = numbers_.at(base);
+  const size_t i = index.size() > 9 ? v.size() : std::stoul(index);
+  if (i >= v.size())
+    throw std::invalid_argument(
+        fmt::format("{}: component {} is out of range (size {})", base, index, v.size()));
+  try {
+    v[i] = parse_number(value);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("parameter " + name + ": " + e.what());
+  }
+  check_value(spec, v[i], name);  // the component, named as given
+  numbers_[base] = v;
 }
 
 void Parameters::set_vector(const std::string& name, const std::vector<double>& value) {
   const ParameterSpec& spec = parameter_spec(name);
   if (spec.kind == ParameterSpec::Kind::text)
     throw std::invalid_argument("parameter " + name + " is text");
-  check(spec, value);
+  check(spec, value, name);
   numbers_[name] = value;
 }
 
 void Parameters::set_length(const std::string& name, int length) {
   lengths_[name] = length;
-  if (numbers_.count(name)) check(parameter_spec(name), numbers_.at(name));
+  if (numbers_.count(name)) check(parameter_spec(name), numbers_.at(name), name);
 }
 
 bool Parameters::is_set(const std::string& name) const {

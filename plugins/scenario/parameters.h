@@ -53,7 +53,11 @@ class Parameters {
   nlohmann::json effective() const;
 
  private:
-  void check(const ParameterSpec& spec, const std::vector<double>& v) const;
+  // `label` names the parameter as it was given (a component "name.i")
+  void check(const ParameterSpec& spec, const std::vector<double>& v,
+             const std::string& label) const;
+  void check_value(const ParameterSpec& spec, double x, const std::string& label) const;
+  void set_component(const std::string& base, const std::string& index, const std::string& value);
   std::map<std::string, std::vector<double>> numbers_;
   std::map<std::string, std::string> texts_;
   std::map<std::string, int> lengths_;

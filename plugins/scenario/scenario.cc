@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "plugins/analysis/linearize.h"
 #include "plugins/base/field_error.h"
 #include "plugins/scenario/parameter_table.h"
 
@@ -98,6 +99,14 @@ void apply_overrides(Scenario& s, const std::vector<std::string>& overrides) {
     s.params.set(o.substr(0, eq), o.substr(eq + 1));
   }
   s.section();  // validates the section parameters against the model
+  // a pulse length given is checked against the model's timestep now, not at the design
+  if (s.params.is_set("ddfc.tau")) {
+    try {
+      check_pulse_length(s.params.number("ddfc.tau"), s.model->opt.timestep);
+    } catch (const FieldError& e) {
+      throw e.renamed("ddfc.tau");
+    }
+  }
 }
 
 Scenario Scenario::copy() const {
