@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -94,6 +95,19 @@ struct Expanded {
   std::unordered_map<const XMLElement*, Origin> origin;
 };
 
+// why `file` cannot be read as a model: "" if it can
+std::string unreadable(const fs::path& file) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (!fs::exists(status)) return "no such file";
+  if (fs::is_directory(status)) return "is a directory";
+  if (!fs::is_regular_file(status)) return "not a regular file";
+  std::FILE* f = std::fopen(file.c_str(), "rb");
+  if (!f) return std::string("cannot read: ") + std::strerror(errno);
+  std::fclose(f);
+  return "";
+}
+
 bool named(const XMLElement* e, const char* name) { return strcasecmp(e->Name(), name) == 0; }
 
 // parses `file`; "" or "FILE line N: what tinyxml2 says"
@@ -130,8 +144,9 @@ fs::path included_file(const XMLElement* include, const std::vector<fs::path>& c
   if (!include->NoChildren())
     throw std::runtime_error(where + ": an include element cannot have children");
   const fs::path file = (from.parent_path() / name).lexically_normal();
+  if (const std::string why = unreadable(file); !why.empty())
+    throw std::runtime_error(where + ": " + why);
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw std::runtime_error(where + ": no such file");
   for (auto f = chain.begin(); f != chain.end(); ++f) {
     if (!fs::equivalent(*f, file, ec)) continue;
     std::string cycle;
@@ -300,10 +315,8 @@ void install_mujoco_handlers() {
 
 ModelPtr load_model(const std::string& path) {
   install_mujoco_handlers();
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw std::runtime_error("cannot load " + path + ": no such file");
-  }
+  if (const std::string why = unreadable(path); !why.empty())
+    throw std::runtime_error("cannot load " + path + ": " + why);
   const fs::path top = fs::absolute(path).lexically_normal();
   Expanded e;
   if (const std::string error = parse(e.doc, top); !error.empty()) {
