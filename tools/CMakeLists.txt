@@ -13,7 +13,8 @@ add_executable(gymsim
   cmd_sweep.cc
 )
 target_link_libraries(gymsim PRIVATE gymsim_plugins CLI11::CLI11 gymsim_warnings)
-target_compile_definitions(gymsim PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}")
+target_compile_definitions(gymsim PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}"
+                                          GYMSIM_VERSION="${PROJECT_VERSION}")
 
 # gymsim plot runs tools/plot.py with a python3 that has matplotlib: Debian's
 # /usr/bin/python3 (python3-matplotlib) first, else python3 on PATH; $GYMSIM_PYTHON overrides.

@@ -36,6 +36,18 @@ std::string with_flags(const std::string& message, const CLI::App& sub, const Co
   return out;
 }
 
+// "unknown subcommand 'x' (one of: run, ...)" when the first argument is a word that names
+// no subcommand; "" otherwise
+std::string unknown_subcommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return "";
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    if (sub->get_name() == argv[1]) return "";
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  return "unknown subcommand '" + std::string(argv[1]) + "' (one of: " + names + ")";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,6 +55,7 @@ int main(int argc, char** argv) {
   CLI::App app{"gymsim: simulation and control of underactuated link chains (MuJoCo 2.2)",
                "gymsim"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "gymsim " GYMSIM_VERSION);
   std::map<CLI::App*, Command> commands;
   for (Command (*adder)(CLI::App&) : {add_run, add_shoot, add_genmodel, add_linearize, add_lyapunov,
                                       add_sweep, add_bench, add_render, add_stick, add_plot}) {
@@ -57,8 +70,12 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "gymsim: %s (see gymsim --help)\n", e.what());
+    const std::string unknown = unknown_subcommand(app, argc, argv);
+    std::fprintf(stderr, "gymsim: %s (see gymsim --help)\n",
+                 unknown.empty() ? e.what() : unknown.c_str());
     return gymsim::kExitUsage;
   }
   for (auto& [sub, command] : commands) {
