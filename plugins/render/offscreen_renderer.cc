@@ -9,7 +9,6 @@
 #include <stdexcept>
 
 #include "plugins/base/field_error.h"
-#include "plugins/render/video_encoder.h"
 
 namespace gymsim {
 namespace {
@@ -53,7 +52,11 @@ Eigen::Matrix3d view_frame(const Eigen::Vector3d& axis, const Eigen::Vector3d& g
 }
 
 void RenderSettings::validate(const mjModel* m) const {
-  validate_frame_size(width, height);
+  // a PNG may have any size; a video's must also be even (RecordSettings::validate)
+  if (width <= 0 || height <= 0) {
+    throw FieldError("size", std::to_string(width) + "x" + std::to_string(height) +
+                                 ": width and height must be positive");
+  }
   if (width > m->vis.global.offwidth || height > m->vis.global.offheight) {
     throw FieldError("size", std::to_string(width) + "x" + std::to_string(height) +
                                  " is larger than the model's off-screen buffer " +

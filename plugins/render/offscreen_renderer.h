@@ -32,8 +32,9 @@ namespace gymsim {
 Eigen::Matrix3d view_frame(const Eigen::Vector3d& axis, const Eigen::Vector3d& gravity);
 
 struct RenderSettings {
-  int width = 1280;     // width = 1280: picture width [pixels], even, <= the model's offwidth
-  int height = 720;     // height = 720: picture height [pixels], even, <= offheight
+  int width =
+      1280;  // width = 1280: picture width [pixels], <= the model's offwidth (a video's even)
+  int height = 720;     // height = 720: picture height [pixels], <= offheight (a video's even)
   int samples = 4;      // samples = 4: multisamples of the off-screen buffer (0: none)
   int slices = 28;      // slices = 28: facets around capsules and spheres (MuJoCo's default)
   bool overlay = true;  // overlay = true: draw the text block (time, revolutions, ...)

@@ -56,12 +56,7 @@ class Outputs {
  public:
   Outputs(const Scenario& scenario, const RecordSettings& s) {
     const mjModel* m = scenario.model.get();
-    EncoderSettings es = s.encoder;
-    es.width = s.render.width;
-    es.height = s.render.height;
-    es.fps = s.fps;
-    es.validate();
-    if (!s.video.empty()) encoder_ = std::make_unique<VideoEncoder>(s.video, es);
+    if (!s.video.empty()) encoder_ = std::make_unique<VideoEncoder>(s.video, s.video_encoder());
     if (!s.snapshot.empty()) snapshot_ = std::make_unique<AtomicFile>(s.snapshot);
     if (encoder_) {
       video_ = std::make_unique<OffscreenRenderer>(m, scenario.chain, s.render);
@@ -145,7 +140,18 @@ void RecordSettings::validate() const {
       !(snapshot_time >= 0 && (video.empty() || snapshot_time < duration)))
     throw FieldError("snapshot_time", "must be in [0, duration)");
   if (queue < 0 || queue > 64) throw FieldError("queue", "must be in [0, 64]");
-  if (!video.empty()) check_video_path(video);
+  if (!video.empty()) {
+    check_video_path(video);
+    video_encoder().validate();  // the picture's size as H.264 yuv420p takes it (even)
+  }
+}
+
+EncoderSettings RecordSettings::video_encoder() const {
+  EncoderSettings es = encoder;
+  es.width = render.width;
+  es.height = render.height;
+  es.fps = fps;
+  return es;
 }
 
 RecordResult record(const Scenario& scenario, Controller& controller, const RecordSettings& s,

@@ -36,6 +36,8 @@ struct RecordSettings {
   static EncoderSettings fast_encoder();
 
   void validate() const;  // throws FieldError
+  // `encoder` with the picture's size and the frame rate
+  EncoderSettings video_encoder() const;
 };
 
 // the run's result (its wall_seconds: the whole job, encoding included) and the video's
