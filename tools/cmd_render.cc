@@ -24,8 +24,9 @@ namespace {
 // --size WxH, its default the picture's own; the sizes themselves are checked by RenderSettings
 void add_size(CLI::App* c, std::string& size, const RenderSettings& defaults) {
   size = fmt::format("{}x{}", defaults.width, defaults.height);
-  c->add_option("--size", size,
-                "picture size WxH [pixels], at most the model's offwidth x offheight")
+  c->add_option(
+       "--size", size,
+       "picture size WxH [pixels], at most the model's offwidth x offheight (even for a video)")
       ->capture_default_str();
 }
 
