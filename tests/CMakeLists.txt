@@ -19,6 +19,8 @@ foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
   gymsim_test(${name})
 endforeach()
+# --version prints the project's version
+target_compile_definitions(bad_input_cli_test PRIVATE GYMSIM_VERSION="${PROJECT_VERSION}")
 
 # sweeps across 2 MPI ranks against one process (needs OpenMPI's mpiexec)
 if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)

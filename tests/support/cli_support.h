@@ -57,12 +57,15 @@ class CliTest : public ::testing::Test {
     return p;
   }
 
-  // bad input: non-zero exit, exactly one line on stderr saying what is wrong,
-  // and (when given) neither `file` nor file.partial left behind
+  // bad input: non-zero exit (`code`, when given), exactly one line on stderr saying what is
+  // wrong, and (when given) neither `file` nor file.partial left behind
   void expect_one_line_error(const std::string& args, const std::string& says,
-                             const fs::path& file = {}) {
+                             const fs::path& file = {}, int code = -1) {
     const Result r = gymsim(args);
     EXPECT_NE(r.code, 0) << args;
+    if (code >= 0) {
+      EXPECT_EQ(r.code, code) << args << "\nstderr: " << r.err;
+    }
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\nstderr: " << r.err;
     EXPECT_NE(r.err.find(says), std::string::npos) << args << "\nstderr: " << r.err;
     EXPECT_EQ(r.err.rfind("gymsim: ", 0), 0u) << r.err;
