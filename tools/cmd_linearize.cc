@@ -7,7 +7,6 @@
 #include "plugins/analysis/linearize.h"
 #include "plugins/base/exit_status.h"
 #include "plugins/base/json_output.h"
-#include "plugins/base/text.h"
 #include "plugins/scenario/scenario.h"
 #include "plugins/sim/parallel.h"
 #include "tools/commands.h"
@@ -41,7 +40,7 @@ Command add_linearize(CLI::App& app) {
               "also the variational A (per-step transition Jacobians) and its difference");
   auto run = [args] {
     const Scenario robot = load_scenario(args->model);
-    const std::vector<double> s = parse_numbers(args->state);
+    const std::vector<double> s = numbers_of("--state", args->state);
     const Eigen::VectorXd x =
         Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
     const Section section = robot.section();

@@ -9,7 +9,6 @@
 #include "plugins/base/atomic_file.h"
 #include "plugins/base/exit_status.h"
 #include "plugins/base/json_output.h"
-#include "plugins/base/text.h"
 #include "plugins/scenario/scenario.h"
 #include "tools/commands.h"
 
@@ -52,7 +51,7 @@ Command add_lyapunov(CLI::App& app) {
   c->add_option("--png", args->png, "draw the convergence history to this PNG (needs --history)");
   auto run = [args]() -> int {
     const Scenario robot = load_robot(args->model);
-    const std::vector<double> s = parse_numbers(args->state);
+    const std::vector<double> s = numbers_of("--state", args->state);
     const int n = robot.chain.n;
     if (static_cast<int>(s.size()) != 2 * n) {
       throw std::invalid_argument(
@@ -61,6 +60,7 @@ Command add_lyapunov(CLI::App& app) {
     args->options.validate();
     if (!args->png.empty() && args->history.empty())
       throw std::invalid_argument("--png needs --history FILE.csv");
+    probe_output(args->png);
     std::unique_ptr<AtomicFile> history;
     if (!args->history.empty()) history = std::make_unique<AtomicFile>(args->history);
     std::fprintf(stderr, "lyapunov: %s, %g s (after %g s transient), QR every 1 ms step\n",

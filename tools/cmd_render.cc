@@ -9,7 +9,6 @@
 #include <optional>
 #include <regex>
 
-#include "plugins/base/atomic_file.h"
 #include "plugins/base/exit_status.h"
 #include "plugins/base/field_error.h"
 #include "plugins/render/recorder.h"
@@ -41,11 +40,6 @@ void parse_size(const std::string& text, RenderSettings& r) {
   } catch (const std::out_of_range&) {
     throw FieldError("size", "'" + text + "': out of range");
   }
-}
-
-// a bad path says so before the simulation (the probe leaves no file)
-void probe(const std::string& path) {
-  if (!path.empty()) AtomicFile file(path);
 }
 
 }  // namespace
@@ -82,8 +76,8 @@ Command add_render(CLI::App& app) {
     }
     s.validate();
     s.render.validate(scenario.model.get());
-    probe(s.video);
-    probe(s.snapshot);
+    probe_output(s.video);
+    probe_output(s.snapshot);
     // the controller's design (which may refuse) comes before any output
     Controller controller = make_controller(scenario, notes_to_stderr());
     std::fprintf(stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d%s%s\n",
@@ -136,7 +130,7 @@ Command add_stick(CLI::App& app) {
     s.duration = scenario.settings().duration;
     s.validate();
     s.render.validate(scenario.model.get());
-    probe(s.path);
+    probe_output(s.path);
     Controller controller = make_controller(scenario, notes_to_stderr());
     std::fprintf(stderr, "stick: %s, controller %s, %g s, %d instants, %dx%d, out %s\n",
                  scenario.path.c_str(), to_string(controller.kind), s.duration, s.instants,

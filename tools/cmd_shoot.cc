@@ -5,7 +5,6 @@
 #include "plugins/analysis/periodic_orbit.h"
 #include "plugins/base/exit_status.h"
 #include "plugins/base/json_output.h"
-#include "plugins/base/text.h"
 #include "plugins/scenario/scenario.h"
 #include "tools/commands.h"
 
@@ -30,7 +29,7 @@ Command add_shoot(CLI::App& app) {
     ShootOptions options;
     options.return_tol = args->tol;
     if (!args->guess.empty()) {
-      const std::vector<double> g = parse_numbers(args->guess);
+      const std::vector<double> g = numbers_of("--guess", args->guess);
       options.guess =
           Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(g.size()));
     }

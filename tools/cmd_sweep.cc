@@ -99,6 +99,10 @@ int run_sweep_command(const Args& args) {
   const MpiSession mpi;
   const SweepOptions options = sweep_options(args, mpi);
   check_sweep(args.scenario, options);  // every point before a line is printed
+  if (!args.png.empty() && options.axes.size() > 2)
+    throw std::invalid_argument(fmt::format(
+        "--png draws the basin of one or two --vary quantities, not {}", options.axes.size()));
+  probe_output(args.png);
   std::unique_ptr<AtomicFile> out;
   if (mpi.rank() == 0) out = std::make_unique<AtomicFile>(args.out);
   const auto [first, last] = shard_range(options.size(), options.shard_index, options.shard_count);

@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <iostream>
 
+#include "plugins/base/atomic_file.h"
 #include "plugins/base/exit_status.h"
+#include "plugins/base/text.h"
 #include "tools/commands.h"
 
 namespace gymsim::tools {
@@ -36,6 +38,18 @@ int report_run(const nlohmann::json& summary, const RunResult& r, const char* co
   if (r.status == RunStatus::ok) return kExitOk;
   std::fprintf(stderr, "gymsim: %s%s: %s\n", command, to_string(r.status), r.message.c_str());
   return kExitRunNotOk;
+}
+
+std::vector<double> numbers_of(const char* flag, const std::string& text) {
+  try {
+    return parse_numbers(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(flag) + ": " + e.what());
+  }
+}
+
+void probe_output(const std::string& path) {
+  if (!path.empty()) AtomicFile file(path);
 }
 
 void progress_line(const std::string& text) {

@@ -53,6 +53,12 @@ struct ScenarioArgs {
 // the run did not end ok.
 int report_run(const nlohmann::json& summary, const RunResult& result, const char* command);
 
+// The numbers of a comma-separated flag value (parse_numbers); an error names the flag.
+std::vector<double> numbers_of(const char* flag, const std::string& text);
+
+// Checks that `path` ("" for none) can be written, before any work (the probe leaves no file).
+void probe_output(const std::string& path);
+
 // One-line progress on stderr, overwritten in place when stderr is a terminal.
 void progress_line(const std::string& text);
 void progress_done();

@@ -26,10 +26,17 @@ SweepAxis parse_axis(const std::string& text) {
   if (parts.size() != 2 && parts.size() != 3) throw FieldError("vary", usage);
   SweepAxis a;
   a.name = trim(text.substr(0, eq));
-  a.lo = parse_number(parts[0]);
-  a.hi = parse_number(parts[1]);
+  const auto number = [&](const std::string& part) {
+    try {
+      return parse_number(part);
+    } catch (const std::invalid_argument& e) {
+      throw FieldError("vary", a.name + ": " + e.what());
+    }
+  };
+  a.lo = number(parts[0]);
+  a.hi = number(parts[1]);
   if (parts.size() == 3) {
-    const double n = parse_number(parts[2]);
+    const double n = number(parts[2]);
     if (n < 1 || n != static_cast<int>(n) || n > 1e6) {
       throw FieldError("vary", a.name + ": N must be a whole number from 1 to 1e6");
     }

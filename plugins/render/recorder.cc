@@ -136,6 +136,8 @@ void RecordSettings::validate() const {
   if (video.empty() && snapshot.empty())
     throw std::invalid_argument(
         "nothing to write: give `video` FILE.mp4 and/or `snapshot` FILE.png");
+  if (snapshot.empty() && !std::isnan(snapshot_time))
+    throw FieldError("snapshot_time", "needs `snapshot` FILE.png");
   if (!snapshot.empty() && !std::isnan(snapshot_time) &&
       !(snapshot_time >= 0 && (video.empty() || snapshot_time < duration)))
     throw FieldError("snapshot_time", "must be in [0, duration)");
