@@ -187,6 +187,27 @@ TEST_F(BadInputCli, NumbersOfOtherOptions) {
   });
 }
 
+// outputs and values that could only fail after the work are refused before it
+TEST_F(BadInputCli, FiguresAndListsAreCheckedFirst) {
+  expect_all({
+      {"sweep " + kFree +
+           " --vary initial.qvel.0=7:8:2 --vary initial.qvel.1=0:1:2 --vary initial.qvel.2=4:5:2 "
+           "--duration 0.3 -o {dir}/s.csv --png {dir}/b.png",
+       1, "--png draws the basin of one or two --vary quantities, not 3", "s.csv"},
+      {"sweep " + kFree + kSweep + " --png {dir}/no/b.png", 1, "cannot write {dir}/no/b.png",
+       "s.csv"},
+      {"sweep " + kFree + " --vary initial.qvel.0=7:nan:2 -o {dir}/s.csv", 1,
+       "--vary initial.qvel.0: not a finite number: 'nan'", "s.csv"},
+      {"lyapunov " + kRobot + kState + " --duration 1 --history {dir}/h.csv --png {dir}/no/l.png",
+       1, "cannot write {dir}/no/l.png", "h.csv"},
+      {"render " + kFree + " --duration 1 --snapshot-time 0.5 -o {dir}/v.mp4", 1,
+       "--snapshot-time needs --snapshot FILE.png", "v.mp4"},
+      {"shoot " + kRobot + " --qd1 7.483 --guess nan,1", 1, "--guess: not a finite number: 'nan'",
+       ""},
+      {"lyapunov " + kRobot + " --state=1,x --duration 1", 1, "--state: not a number: 'x'", ""},
+  });
+}
+
 TEST_F(BadInputCli, Genmodel) {
   const std::string out = " -o {dir}/robot.xml";
   std::string links65;
