@@ -21,6 +21,8 @@ foreach(source ${test_sources})
 endforeach()
 # the python3 gymsim plot runs, for the interpreters the plot tests wrap around it
 target_compile_definitions(plot_reliability_test PRIVATE GYMSIM_PYTHON="${GYMSIM_PYTHON3}")
+# --version prints the project's version
+target_compile_definitions(bad_input_cli_test PRIVATE GYMSIM_VERSION="${PROJECT_VERSION}")
 
 # sweeps across 2 MPI ranks against one process (needs OpenMPI's mpiexec)
 if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)

@@ -44,14 +44,20 @@ struct ScenarioArgs {
   void add_to(CLI::App* c);
   Scenario load() const;  // with --duration as run.duration
 
-  // the flags of the fields a scenario's errors name: overrides (--set), and the DDFC design
-  // orbit's qd1 and guess (the parameters ddfc.orbit_qd1, ddfc.orbit_guess there)
+  // the flags of the fields a scenario's errors name: overrides (--set); its parameters
+  // (`ddfc.orbit_qd1`, say) are named as they are
   static std::map<std::string, std::string> flags();
 };
 
 // The run's summary on stdout; the exit status: kExitRunNotOk (with one line on stderr) when
 // the run did not end ok.
 int report_run(const nlohmann::json& summary, const RunResult& result, const char* command);
+
+// The numbers of a comma-separated flag value (parse_numbers); an error names the flag.
+std::vector<double> numbers_of(const char* flag, const std::string& text);
+
+// Checks that `path` ("" for none) can be written, before any work (the probe leaves no file).
+void probe_output(const std::string& path);
 
 // One-line progress on stderr, overwritten in place when stderr is a terminal.
 void progress_line(const std::string& text);

@@ -57,19 +57,22 @@ class CliTest : public ::testing::Test {
     return p;
   }
 
-  // bad input: non-zero exit, exactly one line on stderr saying what is wrong,
-  // and (when given) neither `file` nor file.partial left behind; the result, to check further
+  // bad input: non-zero exit (`code`, when given), exactly one line on stderr saying what is
+  // wrong, and (when given) no `file` left behind, nor any temporary in the test's folder; the
+  // result, to check further
   Result expect_one_line_error(const std::string& args, const std::string& says,
-                               const fs::path& file = {}) {
+                               const fs::path& file = {}, int code = -1) {
     const Result r = gymsim(args);
     EXPECT_NE(r.code, 0) << args;
+    if (code >= 0) {
+      EXPECT_EQ(r.code, code) << args << "\nstderr: " << r.err;
+    }
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\nstderr: " << r.err;
     EXPECT_NE(r.err.find(says), std::string::npos) << args << "\nstderr: " << r.err;
     EXPECT_EQ(r.err.rfind("gymsim: ", 0), 0u) << r.err;
-    if (!file.empty()) {
-      EXPECT_FALSE(fs::exists(file)) << args;
-      EXPECT_FALSE(fs::exists(file.string() + ".partial")) << args;
-    }
+    if (!file.empty()) EXPECT_FALSE(fs::exists(file)) << args;
+    for (const auto& e : fs::recursive_directory_iterator(dir_))
+      EXPECT_NE(e.path().extension(), ".partial") << args << ": " << e.path();
     return r;
   }
 
