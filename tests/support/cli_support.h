@@ -70,7 +70,9 @@ class CliTest : public ::testing::Test {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\nstderr: " << r.err;
     EXPECT_NE(r.err.find(says), std::string::npos) << args << "\nstderr: " << r.err;
     EXPECT_EQ(r.err.rfind("gymsim: ", 0), 0u) << r.err;
-    if (!file.empty()) EXPECT_FALSE(fs::exists(file)) << args;
+    if (!file.empty()) {
+      EXPECT_FALSE(fs::exists(file)) << args;
+    }
     for (const auto& e : fs::recursive_directory_iterator(dir_))
       EXPECT_NE(e.path().extension(), ".partial") << args << ": " << e.path();
     return r;
