@@ -237,6 +237,8 @@ TEST_F(BadInputCli, CommandLines) {
   expect_all({
       {"frobnicate", 2, "gymsim: unknown subcommand 'frobnicate' (one of: run, shoot, genmodel",
        ""},
+      {"--frob", 2, "gymsim: unknown option '--frob' before the subcommand", ""},
+      {"", 2, "A subcommand is required", ""},
       {"run", 2, "scenario is required", ""},
       {"run " + kFree + " --duration abc --out {dir}/o", 2, "--duration", "o"},
   });

@@ -310,9 +310,11 @@ TEST_F(Plot, TheOldFiguresSurviveAPlotThatFailsMidway) {
   const std::string kill = python_failing_third_figure("killed", "os.kill(os.getpid(), 9)");
   {
     const PythonOverride env(kill);
-    const Result r = expect_one_line_error("plot " + run_.string() + " --out " + out.string(),
-                                           "was killed by signal 9");
+    // one line, but a killed writer leaves its temporary: not expect_one_line_error
+    const Result r = gymsim("plot " + run_.string() + " --out " + out.string());
     EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("was killed by signal 9"), std::string::npos) << r.err;
   }
   EXPECT_EQ(snapshot(out), before);
   // what the killed plot drew so far, under its temporary name; the next plot removes it

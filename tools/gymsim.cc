@@ -38,9 +38,13 @@ std::string with_flags(const std::string& message, const CLI::App& sub, const Co
 }
 
 // "unknown subcommand 'x' (one of: run, ...)" when the first argument is a word that names
-// no subcommand; "" otherwise
+// no subcommand, "unknown option" when it is an option gymsim itself lacks; "" otherwise
 std::string unknown_subcommand(const CLI::App& app, int argc, char** argv) {
-  if (argc < 2 || argv[1][0] == '-') return "";
+  if (argc < 2) return "";
+  if (argv[1][0] == '-') {
+    return "unknown option '" + std::string(argv[1]) +
+           "' before the subcommand (gymsim takes only --help and --version there)";
+  }
   std::string names;
   for (const CLI::App* sub : app.get_subcommands({})) {
     if (sub->get_name() == argv[1]) return "";
