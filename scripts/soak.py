@@ -4,7 +4,8 @@ two writers on one output and kill -9 at random moments, checking gymsim's promi
 
 - no crash: every job exits 0, 1, 2 or 3, never by a signal it did not get;
 - a failed job (exit 1 or 2) says why in exactly one stderr line beginning "gymsim: ";
-- a job that fails or is killed leaves its output as it was before, byte for byte;
+- a job refused or failed (exit 1 or 2) leaves no output behind (one that diverged, exit 3,
+  publishes its files, saying so);
 - a job that succeeds leaves a whole output: every CSV row as long as its header, JSON that
   parses, no NaN or infinity in any output;
 - when everything has ended, no temporary (*.partial) is left, but those of killed writers;
@@ -15,6 +16,8 @@ Prints one line per finding and a summary line; exits 1 if anything broke a prom
 """
 import argparse
 import concurrent.futures
+import csv
+import io
 import json
 import os
 import random
@@ -131,7 +134,7 @@ def problem_in(name, data):
         except ValueError:
             return f"{name} is not JSON of finite numbers"
     elif name.endswith(".csv"):
-        rows = [line.split(",") for line in text.splitlines()]
+        rows = list(csv.reader(io.StringIO(text)))
         if not rows or any(len(r) != len(rows[0]) for r in rows):
             return f"{name} has a row of the wrong length"
         if any(c.strip().lower() in NON_FINITE for r in rows for c in r):
@@ -198,7 +201,7 @@ class Soak:
 
     def check(self, argv, code, err, own, target, killed):
         line = " ".join(argv)
-        if code != 0 and own and os.path.exists(own):
+        if code in (1, 2) and own and os.path.exists(own):
             self.found(f"exit {code} left {own}: {line}")
         if code == -signal.SIGKILL and killed:
             self.count("killed")
@@ -225,7 +228,7 @@ class Soak:
         free = scenario("free-grm1-case1")
         good = {"run": ["run", free, "--duration", "0.2", "--out"],
                 "render": ["render", free, "--duration", "0.1", "--size", "160x120", "-o"],
-                "stick": ["stick", free, "--duration", "1", "--size", "160x120", "-o"],
+                "stick": ["stick", free, "--duration", "3", "--size", "160x120", "-o"],
                 "sweep": ["sweep", free, "--duration", "0.1", "--vary", "initial.qvel.0=7:8:2",
                           "-o"],
                 "lyapunov": ["lyapunov", model("gymnast-grm1.xml"), STATE, "--duration", "0.5",

@@ -104,7 +104,10 @@ TEST_F(BadInputCli, Parameters) {
       {"run " + kFree + " --set run.duration=nan" + kRun, 1,
        "parameter run.duration: not a finite number: 'nan'", "o"},
       {"run " + kFree + " --set run.duration=1e308" + kRun, 1,
-       "parameter run.duration = 1e+308 is outside [0, 10000000]", "o"},
+       "parameter run.duration = 1e+308 is outside [0, 1e+07]", "o"},
+      // a start MuJoCo would call diverged (beyond mjMAXVAL)
+      {"run " + kFree + " --set initial.qvel=-1e308,0,0" + kRun, 1,
+       "parameter initial.qvel.0 = -1e+308 is outside [-1e+10, 1e+10]", "o"},
       {"render " + kFree + " --set initial.qvel.0=inf -o {dir}/v.mp4", 1,
        "parameter initial.qvel.0: not a finite number: 'inf'", "v.mp4"},
       {"stick " + kFree + " --set initial.qpos.0=nan -o {dir}/p.png", 1,

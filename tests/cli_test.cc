@@ -132,8 +132,11 @@ TEST_F(Cli, SweepAndLyapunovDrawTheirFigures) {
 
 TEST_F(Cli, DivergedRunSaysSoInTheSummary) {
   const fs::path out = dir_ / "run";
-  const Result r = gymsim("run " + model_path("scenarios/free-grm1-case1.xml") +
-                          " --duration 1 --set initial.qvel=1e12,0,0 --out " + out.string());
+  // a torque of 1e8 N m at t = 0 (docs/composite.md, singular points)
+  const Result r = gymsim("run " + model_path("scenarios/composite-acrobot-singular.xml") +
+                          " --duration 1 --set composite.singular_tol=0 --set "
+                          "composite.on_singular=saturate --out " +
+                          out.string());
   EXPECT_EQ(r.code, 3);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "diverged");

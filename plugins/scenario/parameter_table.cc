@@ -126,8 +126,10 @@ const Bindings<ControllerKind>& controller_parameters() {
   return b;
 }
 
-// initial.qpos, initial.qvel: the keyframe `initial` of the scenario (scenario/scenario.cc)
+// initial.qpos, initial.qvel: the keyframe `initial` of the scenario (scenario/scenario.cc),
+// within the 1e10 beyond which MuJoCo calls a state diverged (mjMAXVAL)
 std::vector<ParameterSpec> initial_state_parameters() {
+  constexpr double kMaxState = 1e10;
   return {
       {"initial.qpos",
        Kind::vector,
@@ -136,8 +138,8 @@ std::vector<ParameterSpec> initial_state_parameters() {
        {},
        "",
        0,
-       -kInf,
-       kInf,
+       -kMaxState,
+       kMaxState,
        false,
        {}},
       {"initial.qvel",
@@ -147,8 +149,8 @@ std::vector<ParameterSpec> initial_state_parameters() {
        {},
        "",
        0,
-       -kInf,
-       kInf,
+       -kMaxState,
+       kMaxState,
        false,
        {}},
   };

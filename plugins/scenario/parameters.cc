@@ -27,14 +27,17 @@ void Parameters::check(const ParameterSpec& spec, const std::vector<double>& v,
     throw std::invalid_argument(
         fmt::format("parameter {} needs {} value(s), got {}", label, want, v.size()));
   }
-  for (double x : v) check_value(spec, x, label);
+  // a vector's value is named by its component: initial.qvel.0
+  const bool vector = spec.kind != ParameterSpec::Kind::number && v.size() > 1;
+  for (size_t i = 0; i < v.size(); ++i)
+    check_value(spec, v[i], vector ? label + "." + std::to_string(i) : label);
 }
 
 void Parameters::check_value(const ParameterSpec& spec, double x, const std::string& label) const {
   if (!std::isfinite(x)) throw std::invalid_argument("parameter " + label + " must be finite");
   if (x < spec.lo || x > spec.hi) {
     throw std::invalid_argument(
-        fmt::format("parameter {} = {} is outside [{}, {}]", label, x, spec.lo, spec.hi));
+        fmt::format("parameter {} = {:g} is outside [{:g}, {:g}]", label, x, spec.lo, spec.hi));
   }
   if (spec.integer && x != std::round(x)) {
     throw std::invalid_argument(fmt::format("parameter {} = {} must be a whole number", label, x));
