@@ -10,6 +10,7 @@ add_library(gymsim_controllers STATIC
   ddfc_law.cc
   lqr.cc
   pole_placement.cc
+  slicot_lock.cc
 )
 target_include_directories(gymsim_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gymsim_controllers

@@ -13,6 +13,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "controllers/slicot_lock.h"
+
 // SLICOT SB01BD (Fortran 77): all arguments by reference, hidden CHARACTER lengths last.
 extern "C" void sb01bd_(const char* dico, const int* n, const int* m, const int* np,
                         const double* alpha, double* a, const int* lda, double* b, const int* ldb,
@@ -200,9 +202,8 @@ Sb01bdResult call_sb01bd(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   // Minimum max(1, 5m, 5n, 2n + 4m); more lets DGEES block.
   const int ldwork = std::max({1, 5 * mi, 5 * ni, 2 * ni + 4 * mi}) + 64 * ni;
   Eigen::VectorXd dwork(ldwork);
-  // SLICOT 5.0 / reference LAPACK make no reentrancy promise (SAVEd locals): one call at a time.
-  static std::mutex slicot_mutex;
-  const std::lock_guard<std::mutex> lock(slicot_mutex);
+  // SLICOT makes no reentrancy promise: one call at a time (controllers/slicot_lock.h).
+  const std::lock_guard<std::mutex> lock(slicot_mutex());
   sb01bd_(&dico, &ni, &mi, &np, &alpha, r.a.data(), &ni, b.data(), &ni, r.wr.data(), r.wi.data(),
           &r.nfp, &r.nap, &r.nup, r.f.data(), &mi, z.data(), &ni, &tol, dwork.data(), &ldwork,
           &r.iwarn, &r.info, 1);
