@@ -1,6 +1,6 @@
 # Control mathematics on Eigen only: no MuJoCo header may be included here.
-# Pole placement goes through SLICOT SB01BD (Fortran; Debian libslicot-dev), which needs
-# LAPACK and BLAS at link time.
+# Pole placement goes through SLICOT SB01BD and the discrete Riccati equation through SB02OD
+# (Fortran; Debian libslicot-dev), which need LAPACK and BLAS at link time.
 find_library(SLICOT_LIBRARY slicot REQUIRED)
 find_package(LAPACK REQUIRED)
 
