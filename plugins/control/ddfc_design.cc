@@ -113,8 +113,9 @@ void lqr_gains(DdfcDesign& d) {
   const LqrResult lqr = discrete_lqr(d.A, d.B, s.lqr_q * Eigen::MatrixXd::Identity(dim, dim),
                                      s.lqr_r * Eigen::MatrixXd::Identity(d.B.cols(), d.B.cols()));
   d.K = lqr.K;
-  d.notes.push_back(fmt::format("gains by discrete LQR, Q = {} I, R = {} I: spectral radius {:.4f}",
-                                s.lqr_q, s.lqr_r, lqr.spectral_radius));
+  d.notes.push_back(fmt::format(
+      "gains by discrete LQR (SLICOT SB02OD), Q = {} I, R = {} I: spectral radius {:.4f}", s.lqr_q,
+      s.lqr_r, lqr.spectral_radius));
 }
 
 // the first design-size poles of ddfc.poles, placed
