@@ -30,6 +30,7 @@ gymsim_plugin(base "Eigen3::Eigen;nlohmann_json::nlohmann_json;fmt::fmt;Threads:
 )
 gymsim_plugin(mujoco "gymsim_base;mujoco::mujoco"
   mujoco/actuation.cc
+  mujoco/body_inertia.cc
   mujoco/chain.cc
   mujoco/control_binding.cc
   mujoco/model_builder.cc
