@@ -61,6 +61,7 @@ gymsim_plugin(control "gymsim_analysis;gymsim_controllers"
 )
 gymsim_plugin(scenario gymsim_control
   scenario/controller_factory.cc
+  scenario/model_parameters.cc
   scenario/parameter_table.cc
   scenario/parameters.cc
   scenario/scenario.cc

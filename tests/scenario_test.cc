@@ -54,13 +54,17 @@ TEST(Scenario, ARobotWithoutKeyframeStartsAtItsReferencePose) {
   EXPECT_EQ(s.chain.convention, Convention::chain);
 }
 
-// docs/parameters.md lists every parameter of the table, so the reference cannot fall behind
+// docs/parameters.md lists every parameter of the table, so the reference cannot fall behind;
+// a pattern (model.<body>.mass) is listed as the table writes it
 TEST(Scenario, EveryParameterIsDocumented) {
   std::ifstream f(std::string(GYMSIM_MODELS_DIR) + "/../docs/parameters.md");
   ASSERT_TRUE(f) << "docs/parameters.md is missing";
   std::stringstream text;
   text << f.rdbuf();
   for (const ParameterSpec& spec : parameter_specs()) {
+    EXPECT_NE(text.str().find("| `" + spec.name + "` |"), std::string::npos) << spec.name;
+  }
+  for (const ParameterSpec& spec : parameter_patterns()) {
     EXPECT_NE(text.str().find("| `" + spec.name + "` |"), std::string::npos) << spec.name;
   }
 }

@@ -156,6 +156,23 @@ std::vector<ParameterSpec> initial_state_parameters() {
   };
 }
 
+// model.<body>.*: a body's inertial numbers, set on the model as loaded before anything else
+// (scenario/model_parameters.h), each defaulting to the model's own value; the checks that a
+// moving body's numbers must pass are made there, with the model
+std::vector<ParameterSpec> model_patterns() {
+  const auto pattern = [](const char* name, Kind kind, const char* units, int length,
+                          const char* doc) {
+    return ParameterSpec{name, kind, units, doc, {}, "", length, -kInf, kInf, false, {}};
+  };
+  return {
+      pattern("model.<body>.mass", Kind::number, "kg", 1, "mass of the body (positive)"),
+      pattern("model.<body>.com", Kind::vector, "m", 3, "centre of mass in the body frame"),
+      pattern("model.<body>.inertia", Kind::vector, "kg m^2", 3,
+              "principal moments of inertia about the centre of mass, on the model's principal "
+              "axes (positive, I1 + I2 >= I3 in every order)"),
+  };
+}
+
 // clang-format off
 const Bindings<Section>& section_parameters() {
   static const Bindings<Section> b = {
@@ -238,6 +255,11 @@ const std::vector<ParameterSpec>& parameter_specs() {
     return s;
   }();
   return specs;
+}
+
+const std::vector<ParameterSpec>& parameter_patterns() {
+  static const std::vector<ParameterSpec> patterns = model_patterns();
+  return patterns;
 }
 
 ControllerKind read_controller_kind(const Parameters& p) {

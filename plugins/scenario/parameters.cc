@@ -1,20 +1,68 @@
 #include "plugins/scenario/parameters.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "plugins/base/text.h"
 
 namespace gymsim {
+namespace {
+
+const std::string kBody = "<body>";
+
+// "group.name.i": `base` "group.name" and `index` "i"; false for a name of another form
+bool split_component(const std::string& name, std::string& base, std::string& index) {
+  const auto dot = name.find_last_of('.');
+  if (dot == std::string::npos || dot + 1 >= name.size() ||
+      name.find_first_not_of("0123456789", dot + 1) != std::string::npos)
+    return false;
+  base = name.substr(0, dot);
+  index = name.substr(dot + 1);
+  return true;
+}
+
+}  // namespace
+
+std::string pattern_body(const ParameterSpec& pattern, const std::string& name) {
+  const auto at = pattern.name.find(kBody);
+  if (at == std::string::npos) return "";
+  const std::string prefix = pattern.name.substr(0, at);
+  const std::string suffix = pattern.name.substr(at + kBody.size());
+  if (name.size() <= prefix.size() + suffix.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+    return "";
+  return name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+}
 
 const ParameterSpec& parameter_spec(const std::string& name) {
   for (const ParameterSpec& s : parameter_specs()) {
     if (s.name == name) return s;
   }
+  for (const ParameterSpec& s : parameter_patterns()) {
+    if (!pattern_body(s, name).empty()) return s;
+  }
   std::string known;
   for (const ParameterSpec& s : parameter_specs()) known += (known.empty() ? "" : ", ") + s.name;
+  for (const ParameterSpec& s : parameter_patterns()) known += ", " + s.name;
   throw std::invalid_argument("unknown parameter '" + name + "' (known: " + known + ")");
+}
+
+const ParameterSpec& Parameters::spec(const std::string& name) const {
+  const ParameterSpec& s = parameter_spec(name);
+  const std::string body = pattern_body(s, name);
+  if (body.empty() || pattern_defaults_.count(name)) return s;
+  const std::string bodies = fmt::format("bodies: {}", fmt::join(bodies_, ", "));
+  if (body == world_) {
+    throw std::invalid_argument(
+        fmt::format("parameter {}: '{}' is the world body, fixed in space; name a moving body ({})",
+                    name, body, bodies));
+  }
+  throw std::invalid_argument(
+      fmt::format("parameter {}: no body named '{}' ({})", name, body, bodies));
 }
 
 void Parameters::check(const ParameterSpec& spec, const std::vector<double>& v,
@@ -45,14 +93,19 @@ void Parameters::check_value(const ParameterSpec& spec, double x, const std::str
 }
 
 void Parameters::set(const std::string& name, const std::string& value) {
-  // "group.name.i": one component of a vector
-  const auto dot = name.find_last_of('.');
-  if (dot != std::string::npos && dot + 1 < name.size() &&
-      name.find_first_not_of("0123456789", dot + 1) == std::string::npos) {
-    set_component(name.substr(0, dot), name.substr(dot + 1), value);
+  std::string base, index;
+  if (split_component(name, base, index)) {
+    spec(base);  // an unknown name before a bad value
+    double x = 0;
+    try {
+      x = parse_number(value);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("parameter " + name + ": " + e.what());
+    }
+    set_component(base, index, x);
     return;
   }
-  const ParameterSpec& spec = parameter_spec(name);
+  const ParameterSpec& spec = this->spec(name);
   if (spec.kind == ParameterSpec::Kind::text) {
     const std::string t = trim(value);
     if (!spec.choices.empty() &&
@@ -73,30 +126,32 @@ void Parameters::set(const std::string& name, const std::string& value) {
   set_vector(name, v);
 }
 
-void Parameters::set_component(const std::string& base, const std::string& index,
-                               const std::string& value) {
+void Parameters::set_component(const std::string& base, const std::string& index, double value) {
   const std::string name = base + "." + index;
-  const ParameterSpec& spec = parameter_spec(base);
+  const ParameterSpec& spec = this->spec(base);
   if (spec.kind != ParameterSpec::Kind::vector)
     throw std::invalid_argument("parameter " + base + " is not a vector");
-  if (!numbers_.count(base))
+  const auto set = numbers_.find(base);
+  const auto given = pattern_defaults_.find(base);
+  if (set == numbers_.end() && given == pattern_defaults_.end())
     throw std::invalid_argument("parameter " + base + " has no value to change a component of");
-  std::vector<double> v = numbers_.at(base);
+  std::vector<double> v = set != numbers_.end() ? set->second : given->second;
   const size_t i = index.size() > 9 ? v.size() : std::stoul(index);
   if (i >= v.size())
     throw std::invalid_argument(
         fmt::format("{}: component {} is out of range (size {})", base, index, v.size()));
-  try {
-    v[i] = parse_number(value);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("parameter " + name + ": " + e.what());
-  }
+  v[i] = value;
   check_value(spec, v[i], name);  // the component, named as given
   numbers_[base] = v;
 }
 
 void Parameters::set_vector(const std::string& name, const std::vector<double>& value) {
-  const ParameterSpec& spec = parameter_spec(name);
+  std::string base, index;
+  if (value.size() == 1 && split_component(name, base, index)) {
+    set_component(base, index, value[0]);  // a <numeric> entry "group.name.i"
+    return;
+  }
+  const ParameterSpec& spec = this->spec(name);
   if (spec.kind == ParameterSpec::Kind::text)
     throw std::invalid_argument("parameter " + name + " is text");
   check(spec, value, name);
@@ -108,14 +163,23 @@ void Parameters::set_length(const std::string& name, int length) {
   if (numbers_.count(name)) check(parameter_spec(name), numbers_.at(name), name);
 }
 
+void Parameters::set_bodies(const std::string& world, const std::vector<std::string>& bodies,
+                            std::map<std::string, std::vector<double>> defaults) {
+  world_ = world;
+  bodies_ = bodies;
+  pattern_defaults_ = std::move(defaults);
+}
+
 bool Parameters::is_set(const std::string& name) const {
   return numbers_.count(name) || texts_.count(name);
 }
 
 const std::vector<double>& Parameters::vector(const std::string& name) const {
-  const ParameterSpec& spec = parameter_spec(name);
+  const ParameterSpec& spec = this->spec(name);
   auto it = numbers_.find(name);
   if (it != numbers_.end()) return it->second;
+  auto given = pattern_defaults_.find(name);
+  if (given != pattern_defaults_.end()) return given->second;
   if (spec.default_value.empty())
     throw std::invalid_argument("parameter " + name + " has no value");
   return spec.default_value;
@@ -129,7 +193,15 @@ int Parameters::integer(const std::string& name) const {
 
 const std::string& Parameters::text(const std::string& name) const {
   auto it = texts_.find(name);
-  return it != texts_.end() ? it->second : parameter_spec(name).default_text;
+  return it != texts_.end() ? it->second : spec(name).default_text;
+}
+
+std::map<std::string, std::vector<double>> Parameters::pattern_values() const {
+  std::map<std::string, std::vector<double>> values;
+  for (const auto& [name, v] : numbers_) {
+    if (pattern_defaults_.count(name)) values[name] = v;
+  }
+  return values;
 }
 
 nlohmann::json Parameters::effective() const {
@@ -144,6 +216,13 @@ nlohmann::json Parameters::effective() const {
       } else {
         j[s.name] = v;
       }
+    }
+  }
+  for (const auto& [name, v] : pattern_values()) {
+    if (parameter_spec(name).kind == ParameterSpec::Kind::number) {
+      j[name] = v[0];
+    } else {
+      j[name] = v;
     }
   }
   return j;

@@ -5,6 +5,10 @@
 //
 // An unknown name, a value of the wrong length, out of range or not finite is an error
 // (std::invalid_argument) before any simulation starts.
+//
+// Besides the fixed names, a pattern names one parameter per body of the model:
+// `model.<body>.mass` names model.link2.mass (scenario/model_parameters.h). Its default is the
+// model's own value, and a body the model does not have is an error naming the parameter.
 #pragma once
 
 #include <limits>
@@ -31,9 +35,14 @@ struct ParameterSpec {
   std::vector<std::string> choices;  // text: the allowed values
 };
 
-// Every parameter gymsim knows, in one table (scenario/parameter_table.cc).
+// Every parameter gymsim knows, in one table (scenario/parameter_table.cc): the fixed names and
+// the patterns, whose name holds `<body>` where a body's name goes.
 const std::vector<ParameterSpec>& parameter_specs();
-const ParameterSpec& parameter_spec(const std::string& name);  // throws on an unknown name
+const std::vector<ParameterSpec>& parameter_patterns();
+// the spec of a fixed name or the pattern a name has the form of; throws on an unknown name
+const ParameterSpec& parameter_spec(const std::string& name);
+// the body a name of the form of `pattern` names (model.link2.mass: link2), "" for another form
+std::string pattern_body(const ParameterSpec& pattern, const std::string& name);
 
 class Parameters {
  public:
@@ -42,14 +51,21 @@ class Parameters {
   void set(const std::string& name, const std::string& value);
   void set_vector(const std::string& name, const std::vector<double>& value);
   void set_length(const std::string& name, int length);  // for length-0 specs
+  // The bodies a pattern's `<body>` may be (every body but the world, named `world`) and each
+  // pattern parameter's value in the model as loaded, its default, by name.
+  void set_bodies(const std::string& world, const std::vector<std::string>& bodies,
+                  std::map<std::string, std::vector<double>> defaults);
 
   bool is_set(const std::string& name) const;
   double number(const std::string& name) const;  // value, else default; throws if neither
   int integer(const std::string& name) const;
   const std::vector<double>& vector(const std::string& name) const;
   const std::string& text(const std::string& name) const;
+  // the pattern parameters (model.<body>.*) that are set, by name
+  std::map<std::string, std::vector<double>> pattern_values() const;
 
-  // every set value and every default, for the summary's "settings"
+  // every set value and every default of the fixed names, and the pattern parameters that are
+  // set, for the summary's "settings"
   nlohmann::json effective() const;
 
  private:
@@ -57,10 +73,15 @@ class Parameters {
   void check(const ParameterSpec& spec, const std::vector<double>& v,
              const std::string& label) const;
   void check_value(const ParameterSpec& spec, double x, const std::string& label) const;
-  void set_component(const std::string& base, const std::string& index, const std::string& value);
+  // parameter_spec, and for a pattern name the check that its body is one of bodies_
+  const ParameterSpec& spec(const std::string& name) const;
+  void set_component(const std::string& base, const std::string& index, double value);
   std::map<std::string, std::vector<double>> numbers_;
   std::map<std::string, std::string> texts_;
   std::map<std::string, int> lengths_;
+  std::string world_;
+  std::vector<std::string> bodies_;
+  std::map<std::string, std::vector<double>> pattern_defaults_;
 };
 
 }  // namespace gymsim

@@ -3,8 +3,12 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include "plugins/analysis/linearize.h"
+
 #include "plugins/base/field_error.h"
+#include "plugins/scenario/model_parameters.h"
 #include "plugins/scenario/parameter_table.h"
 
 namespace gymsim {
@@ -43,6 +47,26 @@ void read_custom(const mjModel* m, Parameters& p, const std::string& path) {
   }
 }
 
+ChainInfo chain_of(const mjModel* m, const std::string& what) {
+  try {
+    return inspect_chain(m);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(what + ": " + e.what());
+  }
+}
+
+// the model as loaded with the model.* values of the parameters, when they changed
+void apply_model_parameters(Scenario& s) {
+  std::map<std::string, std::vector<double>> values = s.params.pattern_values();
+  if (values == s.model_values) return;
+  ModelPtr m = model_with_parameters(s.loaded.get(), s.params);
+  std::vector<std::string> set;
+  for (const auto& [name, v] : values) set.push_back(fmt::format("{}={}", name, fmt::join(v, ",")));
+  s.chain = chain_of(m.get(), fmt::format("{} with {}", s.path, fmt::join(set, ", ")));
+  s.model = std::move(m);
+  s.model_values = std::move(values);
+}
+
 }  // namespace
 
 Eigen::VectorXd Scenario::initial_qpos() const {
@@ -74,11 +98,9 @@ Scenario load_robot(const std::string& path) {
   s.path = path;
   s.name = std::filesystem::path(path).stem().string();
   s.model = load_model(path);
-  try {
-    s.chain = inspect_chain(s.model.get());
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(path + ": " + e.what());
-  }
+  s.chain = chain_of(s.model.get(), path);
+  s.loaded = std::shared_ptr<const mjModel>(copy_model(s.model.get()).release(), ModelDeleter{});
+  register_model_parameters(s.model.get(), s.params);
   read_keyframe(s.model.get(), s.params);
   s.params.set_length("ddfc.orbit_guess", s.chain.n - 1);
   return s;
@@ -98,7 +120,8 @@ void apply_overrides(Scenario& s, const std::vector<std::string>& overrides) {
       throw FieldError("overrides", "expects name=value, got '" + o + "'");
     s.params.set(o.substr(0, eq), o.substr(eq + 1));
   }
-  s.section();  // validates the section parameters against the model
+  apply_model_parameters(s);  // first: the section's default comes from the chain
+  s.section();                // validates the section parameters against the model
   // a pulse length given is checked against the model's timestep now, not at the design
   if (s.params.is_set("ddfc.tau")) {
     try {
@@ -116,6 +139,8 @@ Scenario Scenario::copy() const {
   s.model = copy_model(model.get());
   s.chain = chain;
   s.params = params;
+  s.loaded = loaded;
+  s.model_values = model_values;
   return s;
 }
 

@@ -1,9 +1,15 @@
 // A scenario: an MJCF file that <include>s a robot, adds the keyframe named `initial` (the
 // initial state) and <custom> parameters (<numeric>/<text> entries named as in
 // scenario/parameter_table.cc). An override "name=value" replaces any of them.
+//
+// The model.<body>.* parameters (scenario/model_parameters.h) change the model itself: `model`
+// is the model as loaded with them set (a fresh copy whenever they change), and `chain` is
+// inspected on it.
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,9 +25,11 @@ namespace gymsim {
 struct Scenario {
   std::string path;
   std::string name;  // the file's stem
-  ModelPtr model;
+  ModelPtr model;    // the model run: as loaded, with the model.* values of `params`
   ChainInfo chain;
-  Parameters params;  // custom entries, then overrides; checked
+  Parameters params;                      // custom entries, then overrides; checked
+  std::shared_ptr<const mjModel> loaded;  // the model as its file has it
+  std::map<std::string, std::vector<double>> model_values;  // the model.* values `model` has
 
   Eigen::VectorXd initial_qpos() const;
   Eigen::VectorXd initial_qvel() const;
