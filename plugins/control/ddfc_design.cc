@@ -200,6 +200,7 @@ nlohmann::json DdfcDesign::to_json() const {
   j["mu"] = settings.mu;
   j["epsilon"] = settings.epsilon;
   j["tau"] = settings.tau;
+  j["design_model"] = model.empty() ? "plant" : model;
   j["orbit"] = {
       {"x0", vector_json(orbit.x0)}, {"period", orbit.period}, {"residual", orbit.residual}};
   j["coordinates"] = lin.coords.names();

@@ -51,6 +51,9 @@ struct DdfcSettings {
   double orbit_qd1 = 0;            // orbit_qd1 = 0: qd1 of the design orbit at the handstand
   std::optional<Eigen::VectorXd> orbit_guess;  // orbit_guess = none: shooting start, qd2..qdn
   bool force = false;                          // force = false: run a design whose A_c is not Schur
+  // design_model = "": the file of the model to design on, "" the plant (read by whoever loads
+  // models, scenario/controller_factory.cc; design_ddfc designs on the model it is given)
+  std::string design_model;
 };
 
 struct DdfcDesign {
@@ -68,6 +71,7 @@ struct DdfcDesign {
   double family_eigenvalue = 0;      // projected: the eigenvalue split off
   std::vector<std::string> notes;    // what was chosen and why
   Eigen::VectorXd u_lower, u_upper;  // the actuators' joint torque ranges [N m] (ChainInfo)
+  std::string model;                 // the file of the model designed on ("": the plant)
 
   nlohmann::json to_json() const;
 };

@@ -79,6 +79,17 @@ Binding<S> choice(const char* name, F field, std::vector<E> values, const char* 
           }};
 }
 
+// a free text (a file name) in a std::string field
+template <class S, class F>
+Binding<S> text(const char* name, F field, const char* doc) {
+  S defaults{};
+  ParameterSpec spec{name, Kind::text, "",   doc,   {}, field_of(field, defaults),
+                     1,    -kInf,      kInf, false, {}};
+  return {spec, [field, name = spec.name](const Parameters& p, S& s) {
+            field_of(field, s) = p.text(name);
+          }};
+}
+
 // a vector (an Eigen vector field, or std::optional of one); length 0: set by the model
 template <class S, class F>
 Binding<S> vector(const char* name, F field, const char* units, int length, const char* doc) {
@@ -214,6 +225,7 @@ const Bindings<DdfcSettings>& ddfc_parameters() {
       vector<S>("ddfc.orbit_guess", &S::orbit_guess, "rad/s", 0, "shooting start for qd2..qdn (default: grid search)"),
       number<S>("ddfc.u_max", &S::u_max, "N m", 0, kInf, "input limit per joint (0: none)"),
       whole<S>("ddfc.force", &S::force, 0, 1, "1: run a design whose closed loop is not Schur"),
+      text<S>("ddfc.design_model", &S::design_model, "file of the model the orbit, A, B and gains are designed on, relative to the scenario file (default: the plant, the scenario's own model with its model.* values)"),
   };
   return b;
 }
