@@ -34,6 +34,29 @@ TEST(DdfcDesignModel, TheDesignIsTheDesignModelsOwn) {
   EXPECT_EQ(carried["K"], nominal["K"]);
   EXPECT_NE(on_plant["K"], nominal["K"]);
   EXPECT_NE(on_plant["orbit"], nominal["orbit"]);
+  EXPECT_FALSE(nominal.contains("on_plant"));
+  // on the plant's own orbit at the design's qd1
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(carried["on_plant"]["orbit"]["x0"][i].get<double>(),
+                on_plant["orbit"]["x0"][i].get<double>(), 1e-9);
+  }
+}
+
+// What the nominal law does to the linearized plant at its symmetric orbit of qd1 = 7.483
+// (docs/ddfc.md): the torso 5 % heavier keeps a stable loop, the legs 5 % heavier do not.
+TEST(DdfcDesignModel, TheNominalLawOnAPlantIsAssessedAtThePlantsOrbit) {
+  const nlohmann::json torso = design_of(load_scenario(kCase1, {kTorso, kNominal}))["on_plant"];
+  const nlohmann::json legs =
+      design_of(load_scenario(kCase1, {"model.link3.mass=21.735", kNominal}))["on_plant"];
+  std::printf("nominal law: torso +5 %% radius %.4f, legs +5 %% radius %.4f\n",
+              torso["spectral_radius"].get<double>(), legs["spectral_radius"].get<double>());
+  EXPECT_TRUE(torso["schur"].get<bool>());
+  EXPECT_NEAR(torso["spectral_radius"].get<double>(), 0.809, 0.005);
+  EXPECT_FALSE(legs["schur"].get<bool>());
+  EXPECT_NEAR(legs["spectral_radius"].get<double>(), 1.186, 0.005);
+  // the plants' orbits at qd1 = 7.483 lie far from the nominal (-0.278, 4.383)
+  EXPECT_NEAR(legs["orbit"]["x0"][4].get<double>(), -1.889, 0.01);
+  EXPECT_NEAR(legs["orbit"]["x0"][5].get<double>(), 9.624, 0.01);
 }
 
 // Table 2 case I's start, the torso 5 % heavier than the design's: converges

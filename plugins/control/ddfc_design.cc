@@ -49,7 +49,7 @@ void finish_spectrum(DdfcDesign& d) {
   d.spectrum = ddfc_spectrum(d.A, d.B, d.compensator);
   d.spectral_radius = d.spectrum.cwiseAbs().maxCoeff();
   d.schur = d.spectral_radius < 1;
-  d.spectrum_section = ddfc_spectrum(d.lin.A, d.lin.B, lifted(d.compensator, d.projection));
+  d.spectrum_section = spectrum_on(d, d.lin.A, d.lin.B);
 }
 
 void design_paper(DdfcDesign& d) {
@@ -211,7 +211,52 @@ nlohmann::json DdfcDesign::to_json() const {
   j["spectral_radius"] = spectral_radius;
   j["schur"] = schur;
   j["notes"] = notes;
+  if (!on_plant.is_null()) j["on_plant"] = on_plant;
   return j;
+}
+
+Eigen::VectorXcd spectrum_on(const DdfcDesign& d, const Eigen::MatrixXd& A,
+                             const Eigen::MatrixXd& B) {
+  return ddfc_spectrum(A, B, lifted(d.compensator, d.projection));
+}
+
+void assess_on_plant(DdfcDesign& d, const mjModel* plant, const ChainInfo& chain,
+                     const Section& section) {
+  PeriodicOrbit orbit;
+  ShootOptions from_design;
+  from_design.guess = d.orbit.x0.tail(chain.n - 1);
+  try {
+    try {
+      orbit = find_symmetric_orbit(plant, chain, d.orbit.x0[chain.n], from_design);
+    } catch (const std::exception&) {
+      orbit = find_symmetric_orbit(plant, chain, d.orbit.x0[chain.n]);
+    }
+  } catch (const std::exception& e) {
+    d.on_plant = {
+        {"note", std::string("the plant has no symmetric orbit at the design's qd1: ") + e.what()}};
+    return;
+  }
+  LinearizeOptions lo;
+  lo.tau = d.settings.tau;
+  lo.full = d.settings.design == DdfcDesignKind::paper;
+  PoincareLinearization lin;
+  try {
+    lin = linearize_poincare_map(plant, section, orbit.x0, lo);
+  } catch (const std::exception& e) {
+    d.on_plant = {{"note", std::string("the plant's map cannot be linearized: ") + e.what()}};
+    return;
+  }
+  const Eigen::VectorXcd s = spectrum_on(d, lin.A, lin.B);
+  Eigen::Index family = 0;
+  (s.array() - 1.0).abs().minCoeff(&family);  // the plant's own family eigenvalue 1
+  double radius = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if (i != family) radius = std::max(radius, std::abs(s[i]));
+  }
+  d.on_plant = {{"orbit", {{"x0", vector_json(orbit.x0)}, {"period", orbit.period}}},
+                {"closed_loop_spectrum", spectrum_json(s)},
+                {"spectral_radius", radius},
+                {"schur", radius < 1}};
 }
 
 DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,

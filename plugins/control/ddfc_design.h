@@ -72,6 +72,7 @@ struct DdfcDesign {
   std::vector<std::string> notes;    // what was chosen and why
   Eigen::VectorXd u_lower, u_upper;  // the actuators' joint torque ranges [N m] (ChainInfo)
   std::string model;                 // the file of the model designed on ("": the plant)
+  nlohmann::json on_plant;           // assess_on_plant's findings (null: designed on the plant)
 
   nlohmann::json to_json() const;
 };
@@ -81,6 +82,19 @@ struct DdfcDesign {
 // with a one-line reason.
 DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,
                        const DdfcSettings& settings);
+
+// eig(A_c) of the law of `d` closing the loop on the Poincare map A, B of a model in the same
+// section coordinates (d.lin.A, d.lin.B: spectrum_section).
+Eigen::VectorXcd spectrum_on(const DdfcDesign& d, const Eigen::MatrixXd& A,
+                             const Eigen::MatrixXd& B);
+
+// The law of `d`, designed on another model, on `plant`: the plant's symmetric orbit at the
+// design orbit's qd1 (Newton from the design orbit's velocities, else the grid search), A and B
+// there with the design's tau, and spectrum_on them. Its largest modulus but the plant's family
+// eigenvalue 1 says whether the law stabilises the plant's orbit. Written into d.on_plant (orbit,
+// closed_loop_spectrum, spectral_radius, schur), or a note there when the plant has no such orbit.
+void assess_on_plant(DdfcDesign& d, const mjModel* plant, const ChainInfo& chain,
+                     const Section& section);
 
 // The gains a projected design is made with, and the capture radius of its law.
 struct DdfcGainChoice {

@@ -57,6 +57,7 @@ Controller make_ddfc(const Scenario& sc, const Notify& notify) {
     d.u_lower = sc.chain.u_lower;
     d.u_upper = sc.chain.u_upper;
     d.model = other->path;
+    assess_on_plant(d, sc.model.get(), sc.chain, sc.section());
   }
   return make_ddfc_controller(d);
 }
