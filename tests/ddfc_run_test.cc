@@ -168,6 +168,48 @@ TEST(DdfcRun, MuDoesNotChangeTheCorrectedLaw) {
   }
 }
 
+// the closed loop's own stop conditions, which the auto design's trials use
+TEST(DdfcRun, ARunStopsOnceCapturedOrEscaped) {
+  const Scenario plain = load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"));
+  ShootOptions shoot;
+  shoot.guess = testing::vec({-0.278, 4.383});
+  const PeriodicOrbit orbit = find_symmetric_orbit(plain.model.get(), plain.chain, 7.483, shoot);
+  Eigen::VectorXd x = orbit.x0;
+  x.tail(5).array() += 0.01;
+  RunSpec spec = plain.run_spec();
+  spec.qpos0 = x.head(3);
+  spec.qvel0 = x.tail(3);
+  spec.settings.duration = 100;
+  spec.settings.converge_tol = 1e-4;
+  spec.settings.stop_when_converged = true;
+  spec.settings.converge_sections = 5;
+  Controller controller = make_controller(plain);
+  InputLog log;
+  const RunResult r = run_controller(spec, controller, {&log});
+  // it ends at the fifth crossing in a row below the tolerance, and counts from the first
+  ASSERT_EQ(r.status, RunStatus::ok);
+  const size_t n = log.sections.size();
+  ASSERT_GT(n, 6u);
+  for (size_t k = n - 5; k < n; ++k) EXPECT_LT(log.sections[k].step_norm, 1e-4) << k;
+  EXPECT_GE(log.sections[n - 6].step_norm, 1e-4);
+  EXPECT_EQ(r.t_converged, log.sections[n - 5].t);
+  EXPECT_EQ(r.t_end, log.sections[n - 1].t);
+
+  // free motion from the scenario's start: the difference stays above 0.1 and the run escapes
+  RunSpec free = plain.run_spec();
+  free.settings.escape_norm = 0.1;
+  free.settings.escape_sections = 3;
+  InputLog free_log;
+  const RunResult e = run_closed_loop(free, ControlLaw{}, {&free_log});
+  EXPECT_EQ(e.status, RunStatus::escaped) << e.message;
+  const size_t m = free_log.sections.size();
+  ASSERT_GE(m, 4u);
+  for (size_t k = m - 3; k < m; ++k) EXPECT_GE(free_log.sections[k].step_norm, 0.1) << k;
+  EXPECT_LT(e.t_end, free.settings.duration);
+  std::printf("captured at %.2f s (stopped at %.2f s); escaped: %s\n", r.t_converged, r.t_end,
+              e.message.c_str());
+}
+
 TEST(DdfcRun, AutoDesignsForARobotThePaperNeverSaw) {
   // a heavier, longer gymnast made by genmodel, and nothing else given (its
   // symmetric giant swings exist at qd1 = 6 and 9 rad/s but not at 7.5 or 8)

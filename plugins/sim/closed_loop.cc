@@ -1,5 +1,8 @@
 #include "plugins/sim/closed_loop.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -44,7 +47,8 @@ class Loop {
   void watch_start();
   void watch_end(StepStatus status);
   void end_hold();
-  bool cross();  // true: the run ends (converged, when asked to stop there)
+  bool cross();  // true: the run ends (converged when asked to stop there, or escaped)
+  bool stop_at(const SectionRecord& rec);  // the settings' stop conditions at a crossing
   void log_sample(bool force);
   void finish();
 
@@ -53,11 +57,12 @@ class Loop {
   const Observers& observers_;
   Simulator sim_;
   RunResult r_;
-  Eigen::VectorXd u_;         // the input held now [N m]
-  double hold_until_ = kInf;  // the end of the section law's pulse [s]
-  Eigen::VectorXd previous_;  // the last section state (q, qd)
-  double next_log_ = 0;       // the next trajectory sample [s]
-  SettleClock converged_;     // step_norm below converge_tol since [s]
+  Eigen::VectorXd u_;          // the input held now [N m]
+  double hold_until_ = kInf;   // the end of the section law's pulse [s]
+  Eigen::VectorXd previous_;   // the last section state (q, qd)
+  double next_log_ = 0;        // the next trajectory sample [s]
+  SettleClock converged_;      // step_norm below converge_tol since [s]
+  int below_ = 0, above_ = 0;  // crossings in a row below converge_tol, at or above escape_norm
   MotionStep step_;
   StepCommand command_;
   double log_dt_;  // the trajectory's sample interval, a whole number of steps
@@ -197,7 +202,21 @@ bool Loop::cross() {
   r_.fixed_point = state;
   for (RunObserver* o : observers_) o->section(rec);
   log_sample(true);
-  return spec_.settings.stop_when_converged && r_.t_converged >= 0;
+  return stop_at(rec);
+}
+
+bool Loop::stop_at(const SectionRecord& rec) {
+  const ClosedLoopSettings& s = spec_.settings;
+  below_ = rec.step_norm < s.converge_tol ? below_ + 1 : 0;
+  above_ = rec.step_norm >= s.escape_norm ? above_ + 1 : 0;
+  if (above_ >= std::max(1, s.escape_sections)) {
+    r_.status = RunStatus::escaped;
+    r_.message =
+        fmt::format("step_norm at or above {:g} on {} crossings in a row (by t = {:.2f} s)",
+                    s.escape_norm, above_, rec.t);
+    return true;
+  }
+  return s.stop_when_converged && below_ >= std::max(1, s.converge_sections);
 }
 
 void Loop::log_sample(bool force) {

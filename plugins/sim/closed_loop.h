@@ -103,11 +103,19 @@ class RunObserver {
 
 using Observers = std::vector<RunObserver*>;
 
+// A run ends at `duration`, or earlier: when the state diverges, when a step law asks to stop,
+// when stop_when_converged and step_norm has stayed below converge_tol on converge_sections
+// crossings in a row (status ok), or when step_norm has stayed at or above escape_norm on
+// escape_sections crossings in a row (status escaped). The first crossing has no step_norm and
+// counts toward neither.
 struct ClosedLoopSettings {
   double duration = 10;        // duration = 10: simulated time [s]
   double log_dt = 0.005;       // log_dt = 0.005: trajectory sample interval (0: every step) [s]
   double converge_tol = 1e-6;  // converge_tol = 1e-6: step_norm below which a run converged
-  bool stop_when_converged = false;  // stop_when_converged = false: end at the first such crossing
+  bool stop_when_converged = false;  // stop_when_converged = false: end once converged (above)
+  int converge_sections = 1;         // converge_sections = 1: crossings in a row below the tol
+  double escape_norm = std::numeric_limits<double>::infinity();  // escape_norm = inf (never)
+  int escape_sections = 1;  // escape_sections = 1: crossings in a row at or above escape_norm
 };
 
 // A closed-loop run apart from its law: the plant, its section, the start, the settings.

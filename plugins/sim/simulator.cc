@@ -36,6 +36,8 @@ const char* to_string(RunStatus status) {
       return "diverged";
     case RunStatus::stopped:
       return "stopped";
+    case RunStatus::escaped:
+      return "escaped";
   }
   return "?";
 }
