@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -210,6 +211,7 @@ nlohmann::json DdfcDesign::to_json() const {
   j["spectral_radius"] = spectral_radius;
   j["schur"] = schur;
   j["notes"] = notes;
+  j["design_seconds"] = design_seconds;
   return j;
 }
 
@@ -225,6 +227,7 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
   }
   require_smooth(m, "a DDFC design");
   check_input_limit(chain, s.u_max, "ddfc.u_max");
+  const auto start = std::chrono::steady_clock::now();
   DdfcDesign d;
   d.settings = s;
   d.u_lower = chain.u_lower;
@@ -236,6 +239,8 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
     design_projected(d);
   }
   finish_spectrum(d);
+  d.design_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return d;
 }
 

@@ -68,6 +68,7 @@ struct DdfcDesign {
   double family_eigenvalue = 0;      // projected: the eigenvalue split off
   std::vector<std::string> notes;    // what was chosen and why
   Eigen::VectorXd u_lower, u_upper;  // the actuators' joint torque ranges [N m] (ChainInfo)
+  double design_seconds = 0;         // wall time the design took, orbit and trials included [s]
 
   nlohmann::json to_json() const;
 };
