@@ -141,13 +141,15 @@ TEST_F(BadInput, TheSectionLevelIsAnAngle) {
   }
 }
 
-// a design that fails is one line, its candidates in it, whatever each tried
+// a design that fails is one line, its candidates in it, whatever each tried (a 1 s horizon
+// captures none; the run's own duration plays no part in the design)
 TEST_F(BadInput, AFailedAutoDesignIsOneLine) {
   const auto out = dir_ / "run";
-  expect_one_line_error("run " + model_path("scenarios/ddfc-grm1-case1.xml") +
-                            " --set ddfc.design=auto --duration 1 --out " + out.string(),
-                        "no candidate design converges (radial 0.8 eps 0.5: does not converge;",
-                        out);
+  expect_one_line_error(
+      "run " + model_path("scenarios/ddfc-grm1-case1.xml") +
+          " --set ddfc.design=auto --set ddfc.auto_horizon=1 --duration 1 --out " + out.string(),
+      "no candidate design converges (radial 0.8 eps 0.5: from 0.01 off not captured within 1 s",
+      out);
 }
 
 // no tolerance makes the composite law command a torque MuJoCo would call huge

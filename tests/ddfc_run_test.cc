@@ -5,11 +5,14 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
 #include "controllers/pole_placement.h"
 #include "plugins/analysis/periodic_orbit.h"
+#include "plugins/control/ddfc_auto_design.h"
 #include "plugins/control/ddfc_design.h"
 #include "plugins/mujoco/model_builder.h"
 #include "plugins/scenario/controller_factory.h"
@@ -208,6 +211,46 @@ TEST(DdfcRun, ARunStopsOnceCapturedOrEscaped) {
   EXPECT_LT(e.t_end, free.settings.duration);
   std::printf("captured at %.2f s (stopped at %.2f s); escaped: %s\n", r.t_converged, r.t_end,
               e.message.c_str());
+}
+
+// the choice is a function of the trials, never of the threads that ran them
+TEST(DdfcRun, AutoDesignIsTheSameOnAnyNumberOfThreads) {
+  const Scenario sc =
+      load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"), {"ddfc.design=auto"});
+  DdfcSettings s = read_ddfc(sc.params, sc.initial_qvel()[0]);
+  const DdfcTrial trial{sc.initial_qpos(), sc.initial_qvel()};
+  std::vector<DdfcDesign> designs;
+  for (int threads : {1, 2, 4}) {
+    s.auto_threads = threads;
+    designs.push_back(design_ddfc_auto(sc.model.get(), sc.chain, sc.section(), s, trial));
+    std::printf("%d threads: %.2f s, %s\n", threads, designs.back().design_seconds,
+                designs.back().notes[2].c_str());
+  }
+  const DdfcDesign& one = designs[0];
+  for (size_t i = 1; i < designs.size(); ++i) {
+    const DdfcDesign& d = designs[i];
+    ASSERT_EQ(d.K.rows(), one.K.rows());
+    ASSERT_EQ(d.K.cols(), one.K.cols());
+    EXPECT_EQ(0, std::memcmp(d.K.data(), one.K.data(), sizeof(double) * one.K.size()));
+    EXPECT_TRUE(d.compensator.Ahat == one.compensator.Ahat);
+    EXPECT_TRUE(d.compensator.Bhat == one.compensator.Bhat);
+    EXPECT_TRUE(d.compensator.Chat == one.compensator.Chat);
+    EXPECT_TRUE(d.compensator.Dhat == one.compensator.Dhat);
+    EXPECT_EQ(d.settings.epsilon, one.settings.epsilon);
+    EXPECT_EQ(to_string(d.settings.gains), std::string(to_string(one.settings.gains)));
+    EXPECT_EQ(d.notes, one.notes);  // every candidate's outcome, in order
+  }
+  // a run reused for a larger epsilon is the run that epsilon would have had, bit for bit
+  DdfcTrial every_run = trial;
+  every_run.reuse_runs = false;
+  s.auto_threads = 2;
+  const DdfcDesign all = design_ddfc_auto(sc.model.get(), sc.chain, sc.section(), s, every_run);
+  EXPECT_EQ(0, std::memcmp(all.K.data(), one.K.data(), sizeof(double) * one.K.size()));
+  ASSERT_EQ(all.notes.size(), one.notes.size());
+  const std::regex reused(R"( \(the run of eps [0-9.]+\))");
+  for (size_t i = 0; i < one.notes.size(); ++i)
+    EXPECT_EQ(all.notes[i], std::regex_replace(one.notes[i], reused, "")) << i;
+  std::printf("every run made: %.2f s\n", all.design_seconds);
 }
 
 TEST(DdfcRun, AutoDesignsForARobotThePaperNeverSaw) {

@@ -51,6 +51,8 @@ struct DdfcSettings {
   double orbit_qd1 = 0;            // orbit_qd1 = 0: qd1 of the design orbit at the handstand
   std::optional<Eigen::VectorXd> orbit_guess;  // orbit_guess = none: shooting start, qd2..qdn
   bool force = false;                          // force = false: run a design whose A_c is not Schur
+  double auto_horizon = 40;  // auto_horizon = 40: longest trial of an auto candidate [s]
+  int auto_threads = 0;      // auto_threads = 0: threads for the auto trials (0: one per core)
 };
 
 struct DdfcDesign {

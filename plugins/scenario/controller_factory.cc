@@ -12,7 +12,7 @@ Controller make_ddfc(const Scenario& sc, const Notify& notify) {
   const DdfcSettings s = read_ddfc(sc.params, sc.initial_qvel()[0]);
   const mjModel* m = sc.model.get();
   if (s.design == DdfcDesignKind::automatic) {
-    const DdfcTrial trial{sc.initial_qpos(), sc.initial_qvel(), sc.settings().duration};
+    const DdfcTrial trial{sc.initial_qpos(), sc.initial_qvel()};
     return make_ddfc_controller(design_ddfc_auto(m, sc.chain, sc.section(), s, trial, notify));
   }
   return make_ddfc_controller(design_ddfc(m, sc.chain, sc.section(), s));

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "plugins/sim/parallel.h"
+
 namespace gymsim {
 namespace {
 
@@ -197,6 +199,8 @@ const Bindings<DdfcSettings>& ddfc_parameters() {
       vector<S>("ddfc.orbit_guess", &S::orbit_guess, "rad/s", 0, "shooting start for qd2..qdn (default: grid search)"),
       number<S>("ddfc.u_max", &S::u_max, "N m", 0, kInf, "input limit per joint (0: none)"),
       whole<S>("ddfc.force", &S::force, 0, 1, "1: run a design whose closed loop is not Schur"),
+      number<S>("ddfc.auto_horizon", &S::auto_horizon, "s", 0, 1e7, "design auto: longest closed-loop trial of a candidate (trials stop earlier when captured or escaped)"),
+      whole<S>("ddfc.auto_threads", &S::auto_threads, 0, max_threads(), "design auto: threads running the candidates' trials (0: one per core)"),
   };
   return b;
 }
