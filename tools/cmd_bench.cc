@@ -1,6 +1,7 @@
 // gymsim bench: speed ratios measured in one run (not a test; numbers depend on the machine).
 //   steps per second: bare mj_step vs gymsim's loop free, with DDFC, with composite control
 //   linearize: 2 threads vs 1;  sweep: runs per second on 2 threads vs 1
+//   ddfc auto design: as it is vs sequential with trials as long as the run
 #include <fmt/format.h>
 
 #include <pthread.h>
@@ -16,7 +17,9 @@
 #include "plugins/analysis/periodic_orbit.h"
 #include "plugins/base/exit_status.h"
 #include "plugins/batch/sweep.h"
+#include "plugins/control/ddfc_auto_design.h"
 #include "plugins/scenario/controller_factory.h"
+#include "plugins/scenario/parameter_table.h"
 #include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/parallel.h"
 #include "tools/commands.h"
@@ -157,6 +160,35 @@ void bench_sweep(const std::string& models, nlohmann::json& j) {
   j["target_sweep"] = ">= 1.8";
 }
 
+// ddfc.design = auto on GRM-I case I as it is (ddfc.auto_horizon, a thread per core, trials
+// that stop when captured or escaped, runs shared across epsilon) against the way it was made
+// before, through the same code: one thread, trials as long as the run (run.duration), each
+// until step_norm < 1e-8 once, no escape, every run made
+void bench_auto_design(const std::string& models, nlohmann::json& j) {
+  std::fprintf(stderr, "bench: ddfc auto design (GRM-I case I), now and sequential full-horizon\n");
+  const Scenario sc =
+      load_scenario(models + "/scenarios/ddfc-grm1-case1.xml", {"ddfc.design=auto"});
+  const DdfcSettings now = read_ddfc(sc.params, sc.initial_qvel()[0]);
+  const DdfcTrial trial{sc.initial_qpos(), sc.initial_qvel()};
+  DdfcSettings before = now;
+  before.auto_horizon = sc.settings().duration;
+  before.auto_threads = 1;
+  DdfcTrial full = trial;
+  full.capture_tol = 1e-8;
+  full.capture_sections = 1;
+  full.escape_sections = 0;
+  full.reuse_runs = false;
+  const auto design = [&sc](const DdfcSettings& s, const DdfcTrial& t) {
+    design_ddfc_auto(sc.model.get(), sc.chain, sc.section(), s, t);
+  };
+  // two rounds: the old way takes tens of seconds
+  const std::vector<double> t =
+      best_interleaved(2, {[&] { design(now, trial); }, [&] { design(before, full); }});
+  j["auto_design_seconds"] = {{"now", t[0]}, {"sequential_full_horizon", t[1]}};
+  j["ratio_auto_design_to_sequential_full_horizon"] = t[0] / t[1];
+  j["target_auto_design_seconds"] = "<= 3";
+}
+
 }  // namespace
 
 Command add_bench(CLI::App& app) {
@@ -170,6 +202,7 @@ Command add_bench(CLI::App& app) {
     bench_loops(models, *duration, j);
     bench_linearize(models, j);
     bench_sweep(models, j);
+    bench_auto_design(models, j);
     j["cores"] = resolve_threads(0);
     std::cout << j.dump(2) << std::endl;
     return kExitOk;
