@@ -25,6 +25,13 @@
 // the choice is the same, bit for bit, on any number of threads. notify gets one line per
 // candidate as it finishes (from the thread that ran it, one at a time); the notes list them
 // all in candidate order.
+//
+// Why these numbers (measured, docs/ddfc.md): in 96 runs of 200 s (every candidate, both
+// starts, the three shipped cases and a genmodel robot) each of the 77 captured at 1e-4 stayed
+// below it and went on to 1e-8; a trial captured from 0.01 off never missed more than one
+// crossing; the winners are captured by 24-31 s, hence the 40 s default horizon. GRM-I case I
+// took 29 s to design on one thread with trials as long as its 200 s run, and takes about 2 s
+// now (2 cores shared with other jobs; a genmodel robot 21 s before, 1.2-2.4 s now).
 #pragma once
 
 #include <mujoco/mujoco.h>
