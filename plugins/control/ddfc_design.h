@@ -54,6 +54,8 @@ struct DdfcSettings {
   // design_model = "": the file of the model to design on, "" the plant (read by whoever loads
   // models, scenario/controller_factory.cc; design_ddfc designs on the model it is given)
   std::string design_model;
+  double auto_horizon = 40;  // auto_horizon = 40: longest trial of an auto candidate [s]
+  int auto_threads = 0;      // auto_threads = 0: threads for the auto trials (0: one per core)
 };
 
 struct DdfcDesign {
@@ -73,6 +75,7 @@ struct DdfcDesign {
   Eigen::VectorXd u_lower, u_upper;  // the actuators' joint torque ranges [N m] (ChainInfo)
   std::string model;                 // the file of the model designed on ("": the plant)
   nlohmann::json on_plant;           // assess_on_plant's findings (null: designed on the plant)
+  double design_seconds = 0;         // wall time the design took, orbit and trials included [s]
 
   nlohmann::json to_json() const;
 };

@@ -46,7 +46,7 @@ Controller make_ddfc(const Scenario& sc, const Notify& notify) {
   DdfcDesign d;
   if (s.design == DdfcDesignKind::automatic) {
     // the candidates are tried on the model designed on: a design knows only its model
-    const DdfcTrial trial{sc.initial_qpos(), sc.initial_qvel(), sc.settings().duration};
+    const DdfcTrial trial{sc.initial_qpos(), sc.initial_qvel()};
     d = design_ddfc_auto(m, on.chain, sc.section(), s, trial, notify);
   } else {
     d = design_ddfc(m, on.chain, sc.section(), s);

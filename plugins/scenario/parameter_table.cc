@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "plugins/sim/parallel.h"
+
 namespace gymsim {
 namespace {
 
@@ -226,6 +228,8 @@ const Bindings<DdfcSettings>& ddfc_parameters() {
       number<S>("ddfc.u_max", &S::u_max, "N m", 0, kInf, "input limit per joint (0: none)"),
       whole<S>("ddfc.force", &S::force, 0, 1, "1: run a design whose closed loop is not Schur"),
       text<S>("ddfc.design_model", &S::design_model, "file of the model the orbit, A, B and gains are designed on, relative to the scenario file (default: the plant, the scenario's own model with its model.* values)"),
+      number<S>("ddfc.auto_horizon", &S::auto_horizon, "s", 0, 1e7, "design auto: longest closed-loop trial of a candidate (trials stop earlier when captured or escaped)"),
+      whole<S>("ddfc.auto_threads", &S::auto_threads, 0, max_threads(), "design auto: threads running the candidates' trials (0: one per core)"),
   };
   return b;
 }
