@@ -6,16 +6,27 @@
 namespace gymsim {
 
 DdfcLaw::DdfcLaw(DdfcCompensator controller, Eigen::MatrixXd projection, double epsilon,
-                 double u_max)
+                 double u_max, std::optional<DdfcFastStage> fast)
     : c_(std::move(controller)),
       projection_(std::move(projection)),
       epsilon_(epsilon),
-      u_max_(u_max) {
+      u_max_(u_max),
+      fast_(std::move(fast)) {
   const Eigen::Index nh = c_.Ahat.rows(), m = c_.Chat.rows(), d = c_.Dhat.cols();
-  if (c_.Ahat.cols() != nh || c_.Bhat.rows() != nh || c_.Bhat.cols() != d || c_.Chat.cols() != nh ||
-      c_.Dhat.rows() != m) {
+  const auto fits = [&](const DdfcCompensator& c) {
+    return c.Ahat.rows() == nh && c.Ahat.cols() == nh && c.Bhat.rows() == nh &&
+           c.Bhat.cols() == d && c.Chat.rows() == m && c.Chat.cols() == nh && c.Dhat.rows() == m &&
+           c.Dhat.cols() == d;
+  };
+  if (!fits(c_) || (fast_ && !fits(fast_->controller)))
     throw std::invalid_argument("DdfcLaw: controller matrices have inconsistent sizes");
-  }
+  if (fast_ && fast_->projection.size() == 0) fast_->projection = projection_;
+  if (fast_ && (fast_->projection.rows() != d || fast_->projection.cols() != projection_.cols()))
+    throw std::invalid_argument("DdfcLaw: the fast stage's projection has the wrong size");
+  if (fast_ && !(fast_->below > 0 && fast_->below <= fast_->leave && std::isfinite(fast_->leave)))
+    throw std::invalid_argument("DdfcLaw: the fast stage needs 0 < below <= leave");
+  if (fast_ && fast_->controller.mu != c_.mu)
+    throw std::invalid_argument("DdfcLaw: both stages must have the same mu");
   if (projection_.rows() != d)
     throw std::invalid_argument("DdfcLaw: projection must have as many rows as y");
   if (!(epsilon_ > 0) || !std::isfinite(epsilon_))
@@ -37,16 +48,32 @@ DdfcLawOutput DdfcLaw::step(const Eigen::VectorXd& x, DdfcLawState& state) const
     state.xhat.setZero();
     return out;
   }
-  out.y = c_.mu * projection_ * (x - state.previous);  // eq. (24)
-  out.difference = (x - state.previous).norm();
+  const Eigen::VectorXd dx = x - state.previous;
+  out.difference = dx.norm();
   state.previous = x;
   if (!(out.difference < epsilon_)) {  // outside the capture region: off, and reset
+    out.y = c_.mu * projection_ * dx;
     state.xhat.setZero();
+    state.stage = 0;
     return out;
   }
+  if (fast_) {  // the schedule: fast once below `below`, until `leave`
+    state.stage = out.difference < (state.stage == 1 ? fast_->leave : fast_->below) ? 1 : 0;
+    // and only where its pulse fits within u_max: a clipped fast pulse is no longer the linear
+    // law it was designed as
+    if (state.stage == 1 && u_max_ > 0) {
+      const DdfcCompensator& f = fast_->controller;
+      const Eigen::VectorXd u = f.Chat * state.xhat + f.Dhat * (f.mu * fast_->projection * dx);
+      if (u.cwiseAbs().maxCoeff() > u_max_) state.stage = 0;
+    }
+  }
+  const bool fast = state.stage == 1;
+  const DdfcCompensator& c = fast ? fast_->controller : c_;
+  out.y = c.mu * (fast ? fast_->projection : projection_) * dx;  // eq. (24)
   out.active = true;
-  out.u = c_.Chat * state.xhat + c_.Dhat * out.y;
-  state.xhat = c_.Ahat * state.xhat + c_.Bhat * out.y;
+  out.stage = state.stage;
+  out.u = c.Chat * state.xhat + c.Dhat * out.y;
+  state.xhat = c.Ahat * state.xhat + c.Bhat * out.y;
   if (u_max_ > 0 && out.u.cwiseAbs().maxCoeff() > u_max_) {
     out.u = out.u.cwiseMax(-u_max_).cwiseMin(u_max_);
     out.saturated = true;

@@ -86,6 +86,56 @@ TEST(DdfcLaw, SaturatesEachInput) {
   EXPECT_DOUBLE_EQ(std::abs(o.u[0]), 0.5);
 }
 
+// The gain schedule: the fast compensator from below `below` until `leave`, the capture one
+// above, off (and reset) beyond epsilon; xhat carries over a change of stage.
+TEST(DdfcLaw, TheScheduleSwitchesStagesWithHysteresis) {
+  DdfcCompensator fast = small_controller();
+  fast.Dhat = Eigen::RowVector2d(30, 40);
+  const DdfcLaw law(small_controller(), Eigen::Matrix2d::Identity(), 1.0, 0,
+                    DdfcFastStage{fast, {}, 0.05, 0.2});
+  ASSERT_TRUE(law.scheduled());
+  DdfcLawState s = law.initial_state();
+  law.step(Eigen::Vector2d(0, 0), s);
+  DdfcLawOutput o = law.step(Eigen::Vector2d(0.1, 0), s);  // 0.1: capture stage
+  EXPECT_EQ(o.stage, 0);
+  EXPECT_NEAR(o.u[0], 3 * -0.1, 1e-15);
+  ASSERT_NEAR(s.xhat[0], -0.1, 1e-15);
+  o = law.step(Eigen::Vector2d(0.13, 0), s);  // 0.03 < below: fast, on the same xhat
+  EXPECT_EQ(o.stage, 1);
+  EXPECT_NEAR(o.u[0], 1 * -0.1 + 30 * -0.03, 1e-15);
+  EXPECT_NEAR(s.xhat[0], 0.5 * -0.1 - 0.03, 1e-15);
+  o = law.step(Eigen::Vector2d(0.23, 0), s);  // 0.1 < leave: still fast
+  EXPECT_EQ(o.stage, 1);
+  EXPECT_NEAR(o.u[0], 1 * -0.08 + 30 * -0.1, 1e-15);
+  o = law.step(Eigen::Vector2d(0.53, 0), s);  // 0.3 >= leave: the capture stage again
+  EXPECT_EQ(o.stage, 0);
+  EXPECT_NEAR(o.u[0], 1 * (0.5 * -0.08 - 0.1) + 3 * -0.3, 1e-15);
+  o = law.step(Eigen::Vector2d(0.63, 0), s);  // 0.1: not below `below`, stays in capture
+  EXPECT_EQ(o.stage, 0);
+  law.step(Eigen::Vector2d(0.64, 0), s);  // fast
+  EXPECT_EQ(s.stage, 1);
+  o = law.step(Eigen::Vector2d(2.64, 0), s);  // beyond epsilon: off, back to capture
+  EXPECT_FALSE(o.active);
+  EXPECT_EQ(o.stage, 0);
+  EXPECT_EQ(s.stage, 0);
+  EXPECT_EQ(s.xhat.norm(), 0);
+  // with u_max, the fast stage acts only where its own pulse fits within it
+  const DdfcLaw limited(small_controller(), Eigen::Matrix2d::Identity(), 1.0, 0.5,
+                        DdfcFastStage{fast, {}, 0.05, 0.2});
+  s = limited.initial_state();
+  limited.step(Eigen::Vector2d(0, 0), s);
+  o = limited.step(Eigen::Vector2d(0.03, 0), s);  // fast: 30 * 0.03 = 0.9 > 0.5
+  EXPECT_EQ(o.stage, 0);
+  EXPECT_NEAR(o.u[0], 3 * -0.03, 1e-15);
+  o = limited.step(Eigen::Vector2d(0.031, 0), s);  // 1 * -0.03 + 30 * -0.001, within 0.5
+  EXPECT_EQ(o.stage, 1);
+  EXPECT_NEAR(o.u[0], -0.06, 1e-15);
+  EXPECT_FALSE(o.saturated);
+  EXPECT_THROW(DdfcLaw(small_controller(), Eigen::Matrix2d::Identity(), 1.0, 0,
+                       DdfcFastStage{fast, {}, 0.3, 0.2}),
+               std::invalid_argument);
+}
+
 TEST(DdfcLaw, RejectsInconsistentInput) {
   EXPECT_THROW(DdfcLaw(small_controller(), Eigen::Matrix3d::Identity(), 1.0),
                std::invalid_argument);

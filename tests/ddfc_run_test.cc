@@ -253,6 +253,87 @@ TEST(DdfcRun, AutoDesignIsTheSameOnAnyNumberOfThreads) {
   std::printf("every run made: %.2f s\n", all.design_seconds);
 }
 
+// Fast capture within 100 N m (docs/ddfc.md): the capture stage's closed loop has the spectrum
+// placed (multipliers at 0.6, plus the compensator's zeros), the fast stage's 0.3, and from Table
+// 2 case I's start the nonlinear loop converges in well under half the time of
+// ddfc-grm1-case1.xml (72.8 s from this start without a torque limit; 110 s median over random
+// starts with 100 N m) with no pulse beyond 100 N m.
+TEST(DdfcRun, FastCaptureWithinAHundredNewtonMetres) {
+  const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm1-case1-fast.xml"));
+  const RunResult r = run_scenario(sc);
+  std::printf("fast: below 1e-6 at %.2f s, max |u| %.1f N m\n", r.t_converged, r.max_abs_u);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.t_converged, 35);  // measured 29.78 s
+  EXPECT_LE(r.max_abs_u, 100);
+  EXPECT_NEAR(r.controller["spectral_radius"].get<double>(), 0.6, 1e-6);
+  EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), 0.3, 1e-6);
+}
+
+// A start that settles on another member of the family (qd1 6.23 against the design's 6.7): the
+// fast stage is designed again on the orbit through the state where it takes over, and that
+// design places its loop's multipliers at 0.3 on that orbit.
+TEST(DdfcRun, TheFastStageIsDesignedAgainWhereItTakesOver) {
+  const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm1-case1-fast.xml"),
+                                    {"initial.qvel=6.683,-0.9736640168902517,3.75620362314469"});
+  const RunResult r = run_scenario(sc);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
+  EXPECT_TRUE(r.converged);  // measured 36.44 s
+  EXPECT_LE(r.max_abs_u, 100);
+  const auto at = r.controller["fast_redesigned_at_qd1"].get<std::vector<double>>();
+  ASSERT_EQ(at.size(), 1u);
+  EXPECT_NEAR(at[0], r.fixed_point[3], 0.02);  // taken over close to where it settles
+  EXPECT_TRUE(r.controller["fast_redesign_failures"].empty());
+
+  const DdfcDesign base = design_ddfc(sc.model.get(), sc.chain, sc.section(),
+                                      read_ddfc(sc.params, sc.initial_qvel()[0]));
+  Eigen::VectorXd x(6);
+  x << r.fixed_point[0], r.fixed_point[1], r.fixed_point[2], r.fixed_point[3], r.fixed_point[4],
+      r.fixed_point[5];
+  const DdfcDesign::Fast f = fast_stage_at(base, sc.model.get(), sc.chain, sc.section(), x);
+  EXPECT_EQ(f.orbit_qd1, x[3]);
+  EXPECT_NEAR(f.spectral_radius, 0.3, 1e-6);
+  EXPECT_GT((f.K - base.fast->K).norm(), 1e-3 * base.fast->K.norm());  // not the design orbit's
+}
+
+// The schedule's settings are checked at design time, in one line each.
+TEST(DdfcRun, ABadScheduleIsRefused) {
+  const std::string fast = model_path("scenarios/ddfc-grm1-case1-fast.xml");
+  const auto refusal = [&](std::vector<std::string> sets) {
+    try {
+      make_controller(load_scenario(fast, sets));
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal({"ddfc.fast_radius=0.7"}),
+            "ddfc.fast_radius = 0.7 gives a closed loop no faster than the capture stage's "
+            "(spectral radius 0.7000 against 0.6000)");
+  EXPECT_EQ(refusal({"ddfc.fast_below=0.3"}),
+            "ddfc.fast_below = 0.3 must not exceed ddfc.fast_leave = 0.2");
+  EXPECT_EQ(refusal({"ddfc.fast_below=0"}), "ddfc.fast_below must be > 0");
+  EXPECT_EQ(refusal({"ddfc.design=paper"}),
+            "ddfc.fast_radius needs ddfc.design = projected or auto");
+}
+
+// The auto design's trials have their own horizon (ddfc.auto_horizon): a run of 1 s and one of
+// 300 s get the same design (before, every candidate "did not converge" within a 1 s run).
+TEST(DdfcRun, AutoDesignIsTheSameWhateverTheRunsDuration) {
+  std::vector<nlohmann::json> designs;
+  for (const char* duration : {"run.duration=1", "run.duration=300"}) {
+    const Scenario sc =
+        load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"), {"ddfc.design=auto", duration});
+    const RunResult r = run_scenario(sc);
+    ASSERT_EQ(r.status, RunStatus::ok) << duration;
+    designs.push_back(r.controller);
+  }
+  EXPECT_EQ(designs[0]["K"], designs[1]["K"]);
+  EXPECT_EQ(designs[0]["epsilon"], designs[1]["epsilon"]);
+  EXPECT_EQ(designs[0]["gains"], designs[1]["gains"]);
+  EXPECT_EQ(designs[0]["notes"], designs[1]["notes"]);
+}
+
 TEST(DdfcRun, AutoDesignsForARobotThePaperNeverSaw) {
   // a heavier, longer gymnast made by genmodel, and nothing else given (its
   // symmetric giant swings exist at qd1 = 6 and 9 rad/s but not at 7.5 or 8)

@@ -341,7 +341,7 @@ TEST(ShippedModels, CompileToTheSameModelAsMujocoCompilesThem) {
       if (f.path().extension() == ".xml") files.push_back(f.path());
     }
   }
-  ASSERT_GE(files.size(), 15u);  // 4 robots, 11 scenarios
+  ASSERT_GE(files.size(), 16u);  // 4 robots, 12 scenarios
   for (const fs::path& file : files) {
     std::array<char, 1024> error{};
     const ModelPtr direct(mj_loadXML(file.c_str(), nullptr, error.data(), int(error.size())));

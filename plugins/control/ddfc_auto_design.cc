@@ -244,6 +244,7 @@ DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Sect
   DdfcSettings base = user;
   base.design = DdfcDesignKind::projected;
   base.gains = DdfcGains::radial;
+  base.fast_radius = 0;  // the candidates are tried as one-stage laws; the schedule comes after
   const DdfcDesign first = design_ddfc(m, chain, section, base);
   std::vector<Tried> tried = designs(first, base);
   const int n = m->nq;
@@ -268,6 +269,8 @@ DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Sect
   const Tried& winner = tried[*best];
   DdfcDesign d = *winner.design;
   d.settings.design = DdfcDesignKind::automatic;
+  d.settings.fast_radius = user.fast_radius;
+  add_fast_stage(d);
   d.notes.push_back(chosen(d.settings, std::get<0>(winner.score(from_start ? 2 : 1)), from_start,
                            user.auto_horizon));
   for (const std::string& line : lines) d.notes.push_back("auto tried: " + line);

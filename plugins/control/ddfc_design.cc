@@ -214,8 +214,61 @@ nlohmann::json DdfcDesign::to_json() const {
   j["schur"] = schur;
   j["notes"] = notes;
   if (!on_plant.is_null()) j["on_plant"] = on_plant;
+  if (fast) {
+    j["fast_stage"] = {{"radius", settings.fast_radius},
+                       {"below", settings.fast_below},
+                       {"leave", settings.fast_leave},
+                       {"K", matrix_json(fast->K)},
+                       {"closed_loop_spectrum", spectrum_json(fast->spectrum)},
+                       {"spectral_radius", fast->spectral_radius}};
+  }
   j["design_seconds"] = design_seconds;
   return j;
+}
+
+void add_fast_stage(DdfcDesign& d) {
+  const DdfcSettings& s = d.settings;
+  d.fast.reset();
+  if (s.fast_radius == 0) return;
+  if (!(s.fast_below > 0)) throw std::invalid_argument("ddfc.fast_below must be > 0");
+  if (!(s.fast_below <= s.fast_leave))
+    throw std::invalid_argument(
+        fmt::format("ddfc.fast_below = {:g} must not exceed ddfc.fast_leave = {:g}", s.fast_below,
+                    s.fast_leave));
+  DdfcGainChoice fast;
+  fast.radius = s.fast_radius;
+  fast.epsilon = s.epsilon;
+  const DdfcDesign f = with_gains(d, fast);
+  if (!(f.spectral_radius < d.spectral_radius)) {
+    throw std::invalid_argument(fmt::format(
+        "ddfc.fast_radius = {:g} gives a closed loop no faster than the capture stage's "
+        "(spectral radius {:.4f} against {:.4f})",
+        s.fast_radius, f.spectral_radius, d.spectral_radius));
+  }
+  d.fast = DdfcDesign::Fast{f.K,          f.compensator,
+                            f.projection, d.orbit.x0[d.orbit.x0.size() / 2],
+                            f.spectrum,   f.spectral_radius};
+  d.notes.push_back(fmt::format(
+      "gain schedule: once |x(k) - x(k-1)| < {:g}, radial gains to {:g} (max |K| {:.0f}), until "
+      "it reaches {:g}{}",
+      s.fast_below, s.fast_radius, f.K.cwiseAbs().maxCoeff(), s.fast_leave,
+      s.fast_redesign ? ", designed again on the orbit through the state where it takes over"
+                      : ""));
+}
+
+DdfcDesign::Fast fast_stage_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
+                               const Section& section, const Eigen::VectorXd& x) {
+  const int n = chain.n;
+  DdfcSettings s = base.settings;
+  s.design = DdfcDesignKind::projected;
+  s.gains = DdfcGains::radial;
+  s.radius = s.fast_radius;
+  s.fast_radius = 0;
+  s.orbit_qd1 = x[n];
+  s.orbit_guess = x.tail(n - 1);
+  const DdfcDesign f = design_ddfc(m, chain, section, s);
+  if (!f.schur) throw std::runtime_error("the fast stage's loop there is not Schur");
+  return {f.K, f.compensator, f.projection, s.orbit_qd1, f.spectrum, f.spectral_radius};
 }
 
 Eigen::VectorXcd spectrum_on(const DdfcDesign& d, const Eigen::MatrixXd& A,
@@ -274,6 +327,8 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
   }
   require_smooth(m, "a DDFC design");
   check_input_limit(chain, s.u_max, "ddfc.u_max");
+  if (s.fast_radius > 0 && s.design == DdfcDesignKind::paper)
+    throw std::invalid_argument("ddfc.fast_radius needs ddfc.design = projected or auto");
   const auto start = std::chrono::steady_clock::now();
   DdfcDesign d;
   d.settings = s;
@@ -286,6 +341,7 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
     design_projected(d);
   }
   finish_spectrum(d);
+  add_fast_stage(d);
   d.design_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return d;
@@ -295,6 +351,7 @@ DdfcDesign with_gains(const DdfcDesign& base, const DdfcGainChoice& choice) {
   if (base.settings.design != DdfcDesignKind::projected)
     throw std::logic_error("with_gains: the base design must be a projected one");
   DdfcDesign d = base;
+  d.fast.reset();
   d.settings.gains = choice.gains;
   d.settings.radius = choice.radius;
   d.settings.lqr_q = choice.lqr_q;

@@ -54,6 +54,14 @@ struct DdfcSettings {
   // design_model = "": the file of the model to design on, "" the plant (read by whoever loads
   // models, scenario/controller_factory.cc; design_ddfc designs on the model it is given)
   std::string design_model;
+  // fast_radius = 0: the gain schedule's second stage, the open-loop multipliers moved radially
+  // to this modulus on the same orbit and A, B (0: one stage); it acts once |x(k) - x(k-1)|
+  // < fast_below and until it reaches fast_leave (controllers/ddfc_law.h)
+  double fast_radius = 0;
+  double fast_below = 0.05, fast_leave = 0.2;  // fast_below = 0.05, fast_leave = 0.2
+  // fast_redesign = true: the fast stage's gains designed again, at run time, on the orbit of the
+  // family through the state where it takes over (DdfcDesign::Fast, fast_stage_at)
+  bool fast_redesign = true;
   double auto_horizon = 40;  // auto_horizon = 40: longest trial of an auto candidate [s]
   int auto_threads = 0;      // auto_threads = 0: threads for the auto trials (0: one per core)
 };
@@ -70,7 +78,17 @@ struct DdfcDesign {
   Eigen::VectorXcd spectrum_section;  // eig(A_c) on all section coordinates (projected: + family 1)
   double spectral_radius = 0;
   bool schur = false;
-  double family_eigenvalue = 0;      // projected: the eigenvalue split off
+  double family_eigenvalue = 0;  // projected: the eigenvalue split off
+  // the gain schedule's fast stage (settings.fast_radius > 0): its gain, compensator and eig(A_c)
+  struct Fast {
+    Eigen::MatrixXd K;
+    DdfcCompensator compensator;
+    Eigen::MatrixXd projection;  // y = mu projection (z(k) - z(k-1)) of this stage
+    double orbit_qd1 = 0;        // the orbit it was designed at
+    Eigen::VectorXcd spectrum;
+    double spectral_radius = 0;
+  };
+  std::optional<Fast> fast;
   std::vector<std::string> notes;    // what was chosen and why
   Eigen::VectorXd u_lower, u_upper;  // the actuators' joint torque ranges [N m] (ChainInfo)
   std::string model;                 // the file of the model designed on ("": the plant)
@@ -85,6 +103,18 @@ struct DdfcDesign {
 // with a one-line reason.
 DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,
                        const DdfcSettings& settings);
+
+// The gain schedule's fast stage of a projected design (d.settings.fast_radius > 0): radial gains
+// to fast_radius on d's orbit and A, B, written into d.fast; nothing when fast_radius = 0. Throws
+// std::invalid_argument for a paper design or when fast_radius is not below the capture stage's
+// decay.
+void add_fast_stage(DdfcDesign& d);
+
+// The fast stage of `base` designed on the symmetric orbit of the family through the section
+// state x = (qpos, qvel) (its qd1; Newton from x's qd2..qdn): orbit, A and B there, radial gains
+// to base.settings.fast_radius. Throws when there is no such orbit or the loop is not Schur.
+DdfcDesign::Fast fast_stage_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
+                               const Section& section, const Eigen::VectorXd& x);
 
 // eig(A_c) of the law of `d` closing the loop on the Poincare map A, B of a model in the same
 // section coordinates (d.lin.A, d.lin.B: spectrum_section).

@@ -2,31 +2,66 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
 namespace gymsim {
+namespace {
 
-DdfcSectionLaw::DdfcSectionLaw(const DdfcDesign& design)
-    : law_(design.compensator, design.projection, design.settings.epsilon, design.settings.u_max),
+std::optional<DdfcFastStage> fast_stage(const DdfcDesign& d) {
+  if (!d.fast) return std::nullopt;
+  return DdfcFastStage{d.fast->compensator, d.fast->projection, d.settings.fast_below,
+                       d.settings.fast_leave};
+}
+
+}  // namespace
+
+DdfcSectionLaw::DdfcSectionLaw(const DdfcDesign& design, FastRedesign redesign)
+    : law_(design.compensator, design.projection, design.settings.epsilon, design.settings.u_max,
+           fast_stage(design)),
+      redesign_(design.fast ? std::move(redesign) : FastRedesign{}),
+      below_(design.settings.fast_below),
+      leave_(design.settings.fast_leave),
+      designed_qd1_(design.fast ? design.fast->orbit_qd1 : 0),
       coords_(design.lin.coords),
       tau_(design.settings.tau),
-      log_size_(design.projection.rows() + 1),
+      log_size_(design.projection.rows() + 1 + (design.fast ? 1 : 0)),
       lower_(design.u_lower),
       upper_(design.u_upper),
       state_(law_.initial_state()) {}
 
 std::vector<std::string> DdfcSectionLaw::log_names() const {
   std::vector<std::string> names;
-  for (Eigen::Index i = 0; i + 1 < log_size_; ++i) names.push_back(fmt::format("y{}", i + 1));
+  const Eigen::Index ys = log_size_ - 1 - (law_.scheduled() ? 1 : 0);
+  for (Eigen::Index i = 0; i < ys; ++i) names.push_back(fmt::format("y{}", i + 1));
   names.push_back("difference");
+  if (law_.scheduled()) names.push_back("stage");  // 0 capture, 1 fast (NaN while off)
   return names;
+}
+
+void DdfcSectionLaw::redesign_fast_stage(const Eigen::VectorXd& full, const Eigen::VectorXd& z) {
+  if (!redesign_ || state_.stage != 0 || state_.previous.size() == 0) return;
+  if (!((z - state_.previous).norm() < below_)) return;  // the fast stage is not taking over
+  const double qd1 = full[full.size() / 2];
+  if (std::abs(qd1 - designed_qd1_) <= kRedesignStep) return;
+  designed_qd1_ = qd1;  // a failure is not tried again at the same qd1 either
+  try {
+    const DdfcDesign::Fast f = redesign_(full);
+    law_ = DdfcLaw(law_.controller(), law_.projection(), law_.epsilon(), law_.u_max(),
+                   DdfcFastStage{f.compensator, f.projection, below_, leave_});
+    redesigned_at_.push_back(qd1);
+  } catch (const std::exception& e) {
+    failures_.push_back(fmt::format("at qd1 = {:.4f}: {}", qd1, e.what()));
+  }
 }
 
 Pulse DdfcSectionLaw::at_section(long, const Crossing& x) {
   Eigen::VectorXd full(x.qpos.size() + x.qvel.size());
   full << x.qpos, x.qvel;
-  const DdfcLawOutput out = law_.step(coords_.to_z(full), state_);
+  const Eigen::VectorXd z = coords_.to_z(full);
+  redesign_fast_stage(full, z);
+  const DdfcLawOutput out = law_.step(z, state_);
   Pulse p;
   p.u = out.u;
   p.duration = tau_;
@@ -38,6 +73,7 @@ Pulse DdfcSectionLaw::at_section(long, const Crossing& x) {
   if (out.y.size()) {
     p.log.head(out.y.size()) = out.y;
     p.log[out.y.size()] = out.difference;
+    if (law_.scheduled() && out.active) p.log[out.y.size() + 1] = out.stage;
   }
   return p;
 }
@@ -56,9 +92,13 @@ void DdfcReport::end(RunResult& result) {
       first_active_ >= 0 ? nlohmann::json(first_active_) : nlohmann::json(nullptr);
   result.controller["active_sections"] = active_;
   result.controller["saturated_sections"] = saturated_;
+  if (law_ && law_->scheduled()) {
+    result.controller["fast_redesigned_at_qd1"] = law_->redesigned_at();
+    result.controller["fast_redesign_failures"] = law_->redesign_failures();
+  }
 }
 
-Controller make_ddfc_controller(const DdfcDesign& design) {
+Controller make_ddfc_controller(const DdfcDesign& design, FastRedesign redesign) {
   if (!design.schur && !design.settings.force) {
     throw std::runtime_error(
         fmt::format("ddfc design '{}' is not stable: spectral radius of A_c = {:.6f} (set "
@@ -67,8 +107,9 @@ Controller make_ddfc_controller(const DdfcDesign& design) {
   }
   Controller c;
   c.kind = ControllerKind::ddfc;
-  c.section_law = std::make_unique<DdfcSectionLaw>(design);
-  c.report = std::make_unique<DdfcReport>(design.to_json());
+  auto law = std::make_unique<DdfcSectionLaw>(design, std::move(redesign));
+  c.report = std::make_unique<DdfcReport>(design.to_json(), law.get());
+  c.section_law = std::move(law);
   return c;
 }
 

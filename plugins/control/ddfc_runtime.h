@@ -7,6 +7,7 @@
 // the design's summary keys.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -20,21 +21,38 @@
 
 namespace gymsim {
 
+// The gain schedule's fast stage designed at the section state x = (qpos, qvel) (fast_stage_at
+// bound to the model designed on); throws when it cannot be.
+using FastRedesign = std::function<DdfcDesign::Fast(const Eigen::VectorXd& x)>;
+
 class DdfcSectionLaw final : public SectionLaw {
  public:
-  explicit DdfcSectionLaw(const DdfcDesign& design);
+  // redesign (optional, for a scheduled design): called when the fast stage is about to take
+  // over at a qd1 more than kRedesignStep from the one its gains were designed at
+  explicit DdfcSectionLaw(const DdfcDesign& design, FastRedesign redesign = {});
+  static constexpr double kRedesignStep = 0.02;  // [rad/s]
 
   // y1..yd (the law's y(k)) and difference (|x(k) - x(k-1)|); NaN at the first crossing
   std::vector<std::string> log_names() const override;
   Pulse at_section(long k, const Crossing& x) override;
 
   const DdfcLawState& state() const { return state_; }
+  bool scheduled() const { return law_.scheduled(); }
+  // the qd1 of each orbit the fast stage was designed again at, and the failed attempts
+  const std::vector<double>& redesigned_at() const { return redesigned_at_; }
+  const std::vector<std::string>& redesign_failures() const { return failures_; }
 
  private:
+  void redesign_fast_stage(const Eigen::VectorXd& full, const Eigen::VectorXd& z);
+
   DdfcLaw law_;
+  FastRedesign redesign_;
+  double below_ = 0, leave_ = 0, designed_qd1_ = 0;
+  std::vector<double> redesigned_at_;
+  std::vector<std::string> failures_;
   SectionCoordinates coords_;
   double tau_;
-  Eigen::Index log_size_;          // design coordinates + 1
+  Eigen::Index log_size_;          // design coordinates + 1 (+ 1 for the stage of a schedule)
   Eigen::VectorXd lower_, upper_;  // the actuators' joint torque ranges [N m]
   DdfcLawState state_;
 };
@@ -43,18 +61,20 @@ class DdfcSectionLaw final : public SectionLaw {
 // saturated_sections.
 class DdfcReport final : public RunObserver {
  public:
-  explicit DdfcReport(nlohmann::json design) : design_(std::move(design)) {}
+  explicit DdfcReport(nlohmann::json design, const DdfcSectionLaw* law = nullptr)
+      : design_(std::move(design)), law_(law) {}
   void section(const SectionRecord& record) override;
   void end(RunResult& result) override;
 
  private:
   nlohmann::json design_;
-  double first_active_ = -1;  // [s]
+  const DdfcSectionLaw* law_;  // for the redesigns it made (owned by the same Controller)
+  double first_active_ = -1;   // [s]
   long active_ = 0, saturated_ = 0;
 };
 
 // The runtime law and its report; refuses (throws) a design whose A_c is not Schur unless
 // design.settings.force.
-Controller make_ddfc_controller(const DdfcDesign& design);
+Controller make_ddfc_controller(const DdfcDesign& design, FastRedesign redesign = {});
 
 }  // namespace gymsim

@@ -39,8 +39,9 @@ Scenario design_model(const Scenario& plant, const std::string& file) {
 
 Controller make_ddfc(const Scenario& sc, const Notify& notify) {
   const DdfcSettings s = read_ddfc(sc.params, sc.initial_qvel()[0]);
-  std::optional<Scenario> other;
-  if (!s.design_model.empty()) other = design_model(sc, s.design_model);
+  std::shared_ptr<const Scenario> other;
+  if (!s.design_model.empty())
+    other = std::make_shared<const Scenario>(design_model(sc, s.design_model));
   const Scenario& on = other ? *other : sc;
   const mjModel* m = on.model.get();
   DdfcDesign d;
@@ -59,7 +60,17 @@ Controller make_ddfc(const Scenario& sc, const Notify& notify) {
     d.model = other->path;
     assess_on_plant(d, sc.model.get(), sc.chain, sc.section());
   }
-  return make_ddfc_controller(d);
+  FastRedesign redesign;
+  if (d.fast && s.fast_redesign) {
+    // on the model designed on, which lives as long as the law: the plant outlives its run, the
+    // design model is shared with the law
+    const DdfcDesign base = d;
+    const Section section = sc.section();
+    redesign = [other, m, chain = on.chain, section, base](const Eigen::VectorXd& x) {
+      return fast_stage_at(base, m, chain, section, x);
+    };
+  }
+  return make_ddfc_controller(d, std::move(redesign));
 }
 
 }  // namespace

@@ -221,6 +221,10 @@ const Bindings<DdfcSettings>& ddfc_parameters() {
         for (size_t i = 0; i < v.size() / 2; ++i) s.poles[static_cast<Eigen::Index>(i)] = {v[2 * i], v[2 * i + 1]};
       }),
       number<S>("ddfc.radius", &S::radius, "", 0, 1, "radial gains: the modulus the open-loop multipliers are moved to"),
+      number<S>("ddfc.fast_radius", &S::fast_radius, "", 0, 1, "gain schedule: once captured, the multipliers moved radially to this modulus (0: one stage)"),
+      number<S>("ddfc.fast_below", &S::fast_below, "rad, rad/s", 0, kInf, "gain schedule: the fast stage takes over once |x(k) - x(k-1)| < fast_below"),
+      number<S>("ddfc.fast_leave", &S::fast_leave, "rad, rad/s", 0, kInf, "gain schedule: and hands back once |x(k) - x(k-1)| >= fast_leave"),
+      whole<S>("ddfc.fast_redesign", &S::fast_redesign, 0, 1, "gain schedule: 1: the fast gains designed again on the orbit through the state where they take over; 0: on the design orbit"),
       number<S>("ddfc.lqr_q", &S::lqr_q, "", 0, kInf, "LQR state weight (Q = q I)"),
       number<S>("ddfc.lqr_r", &S::lqr_r, "1/(N m)^2", 1e-300, kInf, "LQR input weight (R = r I)"),
       derived<S>("ddfc.orbit_qd1", &S::orbit_qd1, "rad/s", "qd1 of the design orbit at the handstand (default: the initial qd1)"),
