@@ -42,8 +42,10 @@ row "GRM-I case I, orbit at qd1 6.7" $c1 $o67
 row "GRM-I case I, + tau 10 ms, radial 0.6" $c1 $o67 --set ddfc.tau=0.01 --set ddfc.radius=0.6
 row "GRM-I case I, + eps 2.25 and the schedule without redesign" $c1 $o67 --set ddfc.tau=0.01 \
   --set ddfc.radius=0.6 --set ddfc.epsilon=2.25 $sched --set ddfc.fast_redesign=0
-row "GRM-I case I, ddfc-grm1-case1-fast.xml (+ the fast stage designed where it takes over)" \
-  ddfc-grm1-case1-fast.xml -1:1 2.5:4
+row "GRM-I case I, + the fast stage (0.3) designed where it takes over" \
+  ddfc-grm1-case1-fast.xml -1:1 2.5:4 --set ddfc.fast_radius=0.3
+row "GRM-I case I, ddfc-grm1-case1-fast.xml (the fast stage at 0.1)" ddfc-grm1-case1-fast.xml \
+  -1:1 2.5:4
 c2="ddfc-grm1-case2.xml 18.292:20.292 -19:-17.5"
 row "GRM-I case II, shipped (radial 0.9, eps 1)" $c2
 row "GRM-I case II, tau 10 ms" $c2 --set ddfc.tau=0.01

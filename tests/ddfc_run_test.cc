@@ -254,7 +254,7 @@ TEST(DdfcRun, AutoDesignIsTheSameOnAnyNumberOfThreads) {
 }
 
 // Fast capture within 100 N m (docs/ddfc.md): the capture stage's closed loop has the spectrum
-// placed (multipliers at 0.6, plus the compensator's zeros), the fast stage's 0.3, and from Table
+// placed (multipliers at 0.6, plus the compensator's zeros), the fast stage's 0.1, and from Table
 // 2 case I's start the nonlinear loop converges in well under half the time of
 // ddfc-grm1-case1.xml (72.8 s from this start without a torque limit; 110 s median over random
 // starts with 100 N m) with no pulse beyond 100 N m.
@@ -264,21 +264,21 @@ TEST(DdfcRun, FastCaptureWithinAHundredNewtonMetres) {
   std::printf("fast: below 1e-6 at %.2f s, max |u| %.1f N m\n", r.t_converged, r.max_abs_u);
   ASSERT_EQ(r.status, RunStatus::ok) << r.message;
   EXPECT_TRUE(r.converged);
-  EXPECT_LT(r.t_converged, 35);  // measured 29.78 s
+  EXPECT_LT(r.t_converged, 33);  // measured 27.49 s
   EXPECT_LE(r.max_abs_u, 100);
   EXPECT_NEAR(r.controller["spectral_radius"].get<double>(), 0.6, 1e-6);
-  EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), 0.3, 1e-6);
+  EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), 0.1, 1e-6);
 }
 
 // A start that settles on another member of the family (qd1 6.23 against the design's 6.7): the
 // fast stage is designed again on the orbit through the state where it takes over, and that
-// design places its loop's multipliers at 0.3 on that orbit.
+// design places its loop's multipliers at 0.1 on that orbit.
 TEST(DdfcRun, TheFastStageIsDesignedAgainWhereItTakesOver) {
   const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm1-case1-fast.xml"),
                                     {"initial.qvel=6.683,-0.9736640168902517,3.75620362314469"});
   const RunResult r = run_scenario(sc);
   ASSERT_EQ(r.status, RunStatus::ok) << r.message;
-  EXPECT_TRUE(r.converged);  // measured 36.44 s
+  EXPECT_TRUE(r.converged);  // measured 34.01 s
   EXPECT_LE(r.max_abs_u, 100);
   const auto at = r.controller["fast_redesigned_at_qd1"].get<std::vector<double>>();
   ASSERT_EQ(at.size(), 1u);
@@ -292,7 +292,7 @@ TEST(DdfcRun, TheFastStageIsDesignedAgainWhereItTakesOver) {
       r.fixed_point[5];
   const DdfcDesign::Fast f = fast_stage_at(base, sc.model.get(), sc.chain, sc.section(), x);
   EXPECT_EQ(f.orbit_qd1, x[3]);
-  EXPECT_NEAR(f.spectral_radius, 0.3, 1e-6);
+  EXPECT_NEAR(f.spectral_radius, 0.1, 1e-6);
   EXPECT_GT((f.K - base.fast->K).norm(), 1e-3 * base.fast->K.norm());  // not the design orbit's
 }
 

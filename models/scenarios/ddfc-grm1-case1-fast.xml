@@ -5,10 +5,10 @@
        multipliers moved radially to 0.6 instead of 0.8 (faster decay per revolution), the
        design orbit at qd1 = 6.7 (near the start's energy) instead of eq. (38)'s 7.483,
        epsilon 2.25 instead of 2, u_max = 100 N m, and a gain schedule: once
-       |x(k) - x(k-1)| < 0.05, gains placing the multipliers at 0.3, designed on the orbit of
+       |x(k) - x(k-1)| < 0.05, gains placing the multipliers at 0.1, designed on the orbit of
        the family through the state where they take over. The law stays delayed feedback on
        x(k) - x(k-1). Measured over 100 random starts (scripts/ddfc-fast-capture.sh): every
-       one converges, median 30.8 s against 110 s for ddfc-grm1-case1.xml with the same
+       one converges, median 29.2 s against 110 s for ddfc-grm1-case1.xml with the same
        torque limit. -->
   <include file="../gymnast-grm1.xml"/>
   <keyframe>
@@ -23,7 +23,7 @@
     <numeric name="ddfc.epsilon" data="2.25"/>
     <numeric name="ddfc.tau" data="0.01"/>
     <numeric name="ddfc.u_max" data="100"/>
-    <numeric name="ddfc.fast_radius" data="0.3"/>
+    <numeric name="ddfc.fast_radius" data="0.1"/>
     <numeric name="ddfc.fast_below" data="0.05"/>
     <numeric name="ddfc.fast_leave" data="0.2"/>
     <numeric name="ddfc.fast_redesign" data="1"/>
