@@ -25,6 +25,16 @@ namespace {
 
 using testing::model_path;
 
+// the orbit of eq. (38) I (qd1 = 7.483) at the section, off by `offset` in every component but q1
+Eigen::VectorXd case1_orbit_off_by(double offset) {
+  const Scenario plain = load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"));
+  ShootOptions shoot;
+  shoot.guess = testing::vec({-0.278, 4.383});
+  Eigen::VectorXd x = find_symmetric_orbit(plain.model.get(), plain.chain, 7.483, shoot).x0;
+  x.tail(5).array() += offset;
+  return x;
+}
+
 const char* kScenarios[] = {"scenarios/ddfc-grm1-case1.xml", "scenarios/ddfc-grm1-case2.xml",
                             "scenarios/ddfc-grm2.xml"};
 
@@ -82,12 +92,7 @@ TEST(DdfcRun, Grm2ConvergesWithinTwoMinutes) {
 }
 
 TEST(DdfcRun, CaseIFromNearTheOrbitConverges) {
-  const Scenario plain = load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"));
-  ShootOptions shoot;
-  shoot.guess = testing::vec({-0.278, 4.383});
-  const PeriodicOrbit orbit = find_symmetric_orbit(plain.model.get(), plain.chain, 7.483, shoot);
-  Eigen::VectorXd x = orbit.x0;
-  x.tail(5).array() += 0.01;  // 0.01 off in every component but q1
+  const Eigen::VectorXd x = case1_orbit_off_by(0.01);
   const Scenario sc =
       load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"),
                     {fmt::format("initial.qpos={},{},{}", x[0], x[1], x[2]),
@@ -174,11 +179,7 @@ TEST(DdfcRun, MuDoesNotChangeTheCorrectedLaw) {
 // the closed loop's own stop conditions, which the auto design's trials use
 TEST(DdfcRun, ARunStopsOnceCapturedOrEscaped) {
   const Scenario plain = load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"));
-  ShootOptions shoot;
-  shoot.guess = testing::vec({-0.278, 4.383});
-  const PeriodicOrbit orbit = find_symmetric_orbit(plain.model.get(), plain.chain, 7.483, shoot);
-  Eigen::VectorXd x = orbit.x0;
-  x.tail(5).array() += 0.01;
+  const Eigen::VectorXd x = case1_orbit_off_by(0.01);
   RunSpec spec = plain.run_spec();
   spec.qpos0 = x.head(3);
   spec.qvel0 = x.tail(3);
