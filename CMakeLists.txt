@@ -9,9 +9,12 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# the static libraries also go into the Python module, a shared object
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(GYMSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GYMSIM_MPI "Sweeps across processes with MPI (OpenMPI), when it is installed" ON)
+option(GYMSIM_PYTHON "The Python module (pybind11), in build/python/gymsim" ON)
 
 add_library(gymsim_warnings INTERFACE)
 target_compile_options(gymsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -37,6 +40,9 @@ set(GYMSIM_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models")
 add_subdirectory(controllers)
 add_subdirectory(plugins)
 add_subdirectory(tools)
+if(GYMSIM_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(GYMSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)

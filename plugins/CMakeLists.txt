@@ -43,6 +43,7 @@ gymsim_plugin(sim gymsim_mujoco
   sim/closed_loop.cc
   sim/poincare_map.cc
   sim/run_files.cc
+  sim/run_record.cc
   sim/simulator.cc
 )
 gymsim_plugin(analysis gymsim_sim
@@ -58,6 +59,7 @@ gymsim_plugin(control "gymsim_analysis;gymsim_controllers"
   control/ddfc_auto_design.cc
   control/ddfc_design.cc
   control/ddfc_runtime.cc
+  control/joint_pd.cc
 )
 gymsim_plugin(scenario gymsim_control
   scenario/controller_factory.cc

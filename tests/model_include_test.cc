@@ -5,12 +5,14 @@
 #include <mujoco/mjxmacro.h>
 
 #include <array>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "plugins/base/field_error.h"
 #include "plugins/mujoco/mujoco_handles.h"
 #include "plugins/render/png_file.h"
 #include "tests/support/cli_support.h"
@@ -348,6 +350,33 @@ TEST(ShippedModels, CompileToTheSameModelAsMujocoCompilesThem) {
     ASSERT_TRUE(direct) << file << ": " << error.data();
     const ModelPtr loaded = load_model(file.string());
     expect_same_model(direct.get(), loaded.get(), file.string());
+  }
+}
+
+// MuJoCo's error handler throws: the exception unwinds through MuJoCo's C frames (here
+// mj_stackAlloc, which calls mju_error), and the library goes on with a fresh mjData
+TEST(MujocoErrors, AnErrorRaisedInsideMuJoCoIsAnException) {
+  ModelPtr m = load_model(model_path("gymnast-grm1.xml"));
+  DataPtr d = make_data(m.get());
+  try {
+    mj_stackAlloc(d.get(), 1 << 30);
+    FAIL() << "MuJoCo allocated 8 GiB on its stack";
+  } catch (const MujocoError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("mujoco error: ", 0), 0u) << e.what();
+  }
+  DataPtr fresh = make_data(m.get());
+  mj_step(m.get(), fresh.get());
+  EXPECT_GT(fresh->time, 0);
+}
+
+// a model file that is not there is a FileError with ENOENT (FileNotFoundError in Python)
+TEST(MujocoErrors, AMissingModelIsAFileErrorOfItsOwn) {
+  try {
+    load_model("no/such/model.xml");
+    FAIL();
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.error_code(), ENOENT);
+    EXPECT_STREQ(e.what(), "cannot load no/such/model.xml: no such file");
   }
 }
 

@@ -244,6 +244,7 @@ void expect_frames_exact_and_run_unperturbed(const std::string& scenario_file, d
                scenario.section(),
                scenario.initial_qpos(),
                scenario.initial_qvel(),
+               {},
                {}};
   spec.settings.duration = duration;
   spec.settings.log_dt = 0;

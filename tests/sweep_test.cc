@@ -1,6 +1,8 @@
 // Sweeps: the rows do not depend on the thread count, and shards add up to the whole.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "plugins/batch/sweep.h"
 #include "tests/support/test_support.h"
 
@@ -36,6 +38,20 @@ TEST(Sweep, SameRowsWithOneAndTwoThreads) {
   EXPECT_DOUBLE_EQ(a[1].values[1], 4.5);
   EXPECT_DOUBLE_EQ(a[2].values[0], -0.3);
   for (const SweepRow& r : a) EXPECT_EQ(r.status, RunStatus::ok) << r.message;
+}
+
+// An interrupt stops the whole sweep on every thread and comes out as itself, not as rows of
+// errors; the runs polled it before every step
+TEST(Sweep, AnInterruptStopsEveryThreadAndIsRethrown) {
+  SweepOptions o = options();
+  o.threads = 2;
+  std::atomic<long> polls{0};
+  const Interrupt interrupt = [&polls] {
+    if (++polls > 20000) throw Interrupted();
+  };
+  EXPECT_THROW(run_sweep(kScenario, o, {}, {}, interrupt), Interrupted);
+  // each thread stops at its first poll after the 20000th (the 6 runs would poll 90000 times)
+  EXPECT_LE(polls.load(), 20000 + 2);
 }
 
 TEST(Sweep, ShardsConcatenateToTheWholeSweep) {

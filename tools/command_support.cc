@@ -70,8 +70,7 @@ void progress_clear() {
 
 Progress progress_for(const char* what) {
   return [what](double t, double duration, long sections) {
-    progress_line(fmt::format("{}: t = {:.1f} / {:.1f} s ({:.0f}%), {} sections", what, t, duration,
-                              100 * t / duration, sections));
+    progress_line(progress_text(what, t, duration, sections));
   };
 }
 

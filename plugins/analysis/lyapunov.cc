@@ -55,7 +55,8 @@ Eigen::VectorXd sorted_descending(Eigen::VectorXd v) {
 }  // namespace
 
 LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& qpos,
-                                 const Eigen::VectorXd& qvel, const LyapunovOptions& opt) {
+                                 const Eigen::VectorXd& qvel, const LyapunovOptions& opt,
+                                 const Interrupt& interrupt) {
   opt.validate();
   const int n = m->nq;
   Section none;
@@ -69,6 +70,7 @@ LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& qpos,
   double next_history = opt.transient + opt.history_every;
   const double end = opt.transient + opt.duration;
   while (sim.time() < end) {
+    if (interrupt) interrupt();
     if (sim.step(sim.time() < opt.transient ? opt.transient : end) == StepStatus::diverged) {
       r.status = RunStatus::diverged;
       r.spectrum = Eigen::VectorXd::Constant(2 * n, std::numeric_limits<double>::quiet_NaN());

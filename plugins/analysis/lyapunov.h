@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "plugins/base/progress.h"
 #include "plugins/sim/run_status.h"
 
 namespace gymsim {
@@ -62,8 +63,10 @@ struct LyapunovResult {
 };
 
 // Free motion (zero input) from (qpos, qvel). A diverging integration returns
-// status "diverged" and NaN exponents rather than throwing.
+// status "diverged" and NaN exponents rather than throwing. `interrupt` is polled before every
+// step (base/progress.h).
 LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& qpos,
-                                 const Eigen::VectorXd& qvel, const LyapunovOptions& options = {});
+                                 const Eigen::VectorXd& qvel, const LyapunovOptions& options = {},
+                                 const Interrupt& interrupt = {});
 
 }  // namespace gymsim

@@ -10,12 +10,19 @@
 #include <random>
 #include <stdexcept>
 
+#include "plugins/base/field_error.h"
+
 namespace gymsim {
 namespace fs = std::filesystem;
 namespace {
 
-[[noreturn]] void cannot_write(const std::string& path, const std::string& why) {
-  throw std::runtime_error("cannot write " + path + ": " + why);
+// why: the errno's text when code is one, else the text given
+[[noreturn]] void cannot_write(const std::string& path, const std::string& why, int code = 0) {
+  throw FileError("cannot write " + path + ": " + why, code);
+}
+
+[[noreturn]] void cannot_write(const std::string& path, int code) {
+  cannot_write(path, std::strerror(code), code);
 }
 
 std::string host_name() {
@@ -85,15 +92,15 @@ void check_output_file(const std::string& path) {
   if (fs::exists(s) && !fs::is_regular_file(s)) cannot_write(path, "it is not a regular file");
   const fs::path folder = normalized(path).parent_path();
   if (!folder.empty() && !fs::is_directory(folder, ec))
-    cannot_write(path, "no such folder " + folder.string());
+    cannot_write(path, "no such folder " + folder.string(), ENOENT);
 }
 
 void publish_file(const std::string& partial, const std::string& path) {
   if (std::rename(partial.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
+    const int code = errno;
     std::error_code ec;
     fs::remove(partial, ec);
-    cannot_write(path, why);
+    cannot_write(path, code);
   }
 }
 
@@ -103,7 +110,7 @@ AtomicFile::AtomicFile(std::string path, std::string shown)
   remove_stale_temporaries(path_);
   partial_ = temporary_name(path_);
   f_ = std::fopen(partial_.c_str(), "wbx");
-  if (!f_) cannot_write(shown_, std::strerror(errno));
+  if (!f_) cannot_write(shown_, errno);
 }
 
 AtomicFile::~AtomicFile() {
@@ -115,8 +122,7 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::write(const std::string& text) {
-  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size())
-    cannot_write(shown_, std::strerror(errno));
+  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size()) cannot_write(shown_, errno);
 }
 
 void AtomicFile::commit() {
@@ -128,7 +134,7 @@ void AtomicFile::commit() {
   if (!ok || close_status != 0) {
     std::error_code ec;
     fs::remove(partial_, ec);
-    cannot_write(shown_, std::strerror(ok ? errno : error));
+    cannot_write(shown_, ok ? errno : error);
   }
   publish_file(partial_, path_);
 }
@@ -182,9 +188,9 @@ void AtomicDirectory::commit() {
       }
       const int error = errno;
       if (moved) std::rename(old.c_str(), path_.c_str());
-      if (error != EEXIST && error != ENOTEMPTY) cannot_write(path_, std::strerror(error));
+      if (error != EEXIST && error != ENOTEMPTY) cannot_write(path_, error);
     } else if (errno != EEXIST && errno != ENOTEMPTY) {
-      cannot_write(path_, std::strerror(errno));
+      cannot_write(path_, errno);
     }
   }
   cannot_write(path_, "other writers kept replacing it");

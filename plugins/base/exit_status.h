@@ -6,7 +6,7 @@ namespace gymsim {
 enum ExitStatus : int {
   kExitOk = 0,
   kExitError = 1,     // bad input or a failed job (one line on stderr says which)
-  kExitUsage = 2,     // a command line that does not parse, or an error raised by MuJoCo
+  kExitUsage = 2,     // a command line that does not parse
   kExitRunNotOk = 3,  // the run diverged or its law stopped it (the summary says why)
 };
 

@@ -1,5 +1,10 @@
 // Errors that name what is at fault in the library's own terms.
 //
+// A FileError is about a file that cannot be read or written; its error_code() is the errno
+// of why (ENOENT for a file that does not exist, EACCES, EISDIR, ...; 0 for another reason),
+// so a caller can tell a missing file from the rest (the Python module raises
+// FileNotFoundError for it).
+//
 // A message names a field of the library (a settings member, an argument) in backquotes:
 // `fps` must be in [1, 1000]; `vary` x: NAME=LO:HI needs `samples` M. The library never names a
 // command-line flag: the command line replaces each quoted field by its flag when it prints the
@@ -26,6 +31,16 @@ class FieldError : public std::invalid_argument {
 
  private:
   std::string field_, message_;
+};
+
+class FileError : public std::runtime_error {
+ public:
+  FileError(const std::string& message, int error_code)
+      : std::runtime_error(message), error_code_(error_code) {}
+  int error_code() const { return error_code_; }
+
+ private:
+  int error_code_;
 };
 
 }  // namespace gymsim

@@ -1,15 +1,36 @@
 // How long work reports progress: through callbacks the caller passes in (the command line
-// prints them on stderr), never by printing from the library.
+// prints them on stderr), never by printing from the library. And how a caller stops it early:
+// an Interrupt the work polls between its steps.
 #pragma once
+
+#include <fmt/format.h>
 
 #include <chrono>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 namespace gymsim {
 
 // progress(t, duration, sections) of a simulation, every couple of wall-clock seconds
 using Progress = std::function<void(double t, double duration, long sections)>;
+
+// a simulation's progress line, "WHAT: t = 12.0 / 60.0 s (20%), 17 sections"
+inline std::string progress_text(const char* what, double t, double duration, long sections) {
+  return fmt::format("{}: t = {:.1f} / {:.1f} s ({:.0f}%), {} sections", what, t, duration,
+                     100 * t / duration, sections);
+}
+
+// Polled by long work between its steps (every step of a simulation, from whichever thread
+// runs it); it throws, Interrupted or the caller's own exception, to stop the work there. The
+// Python module stops a run on KeyboardInterrupt through it. Empty: never.
+using Interrupt = std::function<void()>;
+
+// what an Interrupt throws when the caller asked for a stop (another thread's interrupt, say)
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted") {}
+};
 
 // one line of news from a long job (a design candidate tried, say)
 using Notify = std::function<void(const std::string& line)>;

@@ -250,7 +250,7 @@ DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Sect
   const int n = m->nq;
   Eigen::VectorXd x = first.orbit.x0;
   x.tail(2 * n - 1).array() += 0.01;  // 0.01 off the orbit in every component but q1
-  RunSpec off{m, section, x.head(n), x.tail(n), {}};
+  RunSpec off{m, section, x.head(n), x.tail(n), {}, {}};
   off.settings.duration = user.auto_horizon;
   RunSpec own = off;
   own.qpos0 = trial.qpos0;

@@ -19,7 +19,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "plugins/base/exit_status.h"
+#include "plugins/base/field_error.h"
 
 namespace gymsim {
 namespace {
@@ -39,12 +39,11 @@ std::string one_line(std::string s) {
   return s;
 }
 
-// MuJoCo's error handler must not return (its caller goes on with bad state), so the one
-// error the library prints itself is this line before it exits
-void on_mujoco_error(const char* msg) {
-  std::fprintf(stderr, "gymsim: mujoco error: %s\n", one_line(msg).c_str());
-  std::exit(kExitUsage);
-}
+// MuJoCo's error handler must not return (its caller goes on with bad state): it throws, and
+// the exception unwinds through MuJoCo's C frames (built with unwind tables, as Debian builds
+// it; tests/bad_input_test.cc checks it). The mjData it was working on is left to its owner to
+// delete, never to be stepped again.
+void on_mujoco_error(const char* msg) { throw MujocoError("mujoco error: " + one_line(msg)); }
 
 thread_local std::string last_warning;
 
@@ -95,15 +94,16 @@ struct Expanded {
   std::unordered_map<const XMLElement*, Origin> origin;
 };
 
-// why `file` cannot be read as a model: "" if it can
-std::string unreadable(const fs::path& file) {
+// why `file` cannot be read as a model: "" if it can, and the errno of why in `code`
+std::string unreadable(const fs::path& file, int& code) {
   std::error_code ec;
   const fs::file_status status = fs::status(file, ec);
-  if (!fs::exists(status)) return "no such file";
-  if (fs::is_directory(status)) return "is a directory";
+  code = 0;
+  if (!fs::exists(status)) return code = ENOENT, "no such file";
+  if (fs::is_directory(status)) return code = EISDIR, "is a directory";
   if (!fs::is_regular_file(status)) return "not a regular file";
   std::FILE* f = std::fopen(file.c_str(), "rb");
-  if (!f) return std::string("cannot read: ") + std::strerror(errno);
+  if (!f) return code = errno, std::string("cannot read: ") + std::strerror(code);
   std::fclose(f);
   return "";
 }
@@ -144,8 +144,9 @@ fs::path included_file(const XMLElement* include, const std::vector<fs::path>& c
   if (!include->NoChildren())
     throw std::runtime_error(where + ": an include element cannot have children");
   const fs::path file = (from.parent_path() / name).lexically_normal();
-  if (const std::string why = unreadable(file); !why.empty())
-    throw std::runtime_error(where + ": " + why);
+  int code = 0;
+  if (const std::string why = unreadable(file, code); !why.empty())
+    throw FileError(where + ": " + why, code);
   std::error_code ec;
   for (auto f = chain.begin(); f != chain.end(); ++f) {
     if (!fs::equivalent(*f, file, ec)) continue;
@@ -315,8 +316,9 @@ void install_mujoco_handlers() {
 
 ModelPtr load_model(const std::string& path) {
   install_mujoco_handlers();
-  if (const std::string why = unreadable(path); !why.empty())
-    throw std::runtime_error("cannot load " + path + ": " + why);
+  int code = 0;
+  if (const std::string why = unreadable(path, code); !why.empty())
+    throw FileError("cannot load " + path + ": " + why, code);
   const fs::path top = fs::absolute(path).lexically_normal();
   Expanded e;
   if (const std::string error = parse(e.doc, top); !error.empty()) {

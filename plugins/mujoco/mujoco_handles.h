@@ -7,6 +7,7 @@
 #include <mujoco/mujoco.h>
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 namespace gymsim {
@@ -42,9 +43,15 @@ ModelPtr copy_model(const mjModel* m);
 
 DataPtr make_data(const mjModel* m);
 
-// Installs MuJoCo's handlers: an error prints one line on stderr and exits with
-// status 2 (MuJoCo's error handler must not return); a warning is kept, per
-// thread, for last_mujoco_warning(). Idempotent and thread-safe.
+// An error MuJoCo raised (mju_error): "mujoco error: what it said", on one line.
+class MujocoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Installs MuJoCo's handlers: an error throws MujocoError (MuJoCo's error handler must not
+// return, and a library must not exit); a warning is kept, per thread, for
+// last_mujoco_warning(). Idempotent and thread-safe.
 void install_mujoco_handlers();
 
 // The last MuJoCo warning raised on this thread ("" if none).

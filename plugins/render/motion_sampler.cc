@@ -19,7 +19,7 @@ void copy_step_state(const MotionStep& step, bool end, MotionState& out) {
 
 RunResult simulate_steps(const Scenario& scenario, Controller& controller, double duration,
                          const std::function<void(const MotionStep&)>& on_step,
-                         const Progress& progress) {
+                         const Progress& progress, const Interrupt& interrupt) {
   // an observer that watches the steps and keeps nothing else
   class StepWatcher final : public RunObserver {
    public:
@@ -32,6 +32,7 @@ RunResult simulate_steps(const Scenario& scenario, Controller& controller, doubl
   RunSpec spec = scenario.run_spec();  // run.converge_tol as the scenario sets it
   spec.settings.duration = duration;
   spec.settings.log_dt = duration;  // no trajectory samples are kept
+  spec.interrupt = interrupt;
   return run_controller(spec, controller, {&watcher}, progress);
 }
 
@@ -66,7 +67,7 @@ void StepInterpolant::state_at(const MotionStep& step, double t, MotionState& ou
 RunResult simulate_at(const Scenario& scenario, Controller& controller, double duration,
                       const std::vector<double>& times,
                       const std::function<void(size_t, const MotionState&)>& at,
-                      const Progress& progress) {
+                      const Progress& progress, const Interrupt& interrupt) {
   for (size_t i = 0; i < times.size(); ++i) {
     if (!(times[i] >= 0 && times[i] <= duration) || (i && times[i] < times[i - 1]))
       throw std::invalid_argument("simulate_at: times must ascend within [0, duration]");
@@ -90,7 +91,7 @@ RunResult simulate_at(const Scenario& scenario, Controller& controller, double d
           at(next, state);
         }
       },
-      progress);
+      progress, interrupt);
 }
 
 std::vector<double> frame_times(double from, double duration, int fps) {

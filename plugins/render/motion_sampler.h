@@ -24,7 +24,7 @@ namespace gymsim {
 // state to `duration`, calling on_step after every step.
 RunResult simulate_steps(const Scenario& scenario, Controller& controller, double duration,
                          const std::function<void(const MotionStep&)>& on_step,
-                         const Progress& progress = {});
+                         const Progress& progress = {}, const Interrupt& interrupt = {});
 
 // One instant as a picture shows it.
 struct MotionState {
@@ -52,7 +52,7 @@ class StepInterpolant {
 RunResult simulate_at(const Scenario& scenario, Controller& controller, double duration,
                       const std::vector<double>& times,
                       const std::function<void(size_t, const MotionState&)>& at,
-                      const Progress& progress = {});
+                      const Progress& progress = {}, const Interrupt& interrupt = {});
 
 // Frame times k / fps in [from, duration): k = ceil(from fps) .. ceil(duration fps) - 1.
 std::vector<double> frame_times(double from, double duration, int fps);

@@ -157,7 +157,7 @@ EncoderSettings RecordSettings::video_encoder() const {
 }
 
 RecordResult record(const Scenario& scenario, Controller& controller, const RecordSettings& s,
-                    const Progress& progress) {
+                    const Progress& progress, const Interrupt& interrupt) {
   const auto wall_start = Clock::now();
   s.validate();
   const mjModel* m = scenario.model.get();
@@ -172,7 +172,7 @@ RecordResult record(const Scenario& scenario, Controller& controller, const Reco
       [&](size_t i, const MotionState& state) {
         out.draw(plan.kinds[i], state, overlay_text(m, kind, state, s.render.width));
       },
-      progress);
+      progress, interrupt);
   if (out.snapshot_missing()) {
     throw std::runtime_error("cannot write " + s.snapshot + ": the run " + to_string(r.status) +
                              " at t = " + fmt::format("{:g}", r.t_end) + " s, before the snapshot");

@@ -51,6 +51,7 @@ struct RecordResult : RunResult {
 // Renders the scenario's motion. Every output is written under a temporary name and renamed when
 // complete; a bad path or setting throws before any simulation.
 RecordResult record(const Scenario& scenario, Controller& controller,
-                    const RecordSettings& settings, const Progress& progress = {});
+                    const RecordSettings& settings, const Progress& progress = {},
+                    const Interrupt& interrupt = {});
 
 }  // namespace gymsim

@@ -22,7 +22,7 @@ void StickSettings::validate() const {
 }
 
 StickResult draw_stick(const Scenario& scenario, Controller& controller, const StickSettings& s,
-                       const Progress& progress) {
+                       const Progress& progress, const Interrupt& interrupt) {
   s.validate();
   const mjModel* m = scenario.model.get();
   s.render.validate(m);
@@ -42,7 +42,7 @@ StickResult draw_stick(const Scenario& scenario, Controller& controller, const S
         current.clear();
         from_crossing = true;
       },
-      progress);
+      progress, interrupt);
   if (last.empty()) {
     throw std::runtime_error(fmt::format(
         "no full revolution between two section crossings in {} s ({} crossings): try a longer "

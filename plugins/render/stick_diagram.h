@@ -31,6 +31,7 @@ struct StickResult : RunResult {
 // section crossings) within `duration`, the earliest palest. Throws std::runtime_error if the
 // run has fewer than two crossings.
 StickResult draw_stick(const Scenario& scenario, Controller& controller,
-                       const StickSettings& settings, const Progress& progress = {});
+                       const StickSettings& settings, const Progress& progress = {},
+                       const Interrupt& interrupt = {});
 
 }  // namespace gymsim

@@ -90,7 +90,7 @@ Section Scenario::section() const {
 ClosedLoopSettings Scenario::settings() const { return read_closed_loop(params); }
 
 RunSpec Scenario::run_spec() const {
-  return {model.get(), section(), initial_qpos(), initial_qvel(), settings()};
+  return {model.get(), section(), initial_qpos(), initial_qvel(), settings(), {}};
 }
 
 Scenario load_robot(const std::string& path) {

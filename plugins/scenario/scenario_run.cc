@@ -6,14 +6,16 @@
 namespace gymsim {
 
 RunResult run_scenario(const Scenario& scenario, Controller& controller, const Observers& observers,
-                       const Progress& progress) {
-  return run_controller(scenario.run_spec(), controller, observers, progress);
+                       const Progress& progress, const Interrupt& interrupt) {
+  RunSpec spec = scenario.run_spec();
+  spec.interrupt = interrupt;
+  return run_controller(spec, controller, observers, progress);
 }
 
 RunResult run_scenario(const Scenario& scenario, const Observers& observers,
-                       const Progress& progress) {
+                       const Progress& progress, const Interrupt& interrupt) {
   Controller controller = make_controller(scenario);
-  return run_scenario(scenario, controller, observers, progress);
+  return run_scenario(scenario, controller, observers, progress, interrupt);
 }
 
 nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {

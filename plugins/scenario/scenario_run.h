@@ -11,12 +11,14 @@
 
 namespace gymsim {
 
-// With a controller made beforehand (make_controller(scenario), used for this run only).
+// With a controller made beforehand (make_controller(scenario), used for this run only);
+// `interrupt` is polled before every step (base/progress.h).
 RunResult run_scenario(const Scenario& scenario, Controller& controller,
-                       const Observers& observers = {}, const Progress& progress = {});
+                       const Observers& observers = {}, const Progress& progress = {},
+                       const Interrupt& interrupt = {});
 // With the scenario's own controller, made first.
 RunResult run_scenario(const Scenario& scenario, const Observers& observers = {},
-                       const Progress& progress = {});
+                       const Progress& progress = {}, const Interrupt& interrupt = {});
 
 // The summary.json object: scenario, model, controller, status, message, duration, sections,
 // revolutions, converged, fixed_point, final_state, step_norm, time_to_converge, max_abs_u,

@@ -88,6 +88,7 @@ RunResult Loop::run(const Progress& progress) {
 
   const double duration = spec_.settings.duration;
   while (sim_.time() < duration) {
+    if (spec_.interrupt) spec_.interrupt();
     if (auto* step_law = std::get_if<StepLaw*>(&law_)) {
       if (!sample_step_law(**step_law)) break;
     }

@@ -124,6 +124,7 @@ struct RunSpec {
   Section section;
   Eigen::VectorXd qpos0, qvel0;  // the state at t = 0
   ClosedLoopSettings settings;
+  Interrupt interrupt;  // polled before every step (base/progress.h); empty: never
 };
 
 // Runs `law` (used for this run only: its state moves on) from spec's start to its duration.

@@ -1,5 +1,6 @@
-// Runs fn(i, worker) for i in [0, count) on `threads` threads, each with its own
-// worker state made by make_worker() (a Simulator, say: one mjData per thread).
+// Runs fn(i, worker) for i in [0, count) on `threads` threads, the calling thread one of them,
+// each with its own worker state made by make_worker() (a Simulator, say: one mjData per
+// thread).
 // Each index is computed by exactly one call, so results written to slot i are
 // the same whatever the thread count. The first exception is rethrown.
 #pragma once
@@ -52,7 +53,8 @@ void parallel_for(long count, int threads, MakeWorker make_worker, Fn fn) {
     work();
   } else {
     std::vector<std::thread> pool;
-    for (int t = 0; t < n; ++t) pool.emplace_back(work);
+    for (int t = 1; t < n; ++t) pool.emplace_back(work);
+    work();
     for (std::thread& t : pool) t.join();
   }
   if (error) std::rethrow_exception(error);
