@@ -10,6 +10,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libslicot-dev
   libopenmpi-dev openmpi-bin
   libgtest-dev libbenchmark-dev
+  python3-dev python3-numpy pybind11-dev python3-pytest
   python3-matplotlib clang-format
 )
 sudo=""

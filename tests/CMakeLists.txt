@@ -47,3 +47,11 @@ find_program(CLANG_FORMAT clang-format REQUIRED)
 add_test(NAME Layout.ClangFormat
          COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT} -DSOURCE=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/format_test.cmake)
+
+# The Python module (pytest), with the python3 it is built for (Debian's)
+if(TARGET _gymsim)
+  add_test(NAME Python.Module
+           COMMAND ${GYMSIM_PYTHON_EXE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 ENVIRONMENT
+                       "PYTHONPATH=${GYMSIM_PYTHON_DIR};GYMSIM=${CMAKE_BINARY_DIR}/tools/gymsim;PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -1,8 +1,9 @@
 # Fails, naming the files, when clang-format (with the repository's .clang-format) would change
-# any C++ source of controllers/, plugins/, tools/ or tests/.
+# any C++ source of controllers/, plugins/, tools/, python/ or tests/.
 #   cmake -DCLANG_FORMAT=clang-format -DSOURCE=<repository> -P format_test.cmake
 file(GLOB_RECURSE sources ${SOURCE}/controllers/*.cc ${SOURCE}/controllers/*.h ${SOURCE}/plugins/*.cc
-     ${SOURCE}/plugins/*.h ${SOURCE}/tools/*.cc ${SOURCE}/tools/*.h ${SOURCE}/tests/*.cc
+     ${SOURCE}/plugins/*.h ${SOURCE}/tools/*.cc ${SOURCE}/tools/*.h ${SOURCE}/python/*.cc
+     ${SOURCE}/python/*.h ${SOURCE}/tests/*.cc
      ${SOURCE}/tests/*.h)
 execute_process(COMMAND ${CLANG_FORMAT} --style=file --dry-run --Werror ${sources}
                 RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE diagnostics)

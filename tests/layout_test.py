@@ -5,12 +5,14 @@ usage: layout_test.py SOURCE_DIR FOLDER... (the plugins/ folders in their includ
 lowest first, as plugins/CMakeLists.txt lists them in GYMSIM_PLUGIN_FOLDERS)
 
 Each check prints one line per violation and the script exits 1 if there is any:
-  include-order   a file includes a header of a later plugins/ folder, of tools/ or of tests/
+  include-order   a file includes a header of a later plugins/ folder, of tools/, python/ or of
+                  tests/ (tools/ and python/, the two front ends, may not use tests/; python/
+                  may read tools/, whose option texts its help repeats)
                   (controllers/ may include only controllers/ and no MuJoCo header)
   include-cycle   files that include each other in a loop
   no-flags        a library file (plugins/, controllers/) names a command-line flag
-  function-size   a C++ function of plugins/, controllers/ or tools/ over 80 lines
-  comments        a comment of plugins/, controllers/ or tools/ that refers outside the
+  function-size   a C++ function of plugins/, controllers/, tools/ or python/ over 80 lines
+  comments        a comment of plugins/, controllers/, tools/ or python/ that refers outside the
                   repository (DESIGN.md, an issue number), or the other doc-comment style (///)
 """
 import os
@@ -64,13 +66,15 @@ def check_includes(root, order, files, problems):
                 problems.append(f'include-order: {path} includes {name}, in no plugins/ folder of the order')
             elif kind == 'controllers' and target != 'controllers':
                 problems.append(f'include-order: {path} includes {name} (controllers/ may include only controllers/)')
-            elif kind == 'plugins' and target in ('tools', 'tests'):
+            elif kind == 'plugins' and target in ('tools', 'python', 'tests'):
                 problems.append(f'include-order: {path} includes {name} (the library may not use {target}/)')
             elif kind == 'plugins' and target == 'plugins' and target_rank > rank:
                 problems.append(f'include-order: {path} includes {name}: {order[target_rank]}/ comes after '
                                 f'{order[rank]}/ in the order')
-            elif kind == 'tools' and target == 'tests':
-                problems.append(f'include-order: {path} includes {name} (tools/ may not use tests/)')
+            elif kind == 'tools' and target in ('tests', 'python'):
+                problems.append(f'include-order: {path} includes {name} (tools/ may not use {target}/)')
+            elif kind == 'python' and target == 'tests':
+                problems.append(f'include-order: {path} includes {name} (python/ may not use tests/)')
     return graph
 
 
@@ -164,7 +168,8 @@ def function_sizes(text):
 def main():
     root, order = sys.argv[1], sys.argv[2:]
     problems = []
-    files = [f for top in ('controllers', 'plugins', 'tools', 'tests') for f in sources(root, top)]
+    files = [f for top in ('controllers', 'plugins', 'tools', 'python', 'tests')
+             for f in sources(root, top)]
     graph = check_includes(root, order, files, problems)
     check_cycles(graph, problems)
     for path in files:

@@ -1,6 +1,6 @@
-# The `gymsim` command line: parse, call the library, print.
-add_executable(gymsim
-  gymsim.cc
+# The `gymsim` command line: parse, call the library, print. Its subcommands are a library of
+# their own, which the Python module also reads (each function's help is the subcommand's).
+add_library(gymsim_cli STATIC
   command_support.cc
   cmd_bench.cc
   cmd_genmodel.cc
@@ -12,9 +12,11 @@ add_executable(gymsim
   cmd_shoot.cc
   cmd_sweep.cc
 )
-target_link_libraries(gymsim PRIVATE gymsim_plugins CLI11::CLI11 gymsim_warnings)
-target_compile_definitions(gymsim PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}"
-                                          GYMSIM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(gymsim_cli PUBLIC gymsim_plugins CLI11::CLI11 PRIVATE gymsim_warnings)
+target_compile_definitions(gymsim_cli PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}")
+add_executable(gymsim gymsim.cc)
+target_link_libraries(gymsim PRIVATE gymsim_cli gymsim_warnings)
+target_compile_definitions(gymsim PRIVATE GYMSIM_VERSION="${PROJECT_VERSION}")
 
 # gymsim plot runs tools/plot.py with a python3 that has matplotlib: Debian's
 # /usr/bin/python3 (python3-matplotlib) first, else python3 on PATH; $GYMSIM_PYTHON overrides.
@@ -23,7 +25,7 @@ find_program(GYMSIM_PYTHON3 python3)
 if(NOT GYMSIM_PYTHON3)
   set(GYMSIM_PYTHON3 python3)
 endif()
-target_compile_definitions(gymsim PRIVATE GYMSIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot.py"
+target_compile_definitions(gymsim_cli PRIVATE GYMSIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot.py"
                                           GYMSIM_ANALYSIS_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_analysis.py"
                                           GYMSIM_PYTHON="${GYMSIM_PYTHON3}")
 

@@ -1,0 +1,17 @@
+# The Python module: build/python/gymsim/ is the package (python/gymsim/__init__.py) with the
+# compiled extension _gymsim inside; PYTHONPATH=build/python python3 -c "import gymsim".
+# Debian's python3 (/usr/bin/python3, with python3-numpy) is the one it is built for.
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+
+set(GYMSIM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)
+set(GYMSIM_PYTHON_EXE ${Python_EXECUTABLE} PARENT_SCOPE)
+pybind11_add_module(_gymsim module.cc docs.cc laws.cc support.cc)
+target_link_libraries(_gymsim PRIVATE gymsim_cli gymsim_warnings)
+target_compile_definitions(_gymsim PRIVATE GYMSIM_VERSION="${PROJECT_VERSION}")
+set_target_properties(_gymsim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/gymsim)
+configure_file(gymsim/__init__.py ${CMAKE_BINARY_DIR}/python/gymsim/__init__.py COPYONLY)

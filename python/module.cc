@@ -1,0 +1,432 @@
+// gymsim._gymsim: the library's functions for Python (the package is python/gymsim/). Thin, as
+// tools/ is for the command line: take the arguments, call the library with the GIL released,
+// return numpy arrays and dicts. Each function's help is the command line's own --help text.
+#include <pybind11/complex.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "plugins/analysis/linearize.h"
+#include "plugins/analysis/lyapunov.h"
+#include "plugins/analysis/periodic_orbit.h"
+#include "plugins/base/atomic_file.h"
+#include "plugins/base/json_output.h"
+#include "plugins/batch/sweep.h"
+#include "plugins/control/joint_pd.h"
+#include "plugins/mujoco/chain.h"
+#include "plugins/mujoco/model_builder.h"
+#include "plugins/mujoco/mujoco_handles.h"
+#include "plugins/render/recorder.h"
+#include "plugins/render/stick_diagram.h"
+#include "plugins/scenario/controller_factory.h"
+#include "plugins/scenario/scenario_run.h"
+#include "plugins/sim/parallel.h"
+#include "python/docs.h"
+#include "python/laws.h"
+#include "python/support.h"
+
+namespace gymsim::python {
+namespace {
+
+// a scenario's controller: the Python law if given, else its own (designed here)
+Controller controller_for(const Scenario& scenario, const py::object& law, bool progress) {
+  if (!law.is_none()) return python_controller(law, scenario.chain.n - 1);
+  const Notify notify = notes_to_stderr(progress);
+  py::gil_scoped_release release;
+  return make_controller(scenario, notify);
+}
+
+// raises the RunError kind of a run that did not end ok, with the result as its .result
+void raise_unless_ok(RunStatus status, const std::string& message, const py::object& result) {
+  if (status == RunStatus::ok) return;
+  const char* kind = status == RunStatus::diverged  ? "Diverged"
+                     : status == RunStatus::stopped ? "Stopped"
+                                                    : "Escaped";
+  const py::object type = py::module_::import("gymsim._gymsim").attr(kind);
+  py::object error = type(std::string(to_string(status)) + ": " + message);
+  error.attr("result") = result;
+  PyErr_SetObject(type.ptr(), error.ptr());
+  throw py::error_already_set();
+}
+
+py::object run(const std::string& path, std::optional<double> duration, const py::object& set,
+               const py::object& law, bool progress) {
+  const Renames names{{"overrides", "set"}};
+  return translated(names, [&]() -> py::object {
+    std::vector<std::string> overrides = overrides_of(set);
+    add_duration(overrides, duration);
+    const Scenario scenario = load_scenario(path, overrides);
+    Controller controller = controller_for(scenario, law, progress);
+    RunRecord record(scenario.chain.n);
+    SignalWatch watch;
+    const Progress report = progress_to_stderr("run", progress);
+    const RunResult r = without_gil(watch, [&] {
+      return run_scenario(scenario, controller, {&record}, report, watch.interrupt());
+    });
+    nlohmann::json summary = summary_json(scenario, r);
+    if (!law.is_none()) summary["controller"] = "python";
+    py::object result = py::module_::import("types").attr("SimpleNamespace")(
+        py::arg("summary") = python_of(summary),
+        py::arg("trajectory") = trajectory_of(record, scenario.chain.u_limited),
+        py::arg("sections") = sections_of(record));
+    raise_unless_ok(r.status, r.message, result);
+    return result;
+  });
+}
+
+py::dict shoot(const std::string& model, double qd1, const py::object& guess, double tol) {
+  return translated({{"return_tol", "tol"}}, [&] {
+    const Scenario robot = load_robot(model);
+    ShootOptions options;
+    options.return_tol = tol;
+    if (!guess.is_none()) options.guess = vector_of(guess, "guess");
+    SignalWatch watch;
+    const PeriodicOrbit orbit = without_gil(
+        watch, [&] { return find_symmetric_orbit(robot.model.get(), robot.chain, qd1, options); });
+    py::dict d;
+    d["x0"] = array_of(orbit.x0);
+    d["period"] = orbit.period;
+    d["residual"] = orbit.residual;
+    d["boundary_residual"] = orbit.boundary;
+    d["iterations"] = orbit.iterations;
+    return d;
+  });
+}
+
+// the eigenvalues as a complex array, largest modulus first (as the command line lists them)
+py::array_t<std::complex<double>> eigenvalues_of(const Eigen::MatrixXd& A) {
+  const nlohmann::json e = eigenvalues_json(A);
+  py::array_t<std::complex<double>> out(e.size());
+  for (size_t i = 0; i < e.size(); ++i)
+    out.mutable_at(i) = {e[i][0].get<double>(), e[i][1].get<double>()};
+  return out;
+}
+
+py::dict linearize(const std::string& model, const py::object& state, double tau, int threads,
+                   bool full, double input_step, bool variational) {
+  return translated({}, [&] {
+    const Scenario robot = load_scenario(model);
+    const Eigen::VectorXd x = vector_of(state, "state");
+    LinearizeOptions options;
+    options.tau = tau;
+    options.threads = threads;
+    options.full = full;
+    options.input_step = input_step;
+    const Section section = robot.section();
+    SignalWatch watch;
+    const PoincareLinearization lin = without_gil(
+        watch, [&] { return linearize_poincare_map(robot.model.get(), section, x, options); });
+    py::dict d;
+    d["coordinates"] = lin.coords.names();
+    d["A"] = array_of(lin.A);
+    d["B"] = array_of(lin.B);
+    d["input_steps"] = array_of(lin.input_steps);
+    d["eigenvalues"] = eigenvalues_of(lin.A);
+    d["return_time"] = lin.return_time;
+    d["tau"] = tau;
+    if (variational) {
+      const Eigen::MatrixXd Av = without_gil(watch, [&] {
+        return variational_poincare_jacobian(robot.model.get(), section, x, options);
+      });
+      d["A_variational"] = array_of(Av);
+      d["relative_difference"] = (Av - lin.A).norm() / lin.A.norm();
+    }
+    return d;
+  });
+}
+
+py::dict lyapunov(const std::string& model, const py::object& state, double duration,
+                  double transient, double history_every) {
+  return translated({}, [&] {
+    const Scenario robot = load_robot(model);
+    const Eigen::VectorXd x = vector_of(state, "state");
+    const int n = robot.chain.n;
+    if (x.size() != 2 * n) {
+      throw py::value_error("state needs " + std::to_string(2 * n) + " values (q, qd), got " +
+                            std::to_string(x.size()));
+    }
+    LyapunovOptions options;
+    options.duration = duration;
+    options.transient = transient;
+    options.history_every = history_every;
+    options.validate();
+    SignalWatch watch;
+    const LyapunovResult r = without_gil(watch, [&] {
+      return lyapunov_spectrum(robot.model.get(), x.head(n), x.tail(n), options, watch.interrupt());
+    });
+    Eigen::MatrixXd history(static_cast<Eigen::Index>(r.history.size()), 2 * n);
+    for (size_t k = 0; k < r.history.size(); ++k)
+      history.row(static_cast<Eigen::Index>(k)) = r.history[k].transpose();
+    py::dict d;
+    d["spectrum"] = array_of(r.spectrum);
+    d["per"] = "second";
+    d["sum"] = r.spectrum.sum();
+    d["elapsed"] = r.elapsed;
+    d["status"] = to_string(r.status);
+    d["method"] = "QR (Benettin 1980) on per-step transition Jacobians";
+    d["history_t"] = py::array_t<double>(r.history_t.size(), r.history_t.data());
+    d["history"] = array_of(history);
+    return d;
+  });
+}
+
+std::string genmodel(const std::vector<std::vector<double>>& links, const std::string& convention,
+                     const std::optional<std::string>& path, const std::optional<std::string>& name,
+                     double gravity, const std::string& source) {
+  return translated({{"out", "path"}}, [&] {
+    ChainSpec spec;
+    for (const std::vector<double>& l : links) {
+      if (l.size() != 4)
+        throw py::value_error("each link is (m, I, l, a): 4 numbers, got " +
+                              std::to_string(l.size()));
+      spec.links.push_back({l[0], l[1], l[2], l[3]});
+    }
+    spec.convention = parse_convention(convention);
+    spec.gravity = gravity;
+    spec.source = source;
+    spec.name = name ? *name : path ? std::filesystem::path(*path).stem().string() : "chain";
+    const std::string xml = chain_mjcf(spec);
+    // MuJoCo compiles it into the chain we meant before it is written
+    ModelPtr m = load_model_from_string(xml, path ? *path : spec.name);
+    inspect_chain(m.get());
+    check_free_swing(m.get());
+    if (path) {
+      AtomicFile f(*path);
+      f.write(xml);
+      f.commit();
+    }
+    return xml;
+  });
+}
+
+// {name: (lo, hi, n)} or {name: (lo, hi)} (with samples) as the sweep's axes
+std::vector<SweepAxis> axes_of(const py::dict& vary) {
+  std::vector<SweepAxis> axes;
+  for (const auto& [key, value] : vary) {
+    const std::string name = py::str(key);
+    std::string text = name + "=";
+    const Eigen::VectorXd v = vector_of(value, ("vary[" + name + "]").c_str());
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+      text += (i ? ":" : "") + py::repr(py::float_(v[i])).cast<std::string>();
+    if (v.size() == 3 && v[2] == std::floor(v[2]))
+      text = text.substr(0, text.rfind(':') + 1) + std::to_string(static_cast<long>(v[2]));
+    axes.push_back(parse_axis(text));
+  }
+  return axes;
+}
+
+py::dict sweep(const std::string& path, const py::dict& vary, std::optional<long> samples,
+               unsigned long seed, int threads, std::optional<double> duration,
+               const py::object& set, bool progress) {
+  const Renames names{{"overrides", "set"}, {"vary", "vary"}};
+  return translated(names, [&] {
+    SweepOptions options;
+    options.axes = axes_of(vary);
+    options.overrides = overrides_of(set);
+    add_duration(options.overrides, duration);
+    options.samples = samples.value_or(0);
+    options.seed = seed;
+    options.threads = threads;
+    options.validate();
+    check_sweep(path, options);
+    SignalWatch watch;
+    std::function<void(long, long)> report;
+    if (progress) {
+      report = [clock = std::make_shared<ProgressClock>()](long done, long total) {
+        if (done < total && !clock->due()) return;
+        py::gil_scoped_acquire gil;
+        py::module_::import("sys").attr("stderr").attr("write")(
+            "sweep: " + std::to_string(done) + "/" + std::to_string(total) + " runs\n");
+      };
+    }
+    const std::vector<SweepRow> rows = without_gil(watch, [&] {
+      return run_sweep(path, options, report, notes_to_stderr(progress), watch.interrupt());
+    });
+    const size_t count = rows.size();
+    py::array_t<long> index(count);
+    py::array_t<bool> converged(count), singular(count);
+    py::array_t<double> time(count), max_abs_u(count);
+    py::list status, message;
+    std::vector<py::array_t<double>> values;
+    for (size_t a = 0; a < options.axes.size(); ++a) values.emplace_back(count);
+    for (size_t i = 0; i < count; ++i) {
+      const SweepRow& r = rows[i];
+      index.mutable_at(i) = r.index;
+      for (size_t a = 0; a < values.size(); ++a) values[a].mutable_at(i) = r.values[a];
+      status.append(r.status ? to_string(*r.status) : "error");
+      converged.mutable_at(i) = r.converged;
+      time.mutable_at(i) = r.time_to_converge >= 0 ? r.time_to_converge : std::nan("");
+      max_abs_u.mutable_at(i) = r.max_abs_u;
+      singular.mutable_at(i) = r.singular;
+      message.append(r.message);
+    }
+    py::dict d;
+    d["index"] = index;
+    for (size_t a = 0; a < values.size(); ++a) d[py::str(options.axes[a].name)] = values[a];
+    d["status"] = py::module_::import("numpy").attr("array")(status);
+    d["converged"] = converged;
+    d["time_to_converge"] = time;
+    d["max_abs_u"] = max_abs_u;
+    d["singular"] = singular;
+    d["message"] = py::module_::import("numpy").attr("array")(message, "object");
+    return d;
+  });
+}
+
+py::object render(const std::string& path, const std::string& out, std::optional<double> duration,
+                  double start, int fps, std::pair<int, int> size, const py::object& set,
+                  const std::optional<std::string>& snapshot, std::optional<double> snapshot_time,
+                  const py::object& law, bool progress) {
+  const Renames names{{"overrides", "set"}, {"video", "out"}, {"from", "start"}};
+  return translated(names, [&] {
+    std::vector<std::string> overrides = overrides_of(set);
+    add_duration(overrides, duration);
+    const Scenario scenario = load_scenario(path, overrides);
+    RecordSettings s;
+    s.video = out;
+    s.snapshot = snapshot.value_or("");
+    s.duration = scenario.settings().duration;
+    s.from = start;
+    s.fps = fps;
+    std::tie(s.render.width, s.render.height) = size;
+    if (snapshot_time) s.snapshot_time = *snapshot_time;
+    s.validate();
+    s.render.validate(scenario.model.get());
+    Controller controller = controller_for(scenario, law, progress);
+    SignalWatch watch;
+    const Progress report = progress_to_stderr("render", progress);
+    const RecordResult r = without_gil(
+        watch, [&] { return record(scenario, controller, s, report, watch.interrupt()); });
+    nlohmann::json j = summary_json(scenario, r);
+    if (!law.is_none()) j["controller"] = "python";
+    j["size"] = {s.render.width, s.render.height};
+    if (!s.video.empty()) {
+      j["video"] = s.video;
+      j["encoder"] = r.encoder;
+      j["fps"] = s.fps;
+      j["from"] = s.from;
+      j["frames"] = r.frames;
+      j["bytes"] = r.bytes;
+      j["ms_per_frame"] = r.ms_per_frame;
+    }
+    if (!s.snapshot.empty()) {
+      j["snapshot"] = s.snapshot;
+      j["snapshot_time"] = std::isnan(s.snapshot_time) ? s.from : s.snapshot_time;
+    }
+    py::object summary = python_of(j);
+    raise_unless_ok(r.status, r.message, summary);
+    return summary;
+  });
+}
+
+py::object stick(const std::string& path, const std::string& out, std::optional<double> duration,
+                 int instants, std::pair<int, int> size, const py::object& set,
+                 const py::object& law, bool progress) {
+  const Renames names{{"overrides", "set"}, {"path", "out"}};
+  return translated(names, [&] {
+    std::vector<std::string> overrides = overrides_of(set);
+    add_duration(overrides, duration);
+    const Scenario scenario = load_scenario(path, overrides);
+    StickSettings s;
+    s.path = out;
+    s.duration = scenario.settings().duration;
+    s.instants = instants;
+    std::tie(s.render.width, s.render.height) = size;
+    s.validate();
+    s.render.validate(scenario.model.get());
+    Controller controller = controller_for(scenario, law, progress);
+    SignalWatch watch;
+    const Progress report = progress_to_stderr("stick", progress);
+    const StickResult r = without_gil(
+        watch, [&] { return draw_stick(scenario, controller, s, report, watch.interrupt()); });
+    nlohmann::json j = summary_json(scenario, r);
+    if (!law.is_none()) j["controller"] = "python";
+    j["picture"] = s.path;
+    j["size"] = {s.render.width, s.render.height};
+    j["revolution"] = {r.t_from, r.t_to};
+    j["period"] = r.t_to - r.t_from;
+    j["instants"] = r.instants;
+    py::object summary = python_of(j);
+    raise_unless_ok(r.status, r.message, summary);
+    return summary;
+  });
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_gymsim, m) {
+  m.doc() = "gymsim: simulation and control of underactuated link chains on MuJoCo 2.2";
+  m.attr("__version__") = GYMSIM_VERSION;
+  install_mujoco_handlers();
+  // a run that did not end ok (gymsim run's exit status 3), by how it ended
+  const py::object base = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
+      "gymsim.RunError",
+      "A run that did not end ok; .result holds what it produced (gymsim run's exit status 3).",
+      PyExc_RuntimeError, nullptr));
+  m.attr("RunError") = base;
+  const auto kind = [&](const char* name, const char* doc) {
+    m.attr(name) = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
+        (std::string("gymsim.") + name).c_str(), doc, base.ptr(), nullptr));
+  };
+  kind("Diverged", "The state became non-finite or too large.");
+  kind("Stopped", "The control law stopped the run (a singular point, say).");
+  kind("Escaped", "step_norm stayed at or above run.escape_norm.");
+
+  const Docs docs;
+  m.def("run", &run, docs.run().c_str(), py::arg("scenario"), py::arg("duration") = py::none(),
+        py::arg("set") = py::none(), py::arg("controller") = py::none(),
+        py::arg("progress") = false);
+  m.def("shoot", &shoot, docs.shoot().c_str(), py::arg("model"), py::arg("qd1"),
+        py::arg("guess") = py::none(), py::arg("tol") = 1e-6);
+  const LinearizeOptions lin;
+  m.def("linearize", &linearize, docs.linearize().c_str(), py::arg("model"), py::arg("state"),
+        py::arg("tau") = lin.tau, py::arg("threads") = lin.threads, py::arg("full") = lin.full,
+        py::arg("input_step") = lin.input_step, py::arg("variational") = false);
+  const LyapunovOptions lya;
+  m.def("lyapunov", &lyapunov, docs.lyapunov().c_str(), py::arg("model"), py::arg("state"),
+        py::arg("duration") = lya.duration, py::arg("transient") = lya.transient,
+        py::arg("history_every") = lya.history_every);
+  const ChainSpec chain;
+  m.def("genmodel", &genmodel, docs.genmodel().c_str(), py::arg("links"),
+        py::arg("convention") = std::string(to_string(chain.convention)),
+        py::arg("path") = py::none(), py::arg("name") = py::none(),
+        py::arg("gravity") = chain.gravity, py::arg("source") = chain.source);
+  m.def("sweep", &sweep, docs.sweep().c_str(), py::arg("scenario"), py::arg("vary"),
+        py::arg("samples") = py::none(), py::arg("seed") = 0UL, py::arg("threads") = 0,
+        py::arg("duration") = py::none(), py::arg("set") = py::none(), py::arg("progress") = false);
+  const RecordSettings rec;
+  m.def("render", &render, docs.render().c_str(), py::arg("scenario"), py::arg("out"),
+        py::arg("duration") = py::none(), py::arg("start") = rec.from, py::arg("fps") = rec.fps,
+        py::arg("size") = std::make_pair(rec.render.width, rec.render.height),
+        py::arg("set") = py::none(), py::arg("snapshot") = py::none(),
+        py::arg("snapshot_time") = py::none(), py::arg("controller") = py::none(),
+        py::arg("progress") = false);
+  const StickSettings st;
+  m.def("stick", &stick, docs.stick().c_str(), py::arg("scenario"), py::arg("out"),
+        py::arg("duration") = py::none(), py::arg("instants") = st.instants,
+        py::arg("size") = std::make_pair(st.render.width, st.render.height),
+        py::arg("set") = py::none(), py::arg("controller") = py::none(),
+        py::arg("progress") = false);
+  m.def("max_threads", &max_threads, "The most worker threads a job may ask for.");
+  py::class_<JointPdGains>(m, "JointPD",
+                           "A PD law on the actuated joints in C++, u = -kp (q_j - target_j) - kd "
+                           "qd_j for j = 2..n: pass it as controller= (the baseline a Python law's "
+                           "cost per step is measured against)")
+      .def(py::init([](double kp, double kd, const py::object& target) {
+             JointPdGains g{kp, kd, {}};
+             if (!target.is_none()) g.target = vector_of(target, "target");
+             return g;
+           }),
+           py::arg("kp"), py::arg("kd"), py::arg("target") = py::none())
+      .def_readonly("kp", &JointPdGains::kp)
+      .def_readonly("kd", &JointPdGains::kd);
+}
+
+}  // namespace gymsim::python

@@ -1,0 +1,405 @@
+"""The Python module against the command line and against the closed loops it promises.
+
+Run by ctest (Python.Module) with PYTHONPATH=build/python and GYMSIM=build/tools/gymsim.
+"""
+import csv
+import json
+import math
+import os
+import re
+import signal
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import gymsim
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+GYMSIM = os.environ.get("GYMSIM", os.path.join(ROOT, "build", "tools", "gymsim"))
+FREE = os.path.join(ROOT, "models", "scenarios", "free-grm1-case1.xml")
+DDFC = os.path.join(ROOT, "models", "scenarios", "ddfc-grm1-case1.xml")
+ACROBOT = os.path.join(ROOT, "models", "scenarios", "composite-acrobot.xml")
+GRM1 = os.path.join(ROOT, "models", "gymnast-grm1.xml")
+
+
+def cli(*args):
+    """gymsim's stdout as JSON (the command must succeed)."""
+    out = subprocess.run([GYMSIM, *args], check=True, capture_output=True, text=True).stdout
+    return json.loads(out)
+
+
+def read_csv(path):
+    """{column: numpy array} of a CSV written by gymsim (empty cells as NaN)."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    columns = {}
+    for i, name in enumerate(header):
+        cells = [r[i] for r in body]
+        try:
+            columns[name] = np.array([float(c) if c != "" else math.nan for c in cells])
+        except ValueError:
+            columns[name] = np.array(cells, dtype=object)
+    return columns
+
+
+def stack(columns, names):
+    return np.column_stack([columns[n] for n in names])
+
+
+def same(a, b):
+    """bit for bit, NaN equal to NaN"""
+    a, b = np.asarray(a), np.asarray(b)
+    if a.dtype.kind not in "fc":
+        a = a.astype(float)
+    if b.dtype.kind not in "fc":
+        b = b.astype(float)
+    return a.shape == b.shape and np.array_equal(a, b, equal_nan=True)
+
+
+def without_wall(summary):
+    """a summary without the keys that time the machine"""
+    s = {k: v for k, v in summary.items() if k not in ("wall_seconds", "ms_per_frame")}
+    if "controller_summary" in s:
+        s["controller_summary"] = {k: v for k, v in s["controller_summary"].items()
+                                   if k != "design_seconds"}
+    return s
+
+
+# --- the command line's results, bit for bit ------------------------------------------------
+
+
+def test_run_equals_the_command_line(tmp_path):
+    out = str(tmp_path / "run")
+    summary = cli("run", DDFC, "--duration", "12", "--set", "ddfc.u_max=300", "--out", out)
+    r = gymsim.run(DDFC, duration=12, set={"ddfc.u_max": 300})
+    assert without_wall(r.summary) == without_wall(summary)
+    n = 3
+    traj = read_csv(os.path.join(out, "trajectory.csv"))
+    assert same(r.trajectory["t"], traj["t"])
+    assert same(r.trajectory["qpos"], stack(traj, [f"q{i}" for i in range(1, n + 1)]))
+    assert same(r.trajectory["qvel"], stack(traj, [f"qd{i}" for i in range(1, n + 1)]))
+    assert same(r.trajectory["u"], stack(traj, ["u2", "u3"]))
+    assert same(r.trajectory["revolutions"], traj["revolutions"])
+    sec = read_csv(os.path.join(out, "sections.csv"))
+    for key in ("k", "t", "step_norm", "active", "saturated", "y1", "difference"):
+        assert same(r.sections[key], sec[key]), key
+    assert same(r.sections["qvel"], stack(sec, ["qd1", "qd2", "qd3"]))
+    assert same(r.sections["u"], stack(sec, ["u2", "u3"]))
+    assert r.sections["active"].any()
+
+
+def test_summary_controller_and_trajectory_shapes():
+    r = gymsim.run(FREE, duration=1)
+    assert r.summary["status"] == "ok" and r.summary["controller"] == "none"
+    n = len(r.trajectory["t"])
+    assert r.trajectory["qpos"].shape == (n, 3) and r.trajectory["u"].shape == (n, 2)
+    assert r.trajectory["revolutions"].dtype.kind == "i"
+    assert r.sections["qpos"].shape == (len(r.sections["k"]), 3)
+
+
+def test_sweep_equals_the_command_line(tmp_path):
+    out = str(tmp_path / "s.csv")
+    cli("sweep", DDFC, "--vary", "initial.qvel.1=-0.5:0.5:3", "--duration", "8", "--threads", "2",
+        "-o", out)
+    s = gymsim.sweep(DDFC, vary={"initial.qvel.1": (-0.5, 0.5, 3)}, duration=8, threads=2)
+    c = read_csv(out)
+    for key in ("index", "initial.qvel.1", "time_to_converge", "max_abs_u"):
+        assert same(s[key], c[key]), key
+    assert list(s["status"]) == list(c["status"])
+    assert same(s["converged"], c["converged"]) and same(s["singular"], c["singular"])
+
+
+def test_random_sweep_equals_the_command_line(tmp_path):
+    out = str(tmp_path / "s.csv")
+    cli("sweep", FREE, "--samples", "4", "--seed", "3", "--vary", "initial.qvel.1=-1:1",
+        "--vary", "initial.qvel.2=2:3", "--duration", "2", "-o", out)
+    s = gymsim.sweep(FREE, vary={"initial.qvel.1": (-1, 1), "initial.qvel.2": (2, 3)}, samples=4,
+                     seed=3, duration=2)
+    c = read_csv(out)
+    assert same(s["initial.qvel.1"], c["initial.qvel.1"])
+    assert same(s["initial.qvel.2"], c["initial.qvel.2"])
+
+
+def test_shoot_linearize_lyapunov_equal_the_command_line():
+    o = gymsim.shoot(GRM1, qd1=7.483)
+    c = cli("shoot", GRM1, "--qd1", "7.483")
+    assert same(o["x0"], c["x0"]) and o["period"] == c["period"] and o["residual"] == c["residual"]
+    state = ",".join(repr(v) for v in o["x0"])
+    lin = gymsim.linearize(GRM1, o["x0"], tau=0.005, threads=1)
+    c = cli("linearize", GRM1, "--state=" + state, "--threads", "2")
+    assert same(lin["A"], c["A"]) and same(lin["B"], c["B"])
+    assert same(lin["eigenvalues"], [complex(re, im) for re, im in c["eigenvalues"]])
+    assert lin["coordinates"] == c["coordinates"]
+    ly = gymsim.lyapunov(GRM1, o["x0"], duration=2)
+    c = cli("lyapunov", GRM1, "--state=" + state, "--duration", "2")
+    assert same(ly["spectrum"], c["spectrum"]) and ly["status"] == c["status"]
+    assert ly["history"].shape == (2, 6)
+
+
+def test_genmodel_writes_the_command_lines_file(tmp_path):
+    links = [(1.0, 0.083, 1.0, 0.5), (1.0, 0.083, 1.0, 0.5)]
+    mine, theirs = str(tmp_path / "py.xml"), str(tmp_path / "cli.xml")
+    text = gymsim.genmodel(links, convention="chain", path=mine, name="two")
+    subprocess.run([GYMSIM, "genmodel", "--links", "1,0.083,1,0.5;1,0.083,1,0.5", "--convention",
+                    "chain", "--name", "two", "-o", theirs], check=True, capture_output=True)
+    assert open(mine).read() == open(theirs).read() == text
+    assert gymsim.run(mine, duration=0.5).summary["status"] == "ok"
+
+
+def test_render_and_stick_equal_the_command_line(tmp_path):
+    v, w = str(tmp_path / "py.mp4"), str(tmp_path / "cli.mp4")
+    j = gymsim.render(FREE, v, duration=0.5, fps=30, size=(320, 240))
+    c = cli("render", FREE, "-o", w, "--duration", "0.5", "--fps", "30", "--size", "320x240")
+    assert without_wall(j) == without_wall({**c, "video": v, "bytes": j["bytes"]})
+    assert j["frames"] == 15 and os.path.getsize(v) == j["bytes"]
+    p = str(tmp_path / "s.png")
+    s = gymsim.stick(FREE, p, duration=3, instants=8, size=(320, 240))
+    assert s["instants"] == 8 and os.path.getsize(p) > 0
+    # a law written in Python drives the pictures too: zeros draw the free motion's revolution
+    z = gymsim.stick(FREE, p, duration=3, instants=8, size=(320, 240),
+                     controller=lambda t, q, qd: np.zeros(2))
+    assert z["controller"] == "python" and z["revolution"] == s["revolution"]
+
+
+# --- laws written in Python ------------------------------------------------------------------
+
+
+def test_a_law_of_zeros_is_free_motion_exactly():
+    free = gymsim.run(FREE, duration=3)
+    zero = gymsim.run(FREE, duration=3, controller=lambda t, q, qd: np.zeros(2))
+    for key in ("t", "qpos", "qvel", "u", "revolutions"):
+        assert same(zero.trajectory[key], free.trajectory[key]), key
+    assert zero.summary["controller"] == "python"
+    assert zero.summary["final_state"] == free.summary["final_state"]
+
+
+def test_a_section_law_without_pulses_is_free_motion_exactly():
+    class Silent:
+        def section(self, k, t, qpos, qvel):
+            return None
+
+    free = gymsim.run(FREE, duration=3)
+    quiet = gymsim.run(FREE, duration=3, controller=Silent())
+    assert same(quiet.trajectory["qpos"], free.trajectory["qpos"])
+    assert not quiet.sections["active"].any()
+
+
+def test_the_logged_torques_are_the_laws():
+    answers = {}
+
+    def law(t, qpos, qvel):
+        u = np.array([5 * math.sin(3 * t), -2 * math.cos(t)])
+        answers[t] = u
+        return u
+
+    r = gymsim.run(FREE, duration=1, set={"run.log_dt": 0}, controller=law)
+    t, u = r.trajectory["t"], r.trajectory["u"]
+    times = sorted(answers)
+    assert len(t) == len(times) + 1  # a sample at 0 and one after every step
+    # the sample at a step's end holds the torques the law answered at its start
+    for i in range(1, len(t)):
+        assert same(u[i], answers[times[i - 1]])
+        assert times[i - 1] < t[i]
+    assert r.summary["steps"] == len(times)
+
+
+def test_a_section_law_pulse_is_held_and_logged():
+    class Kick:
+        def __init__(self):
+            self.calls = []
+
+        def section(self, k, t, qpos, qvel):
+            self.calls.append((k, t, qpos.copy(), qvel.copy()))
+            return (np.array([10.0, -10.0]), 0.02) if k % 2 else None
+
+    law = Kick()
+    r = gymsim.run(FREE, duration=5, controller=law)
+    s = r.sections
+    assert len(law.calls) == len(s["k"]) > 4
+    assert same(s["t"], [c[1] for c in law.calls])
+    assert same(s["qvel"], [c[3] for c in law.calls])
+    assert same(s["active"], [k % 2 == 1 for k in s["k"]])
+    assert same(s["u"][0], [10.0, -10.0]) and same(s["u"][1], [0.0, 0.0])
+    # held for 20 ms from the crossing, then zero
+    t, u = r.trajectory["t"], r.trajectory["u"]
+    t1 = s["t"][0]
+    inside = (t > t1 + 1e-9) & (t <= t1 + 0.02 - 1e-9)
+    after = (t > t1 + 0.02 + 1e-9) & (t < s["t"][1])
+    assert inside.any() and (u[inside] == [10.0, -10.0]).all() and (u[after] == 0).all()
+
+
+def test_joint_pd_in_python_equals_joint_pd_in_cpp():
+    def pd(t, qpos, qvel):
+        return -40.0 * (qpos[1:] - 0.0) - 4.0 * qvel[1:]
+
+    py = gymsim.run(FREE, duration=2, controller=pd)
+    cc = gymsim.run(FREE, duration=2, controller=gymsim.JointPD(40.0, 4.0))
+    assert np.allclose(py.trajectory["qpos"], cc.trajectory["qpos"], rtol=0, atol=1e-12)
+
+
+# --- errors ----------------------------------------------------------------------------------
+
+
+def test_errors_are_python_exceptions_with_the_command_lines_lines():
+    with pytest.raises(FileNotFoundError, match="no such file"):
+        gymsim.run("no/such/scenario.xml")
+    with pytest.raises(ValueError, match="run.duration"):
+        gymsim.run(FREE, set={"run.duration": -1})
+    with pytest.raises(ValueError, match="unknown parameter|no parameter"):
+        gymsim.run(FREE, set={"no.such.thing": 1})
+    with pytest.raises(ValueError, match="fps must be in"):
+        gymsim.render(FREE, "/tmp/never.mp4", fps=0)
+    with pytest.raises(ValueError):
+        gymsim.shoot(GRM1, qd1=7.483, guess=[1.0, 2.0, 3.0, 4.0])
+    with pytest.raises(ValueError, match="tau"):
+        gymsim.linearize(GRM1, [-math.pi, 0, 0, 7.483, 0, 4], tau=-1)
+    with pytest.raises(ValueError, match="4 numbers"):
+        gymsim.genmodel([(1, 0, 1)])
+    with pytest.raises(TypeError):
+        gymsim.run(FREE, controller=42)
+    with pytest.raises(ValueError, match="command line|mpirun|vary|samples"):
+        gymsim.sweep(FREE, vary={"initial.qvel.1": (0, 1)})
+
+
+def test_a_bad_answer_names_the_step_and_time():
+    with pytest.raises(ValueError, match=r"step 0 \(t = 0 s\).*3 values.*2 joint torques"):
+        gymsim.run(FREE, duration=1, controller=lambda t, q, qd: np.zeros(3))
+
+    def late_nan(t, q, qd):
+        return np.array([0.0, math.nan]) if t > 0.0105 else np.zeros(2)
+
+    with pytest.raises(ValueError, match=r"step 11 \(t = 0.011 s\) is not finite"):
+        gymsim.run(FREE, duration=1, controller=late_nan)
+
+    class BadPulse:
+        def section(self, k, t, q, qd):
+            return (np.zeros(2), -1.0)
+
+    with pytest.raises(ValueError, match="section crossing 1"):
+        gymsim.run(FREE, duration=3, controller=BadPulse())
+
+
+def test_the_laws_exception_comes_back_as_itself():
+    class Mine(Exception):
+        pass
+
+    def law(t, q, qd):
+        if t > 0.5:
+            raise Mine("from the law")
+        return np.zeros(2)
+
+    with pytest.raises(Mine, match="from the law"):
+        gymsim.run(FREE, duration=2, controller=law)
+
+
+def test_a_diverged_run_is_gymsim_diverged_with_its_result():
+    with pytest.raises(gymsim.Diverged) as e:
+        gymsim.run(FREE, duration=5, controller=lambda t, q, qd: np.full(2, 1e12))
+    assert isinstance(e.value, gymsim.RunError)
+    assert e.value.result.summary["status"] == "diverged"
+    assert len(e.value.result.trajectory["t"]) > 0
+
+
+# --- threads, interrupts, memory ------------------------------------------------------------
+
+
+def test_the_gil_is_released_while_cpp_runs():
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    worker = threading.Thread(target=count)
+    worker.start()
+    start = time.perf_counter()
+    gymsim.run(FREE, duration=60)
+    elapsed = time.perf_counter() - start
+    stop.set()
+    worker.join()
+    during = [t for t in ticks if start <= t <= start + elapsed]
+    # a thread that could not take the GIL would not tick at all while the run went on
+    assert elapsed > 0.2 and len(during) > 0.2 * elapsed / 0.001 * 0.2
+
+
+def interrupted_within(seconds, job):
+    """SIGINT 0.3 s into job(): KeyboardInterrupt, within `seconds` of the signal"""
+    sent = []
+
+    def interrupt():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(0.3, interrupt)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        job()  # days of simulated time: only the interrupt ends it
+    late = time.perf_counter() - sent[0]
+    timer.join()
+    assert late < seconds
+
+
+def test_keyboard_interrupt_stops_a_long_run_within_a_second():
+    interrupted_within(1, lambda: gymsim.run(FREE, duration=1e6))
+    interrupted_within(1, lambda: gymsim.run(FREE, duration=1e6,
+                                             controller=lambda t, q, qd: np.zeros(2)))
+    interrupted_within(1, lambda: gymsim.run(DDFC, duration=1e6))
+
+
+def test_keyboard_interrupt_stops_a_sweep_on_threads():
+    interrupted_within(1, lambda: gymsim.sweep(FREE, vary={"initial.qvel.1": (-1, 1, 4)},
+                                               duration=1e5, threads=2))
+
+
+def rss_kib():
+    with open("/proc/self/status") as f:
+        return int(re.search(r"VmRSS:\s+(\d+)", f.read()).group(1))
+
+
+def test_no_leak_over_a_thousand_short_runs():
+    law = lambda t, q, qd: np.zeros(2)  # noqa: E731
+    for _ in range(100):  # allocators settle
+        gymsim.run(FREE, duration=0.02, controller=law)
+    before = rss_kib()
+    for _ in range(1000):
+        gymsim.run(FREE, duration=0.02, controller=law)
+    grown = rss_kib() - before
+    # a leak of one model (~50 KiB) or one run's arrays per run would grow by 50 MB or more
+    assert grown < 8 * 1024, f"RSS grew by {grown} KiB over 1000 runs"
+
+
+# --- help ------------------------------------------------------------------------------------
+
+
+def option_texts(command):
+    """the description of every option of `gymsim COMMAND --help`, by option"""
+    out = subprocess.run([GYMSIM, command, "--help"], capture_output=True, text=True).stdout
+    texts = {}
+    for line in out.splitlines():
+        m = re.match(r"\s+(-\S+|[a-z]\S*)(?: [A-Z]+(?:=\S+)?(?: \.\.\.)?)?(?: REQUIRED)?\s{2,}(.*)", line)
+        if m:
+            texts[m.group(1)] = m.group(2).strip()
+    return texts
+
+
+@pytest.mark.parametrize("name,options", [
+    ("run", ["scenario", "--duration", "--set"]),
+    ("shoot", ["model", "--qd1", "--guess", "--tol"]),
+    ("linearize", ["model", "--state", "--tau", "--threads", "--full", "--input-step"]),
+    ("lyapunov", ["model", "--state", "--duration", "--transient"]),
+    ("sweep", ["scenario", "--vary", "--samples", "--seed", "--threads", "--duration"]),
+    ("render", ["scenario", "--fps", "--from", "--size", "--snapshot"]),
+    ("stick", ["scenario", "--instants", "--size"]),
+])
+def test_help_says_what_the_command_lines_help_says(name, options):
+    doc = " ".join(getattr(gymsim, name).__doc__.split())
+    texts = option_texts(name)
+    for o in options:
+        key = next(k for k in texts if k == o or k.endswith("," + o))
+        assert " ".join(texts[key].split()) in doc, (name, o)
