@@ -86,6 +86,7 @@ gymsim_plugin(render gymsim_batch
   render/overlay.cc
   render/png_file.cc
   render/recorder.cc
+  render/scene_decor.cc
   render/stick_diagram.cc
   render/video_encoder.cc
 )

@@ -127,7 +127,12 @@ std::string Docs::render() const {
                    {"set", "--set", kSet},
                    {"snapshot", "--snapshot", ""},
                    {"snapshot_time", "--snapshot-time", ""},
-                   {"controller", "", kController},
+                   {"scene", "--scene", ""},
+                   {"trail", "--trail", ""},
+                   {"speed", "--speed", ""},
+                   {"compare", "--compare", ""},
+                   {"compare_set", "--compare-set", kSet},
+                   {"controller", "", kController + std::string(" (the run on the left)")},
                    {"progress", "", kProgress}},
                   std::string("the dict gymsim render prints.\n") + kRaises);
 }

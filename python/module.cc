@@ -283,43 +283,47 @@ py::dict sweep(const std::string& path, const py::dict& vary, std::optional<long
 py::object render(const std::string& path, const std::string& out, std::optional<double> duration,
                   double start, int fps, std::pair<int, int> size, const py::object& set,
                   const std::optional<std::string>& snapshot, std::optional<double> snapshot_time,
+                  const std::string& scene, double trail, int speed,
+                  const std::optional<std::string>& compare, const py::object& compare_set,
                   const py::object& law, bool progress) {
   const Renames names{{"overrides", "set"}, {"video", "out"}, {"from", "start"}};
   return translated(names, [&] {
     std::vector<std::string> overrides = overrides_of(set);
     add_duration(overrides, duration);
     const Scenario scenario = load_scenario(path, overrides);
+    // the run on the right: another file and/or this one with other overrides
+    std::optional<Scenario> right;
+    if (compare || !compare_set.is_none()) {
+      std::vector<std::string> more = overrides;
+      for (const std::string& o : overrides_of(compare_set)) more.push_back(o);
+      right.emplace(load_scenario(compare.value_or(path), more));
+    }
     RecordSettings s;
     s.video = out;
     s.snapshot = snapshot.value_or("");
     s.duration = scenario.settings().duration;
     s.from = start;
     s.fps = fps;
+    s.trail = trail;
+    s.speed = speed;
+    s.render.scene = parse_scene_style(scene);
     std::tie(s.render.width, s.render.height) = size;
     if (snapshot_time) s.snapshot_time = *snapshot_time;
     s.validate();
     s.render.validate(scenario.model.get());
     Controller controller = controller_for(scenario, law, progress);
+    std::optional<Controller> right_controller;
+    if (right) right_controller.emplace(controller_for(*right, py::none(), progress));
+    std::vector<RecordedRun> runs{{&scenario, &controller, right ? run_label(scenario) : ""}};
+    if (right) runs.push_back({&*right, &*right_controller, run_label(*right)});
     SignalWatch watch;
     const Progress report = progress_to_stderr("render", progress);
+    std::vector<RunResult> others;
     const RecordResult r = without_gil(
-        watch, [&] { return record(scenario, controller, s, report, watch.interrupt()); });
-    nlohmann::json j = summary_json(scenario, r);
+        watch, [&] { return record_side_by_side(runs, s, report, watch.interrupt(), &others); });
+    nlohmann::json j = record_summary_json(scenario, r, s);
     if (!law.is_none()) j["controller"] = "python";
-    j["size"] = {s.render.width, s.render.height};
-    if (!s.video.empty()) {
-      j["video"] = s.video;
-      j["encoder"] = r.encoder;
-      j["fps"] = s.fps;
-      j["from"] = s.from;
-      j["frames"] = r.frames;
-      j["bytes"] = r.bytes;
-      j["ms_per_frame"] = r.ms_per_frame;
-    }
-    if (!s.snapshot.empty()) {
-      j["snapshot"] = s.snapshot;
-      j["snapshot_time"] = std::isnan(s.snapshot_time) ? s.from : s.snapshot_time;
-    }
+    if (right) j["compare"] = summary_json(*right, others.at(0));
     py::object summary = python_of(j);
     raise_unless_ok(r.status, r.message, summary);
     return summary;
@@ -346,13 +350,8 @@ py::object stick(const std::string& path, const std::string& out, std::optional<
     const Progress report = progress_to_stderr("stick", progress);
     const StickResult r = without_gil(
         watch, [&] { return draw_stick(scenario, controller, s, report, watch.interrupt()); });
-    nlohmann::json j = summary_json(scenario, r);
+    nlohmann::json j = stick_summary_json(scenario, r, s);
     if (!law.is_none()) j["controller"] = "python";
-    j["picture"] = s.path;
-    j["size"] = {s.render.width, s.render.height};
-    j["revolution"] = {r.t_from, r.t_to};
-    j["period"] = r.t_to - r.t_from;
-    j["instants"] = r.instants;
     py::object summary = python_of(j);
     raise_unless_ok(r.status, r.message, summary);
     return summary;
@@ -406,7 +405,10 @@ PYBIND11_MODULE(_gymsim, m) {
         py::arg("duration") = py::none(), py::arg("start") = rec.from, py::arg("fps") = rec.fps,
         py::arg("size") = std::make_pair(rec.render.width, rec.render.height),
         py::arg("set") = py::none(), py::arg("snapshot") = py::none(),
-        py::arg("snapshot_time") = py::none(), py::arg("controller") = py::none(),
+        py::arg("snapshot_time") = py::none(),
+        py::arg("scene") = std::string(to_string(rec.render.scene)), py::arg("trail") = rec.trail,
+        py::arg("speed") = rec.speed, py::arg("compare") = py::none(),
+        py::arg("compare_set") = py::none(), py::arg("controller") = py::none(),
         py::arg("progress") = false);
   const StickSettings st;
   m.def("stick", &stick, docs.stick().c_str(), py::arg("scenario"), py::arg("out"),

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "plugins/render/motion_sampler.h"
+#include "plugins/render/recorder.h"
 #include "plugins/scenario/controller_factory.h"
 #include "plugins/sim/closed_loop.h"
 #include "tests/support/cli_support.h"
@@ -74,8 +76,9 @@ const std::string kFree = "scenarios/free-grm1-case1.xml";
 
 TEST_F(Render, VideoReadsBackAsH264WithTheRequestedSizeAndFrames) {
   const fs::path video = dir_ / "swing.mp4";
+  // on a plain white wall and without the trail, the links are all the colour there is
   const Result r = gymsim("render " + model_path(kFree) + " -o " + video.string() +
-                          " --duration 2 --fps 30 --size 320x240");
+                          " --duration 2 --fps 30 --size 320x240 --scene plain --trail 0");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["frames"], 60);
@@ -290,6 +293,72 @@ TEST(FrameLoop, FrameStatesAgreeWithSteppingOntoTheFrameTimes) {
     EXPECT_NEAR((states[i].qpos.tail(2) - direct.qpos().tail(2)).norm(), 0, 1e-9);
     EXPECT_NEAR((states[i].qvel - direct.qvel()).norm(), 0, 1e-8);
   }
+}
+
+// The gym scene: a backdrop above and the ground below the swing, where the plain scene is
+// white; the comparison puts two runs side by side, each as it runs alone
+TEST_F(Render, TheGymSceneHasGroundAndBackdropAndTheComparisonTwoPanes) {
+  const fs::path gym = dir_ / "gym.png", plain = dir_ / "plain.png", two = dir_ / "two.png";
+  const std::string base = "render " + model_path(kFree) + " --duration 1 --size 320x240";
+  ASSERT_EQ(gymsim(base + " --snapshot " + gym.string()).code, 0);
+  ASSERT_EQ(gymsim(base + " --snapshot " + plain.string() + " --scene plain").code, 0);
+  const Result c = gymsim(base + " --snapshot " + two.string() + " --snapshot-time 0.5" +
+                          " --compare-set controller=none --compare-set initial.qvel.1=1");
+  ASSERT_EQ(c.code, 0) << c.err;
+  const RgbImage g = read_png(gym.string()), p = read_png(plain.string()),
+                 t = read_png(two.string());
+  const auto pixel = [](const RgbImage& png, int x, int y) {
+    const unsigned char* q = &png.rgb[3 * (static_cast<size_t>(y) * png.width + x)];
+    return std::array<int, 3>{q[0], q[1], q[2]};
+  };
+  // top left and bottom left corners: no chain there
+  EXPECT_EQ(pixel(p, 2, 2), (std::array<int, 3>{255, 255, 255}));
+  EXPECT_EQ(pixel(p, 2, 237), (std::array<int, 3>{255, 255, 255}));
+  EXPECT_NE(pixel(g, 2, 2), pixel(g, 2, 237));  // backdrop above, ground below
+  EXPECT_LT(pixel(g, 2, 237)[0], 200);
+  const auto j = nlohmann::json::parse(c.out);
+  EXPECT_EQ(j["compare"]["controller"], "none");
+  EXPECT_EQ(j["size"], nlohmann::json::array({320, 240}));
+  EXPECT_NE(j["compare"]["final_state"], j["final_state"]);  // another start on the right
+  EXPECT_EQ(t.width, 320);
+  EXPECT_EQ(gymsim(base + " --snapshot " + gym.string() + " --scene park").err,
+            "gymsim: --scene 'park': expected gym or plain\n");
+}
+
+// The trail is the toes at the frames of the last `trail` seconds: each point the far end of
+// the last link at that frame's state, the state of the run at exactly k / fps
+TEST(FrameLoop, TheTrailIsTheToesAtPastFrames) {
+  const Scenario scenario = load_scenario(model_path(kFree));
+  Controller controller = make_controller(scenario);
+  RecordSettings s;
+  s.video = (fs::temp_directory_path() / "gymsim-trail-test.mp4").string();
+  s.duration = 1;
+  s.fps = 30;
+  s.trail = 0.5;
+  s.render.width = 320;
+  s.render.height = 240;
+  const RecordResult r = record(scenario, controller, s);
+  fs::remove(s.video);
+  const std::vector<double> times = frame_times(0, 1, 30);
+  ASSERT_EQ(r.trail.size(), 16u);  // t = 14/30 .. 29/30: within 0.5 s of the last frame
+  Controller again = make_controller(scenario);
+  std::vector<MotionState> states;
+  simulate_at(scenario, again, 1, times,
+              [&](size_t, const MotionState& m) { states.push_back(m); });
+  ModelPtr m = copy_model(scenario.model.get());
+  DataPtr d = make_data(m.get());
+  const Eigen::Vector3d toes = toes_in_last_body(m.get());
+  for (size_t i = 0; i < r.trail.size(); ++i) {
+    const size_t k = times.size() - r.trail.size() + i;
+    EXPECT_EQ(r.trail[i].t, static_cast<double>(k) / 30);
+    Eigen::Map<Eigen::VectorXd>(d->qpos, m->nq) = states[k].qpos;
+    mj_kinematics(m.get(), d.get());
+    EXPECT_EQ(r.trail[i].position, toes_position(m.get(), d.get(), toes)) << "frame " << k;
+  }
+  // the toes of GRM-I: the end of the leg capsule, 0.879 m from the last joint
+  mj_kinematics(m.get(), d.get());
+  const Eigen::Vector3d joint(d->xanchor[6], d->xanchor[7], d->xanchor[8]);
+  EXPECT_NEAR((toes_position(m.get(), d.get(), toes) - joint).norm(), 0.879 + 0.04148, 1e-12);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// gymsim render SCENARIO.xml -o FILE.mp4 [--duration S] [--from S] [--fps N] [--size WxH]
-//     [--snapshot FILE.png] [--snapshot-time S] [--set K=V]...
+// gymsim render SCENARIO.xml -o FILE.mp4 [--duration S] [--from S] [--fps N] [--speed K]
+//     [--size WxH] [--scene gym|plain] [--trail S] [--snapshot FILE.png] [--snapshot-time S]
+//     [--compare B.xml] [--compare-set K=V]... [--set K=V]...
 // gymsim stick SCENARIO.xml -o FILE.png [--duration S] [--instants N] [--size WxH] [--set K=V]...
 #include <fmt/format.h>
 
@@ -20,8 +21,14 @@
 namespace gymsim::tools {
 namespace {
 
-// --size WxH, its default the picture's own; the sizes themselves are checked by RenderSettings
-void add_size(CLI::App* c, std::string& size, const RenderSettings& defaults) {
+// --size WxH and --scene, their defaults the picture's own; the sizes themselves are checked by
+// RenderSettings
+void add_size(CLI::App* c, std::string& size, std::string& scene, const RenderSettings& defaults) {
+  scene = to_string(defaults.scene);
+  c->add_option("--scene", scene,
+                "behind the chain: gym (a backdrop, the ground, the bar's frame; a model's own "
+                "floor is kept) or plain (a white wall)")
+      ->capture_default_str();
   size = fmt::format("{}x{}", defaults.width, defaults.height);
   c->add_option(
        "--size", size,
@@ -44,67 +51,99 @@ void parse_size(const std::string& text, RenderSettings& r) {
 
 }  // namespace
 
+namespace {
+
+struct RenderArgs {
+  ScenarioArgs scenario;
+  RecordSettings settings;
+  std::string size, scene, compare;
+  std::vector<std::string> compare_sets;
+  std::optional<double> snapshot_time;
+};
+
+// the settings from the arguments, checked against the scenario
+RecordSettings record_settings(const RenderArgs& args, const Scenario& scenario) {
+  RecordSettings s = args.settings;
+  parse_size(args.size, s.render);
+  s.render.scene = parse_scene_style(args.scene);
+  s.duration = scenario.settings().duration;
+  if (args.snapshot_time) {
+    if (!std::isfinite(*args.snapshot_time))
+      throw FieldError("snapshot_time", "must be a finite time [s]");
+    s.snapshot_time = *args.snapshot_time;
+  }
+  s.validate();
+  s.render.validate(scenario.model.get());
+  return s;
+}
+
+// the run on the right of a comparison: another file, or the same with other parameters
+std::optional<Scenario> compared(const RenderArgs& args) {
+  if (args.compare.empty() && args.compare_sets.empty()) return std::nullopt;
+  ScenarioArgs other = args.scenario;
+  if (!args.compare.empty()) other.path = args.compare;
+  for (const std::string& set : args.compare_sets) other.sets.push_back(set);
+  return other.load();
+}
+
+int render_command(const RenderArgs& args) {
+  const Scenario scenario = args.scenario.load();
+  const std::optional<Scenario> right = compared(args);
+  const RecordSettings s = record_settings(args, scenario);
+  probe_output(s.video);
+  probe_output(s.snapshot);
+  // the controllers' designs (which may refuse) come before any output
+  Controller controller = make_controller(scenario, notes_to_stderr());
+  std::optional<Controller> right_controller;
+  if (right) right_controller.emplace(make_controller(*right, notes_to_stderr()));
+  std::fprintf(stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d%s%s%s\n",
+               scenario.path.c_str(), to_string(controller.kind), s.from, s.duration, s.fps,
+               s.render.width, s.render.height,
+               s.video.empty() ? "" : (", video " + s.video).c_str(),
+               s.snapshot.empty() ? "" : (", snapshot " + s.snapshot).c_str(),
+               right ? (", beside " + right->path + " (" + run_label(*right) + ")").c_str() : "");
+  std::vector<RecordedRun> runs{{&scenario, &controller, right ? run_label(scenario) : ""}};
+  if (right) runs.push_back({&*right, &*right_controller, run_label(*right)});
+  std::vector<RunResult> others;
+  const RecordResult r = record_side_by_side(runs, s, progress_for("render"), {}, &others);
+  progress_done();
+  nlohmann::json j = record_summary_json(scenario, r, s);
+  if (right) j["compare"] = summary_json(*right, others.at(0));
+  return report_run(j, r, "render: the run ");
+}
+
+}  // namespace
+
 Command add_render(CLI::App& app) {
-  struct Args {
-    ScenarioArgs scenario;
-    RecordSettings settings;
-    std::string size;
-    std::optional<double> snapshot_time;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<RenderArgs>();
   RecordSettings& o = args->settings;  // the options fill it, over its defaults
   CLI::App* c = app.add_subcommand(
       "render", "off-screen H.264 MP4 (yuv420p) of a scenario's motion, and PNG snapshots");
   args->scenario.add_to(c);
-  add_size(c, args->size, o.render);
+  add_size(c, args->size, args->scene, o.render);
   c->add_option("-o,--out", o.video, "the video file (.mp4)");
+  c->add_option("--trail", o.trail, "seconds of the toes' path drawn behind them (0: none)")
+      ->capture_default_str();
   c->add_option("--fps", o.fps, "frames per second of simulated time")->capture_default_str();
+  c->add_option("--speed", o.speed,
+                "simulated seconds per second of video, a whole number (every speed-th frame "
+                "of the fps clock)")
+      ->capture_default_str();
   c->add_option("--from", o.from, "time of the first frame [s]; the motion is simulated from 0")
+      ->capture_default_str();
+  c->add_option("--crf", o.encoder.crf,
+                "libx264's constant quality, 0 (lossless) to 51 (smallest file)")
       ->capture_default_str();
   c->add_option("--snapshot", o.snapshot, "also (or only) write one frame as a PNG");
   c->add_option("--snapshot-time", args->snapshot_time,
                 "time of the snapshot [s] (default --from)");
-  auto run = [args] {
-    RecordSettings s = args->settings;
-    parse_size(args->size, s.render);
-    const Scenario scenario = args->scenario.load();
-    s.duration = scenario.settings().duration;
-    if (args->snapshot_time) {
-      if (!std::isfinite(*args->snapshot_time))
-        throw FieldError("snapshot_time", "must be a finite time [s]");
-      s.snapshot_time = *args->snapshot_time;
-    }
-    s.validate();
-    s.render.validate(scenario.model.get());
-    probe_output(s.video);
-    probe_output(s.snapshot);
-    // the controller's design (which may refuse) comes before any output
-    Controller controller = make_controller(scenario, notes_to_stderr());
-    std::fprintf(stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d%s%s\n",
-                 scenario.path.c_str(), to_string(controller.kind), s.from, s.duration, s.fps,
-                 s.render.width, s.render.height,
-                 s.video.empty() ? "" : (", video " + s.video).c_str(),
-                 s.snapshot.empty() ? "" : (", snapshot " + s.snapshot).c_str());
-    const RecordResult r = record(scenario, controller, s, progress_for("render"));
-    progress_done();
-    nlohmann::json j = summary_json(scenario, r);  // the run's keys, as gymsim run has them
-    j["size"] = {s.render.width, s.render.height};
-    if (!s.video.empty()) {
-      j["video"] = s.video;
-      j["encoder"] = r.encoder;
-      j["fps"] = s.fps;
-      j["from"] = s.from;
-      j["frames"] = r.frames;
-      j["bytes"] = r.bytes;
-      j["ms_per_frame"] = r.ms_per_frame;
-    }
-    if (!s.snapshot.empty()) {
-      j["snapshot"] = s.snapshot;
-      j["snapshot_time"] = std::isnan(s.snapshot_time) ? s.from : s.snapshot_time;
-    }
-    return report_run(j, r, "render: the run ");
-  };
-  Command command{run, ScenarioArgs::flags()};
+  c->add_option("--compare", args->compare,
+                "another scenario, drawn on the right of this one: same camera, same clock, "
+                "each labelled");
+  c->add_option("--compare-set", args->compare_sets,
+                "the scenario on the right is this one with this override, name=value "
+                "(repeatable; with --compare, over that one)");
+  Command command{[args] { return render_command(*args); }, ScenarioArgs::flags()};
   command.flags["video"] = "-o";
   return command;
 }
@@ -113,19 +152,20 @@ Command add_stick(CLI::App& app) {
   struct Args {
     ScenarioArgs scenario;
     StickSettings settings;
-    std::string size;
+    std::string size, scene;
   };
   auto args = std::make_shared<Args>();
   StickSettings& o = args->settings;  // the options fill it, over its defaults
   CLI::App* c = app.add_subcommand(
       "stick", "PNG stick diagram: the chain at evenly spaced instants of the last revolution");
   args->scenario.add_to(c);
-  add_size(c, args->size, o.render);
+  add_size(c, args->size, args->scene, o.render);
   c->add_option("-o,--out", o.path, "the picture (.png)")->required();
   c->add_option("--instants", o.instants, "poses drawn over the revolution")->capture_default_str();
   auto run = [args] {
     StickSettings s = args->settings;
     parse_size(args->size, s.render);
+    s.render.scene = parse_scene_style(args->scene);
     const Scenario scenario = args->scenario.load();
     s.duration = scenario.settings().duration;
     s.validate();
@@ -137,13 +177,7 @@ Command add_stick(CLI::App& app) {
                  s.render.width, s.render.height, s.path.c_str());
     const StickResult r = draw_stick(scenario, controller, s, progress_for("stick"));
     progress_done();
-    nlohmann::json j = summary_json(scenario, r);
-    j["picture"] = s.path;
-    j["size"] = {s.render.width, s.render.height};
-    j["revolution"] = {r.t_from, r.t_to};
-    j["period"] = r.t_to - r.t_from;
-    j["instants"] = r.instants;
-    return report_run(j, r, "stick: the run ");
+    return report_run(stick_summary_json(scenario, r, s), r, "stick: the run ");
   };
   Command command{run, ScenarioArgs::flags()};
   command.flags["path"] = "-o";

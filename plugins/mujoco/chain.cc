@@ -198,4 +198,40 @@ void require_smooth(const mjModel* m, const std::string& what) {
                               "contype/conaffinity 0, constraint=\"disable\" or no limit)");
 }
 
+Eigen::Vector3d toes_in_last_body(const mjModel* m) {
+  const int last = m->nbody - 1;
+  const int joint = m->body_jntadr[last];
+  const Eigen::Vector3d anchor = Eigen::Map<const Eigen::Vector3d>(m->jnt_pos + 3 * joint);
+  Eigen::Vector3d toes =
+      anchor + 2 * (Eigen::Map<const Eigen::Vector3d>(m->body_ipos + 3 * last) - anchor);
+  double farthest = -1;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int type = m->geom_type[g];
+    if (m->geom_bodyid[g] != last ||
+        (type != mjGEOM_CAPSULE && type != mjGEOM_CYLINDER && type != mjGEOM_BOX))
+      continue;
+    // the geom's long axis is its local z; a capsule's cap adds its radius
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> R;  // MuJoCo's matrices are row-major
+    mju_quat2Mat(R.data(), m->geom_quat + 4 * g);
+    const Eigen::Vector3d axis = R.col(2);
+    const double half = m->geom_size[3 * g + (type == mjGEOM_BOX ? 2 : 1)] +
+                        (type == mjGEOM_CAPSULE ? m->geom_size[3 * g] : 0.0);
+    const Eigen::Vector3d centre = Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * g);
+    for (const double side : {-1.0, 1.0}) {
+      const Eigen::Vector3d end = centre + side * half * axis;
+      if ((end - anchor).norm() > farthest) {
+        farthest = (end - anchor).norm();
+        toes = end;
+      }
+    }
+  }
+  return toes;
+}
+
+Eigen::Vector3d toes_position(const mjModel* m, const mjData* d, const Eigen::Vector3d& toes) {
+  const int last = m->nbody - 1;
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * last);
+  return Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * last) + R * toes;
+}
+
 }  // namespace gymsim

@@ -31,6 +31,14 @@ struct ChainInfo {
 // rule it breaks ("not a chain of hinges: joint 2 is a slide joint", ...).
 ChainInfo inspect_chain(const mjModel* m);
 
+// The toes: the far end of the chain, a point fixed on the last link, in that body's frame.
+// The end of the last link's capsules, cylinders and boxes farthest from its joint (along each
+// one's long axis); a link without such a geom: its joint plus twice its centre of mass offset
+// (the end ChainInfo::reach measures to).
+Eigen::Vector3d toes_in_last_body(const mjModel* m);
+// where that point is at the kinematics in d (after mj_kinematics), world frame
+Eigen::Vector3d toes_position(const mjModel* m, const mjData* d, const Eigen::Vector3d& toes);
+
 // A law's own torque limit `u_max` (0: none) must lie inside every actuator's range, or it
 // would never act; throws std::invalid_argument naming `field` otherwise.
 void check_input_limit(const ChainInfo& chain, double u_max, const std::string& field);

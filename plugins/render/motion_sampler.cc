@@ -94,13 +94,14 @@ RunResult simulate_at(const Scenario& scenario, Controller& controller, double d
       progress, interrupt);
 }
 
-std::vector<double> frame_times(double from, double duration, int fps) {
+std::vector<double> frame_times(double from, double duration, int fps, int every) {
   if (fps <= 0) throw FieldError("fps", "must be positive");
+  if (every <= 0) throw FieldError("speed", "must be positive");
   const double eps = 1e-9;  // k / fps within a nanosecond of a bound counts as on it
   const long k0 = static_cast<long>(std::ceil(from * fps - eps));
   const long k1 = static_cast<long>(std::ceil(duration * fps - eps));
   std::vector<double> t;
-  for (long k = std::max(0L, k0); k < k1; ++k) t.push_back(static_cast<double>(k) / fps);
+  for (long k = std::max(0L, k0); k < k1; k += every) t.push_back(static_cast<double>(k) / fps);
   return t;
 }
 

@@ -54,7 +54,8 @@ RunResult simulate_at(const Scenario& scenario, Controller& controller, double d
                       const std::function<void(size_t, const MotionState&)>& at,
                       const Progress& progress = {}, const Interrupt& interrupt = {});
 
-// Frame times k / fps in [from, duration): k = ceil(from fps) .. ceil(duration fps) - 1.
-std::vector<double> frame_times(double from, double duration, int fps);
+// Frame times k / fps in [from, duration): k = ceil(from fps) .. ceil(duration fps) - 1, every
+// `every`-th of them (a video played `every` times faster than simulated time).
+std::vector<double> frame_times(double from, double duration, int fps, int every = 1);
 
 }  // namespace gymsim

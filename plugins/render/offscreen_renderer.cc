@@ -13,7 +13,9 @@
 namespace gymsim {
 namespace {
 
-constexpr int kMaxPoses = 64;  // poses one stick diagram may hold
+constexpr int kMaxPoses = 64;         // poses one stick diagram may hold
+constexpr int kMaxDecor = 1024;       // the scene's decor and the trail's segments
+constexpr double kCentreDrop = 0.12;  // the gym scene's view centre below the pivot, in reaches
 
 // the model copy the picture is drawn from: visual settings only, dynamics untouched
 ModelPtr picture_model(const mjModel* model, const RenderSettings& s) {
@@ -102,9 +104,10 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, const ChainInfo& chai
       d_(make_data(m_.get())),
       gl_(settings.width, settings.height),
       con_(m_.get(), font_scale(settings.height)),
-      scn_(m_.get(), m_->ngeom * kMaxPoses + 16),
+      scn_(m_.get(), m_->ngeom * kMaxPoses + kMaxDecor),
       viewport_{0, 0, settings.width, settings.height},
-      reach_(chain.reach) {
+      reach_(chain.reach),
+      toes_in_body_(toes_in_last_body(m_.get())) {
   mjrContext* con = con_.get();
   mjr_setBuffer(mjFB_OFFSCREEN, con);
   if (con->currentBuffer != mjFB_OFFSCREEN) {
@@ -129,7 +132,15 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, const ChainInfo& chai
   const mjtNum* g = m_->opt.gravity;
   view_ = view_frame(chain.axis, Eigen::Vector3d(g[0], g[1], g[2]));
   mj_kinematics(m_.get(), d_.get());
-  set_camera(Eigen::Vector3d(d_->xanchor[0], d_->xanchor[1], d_->xanchor[2]));
+  const Eigen::Vector3d pivot(d_->xanchor[0], d_->xanchor[1], d_->xanchor[2]);
+  set_camera(pivot);
+  frame_.view = view_;
+  frame_.pivot = pivot;
+  frame_.reach = std::max(reach_, 1e-3);
+  frame_.distance = cam_.distance;
+  frame_.half_fovy = 0.5 * m_->vis.global.fovy * M_PI / 180;
+  frame_.aspect = static_cast<double>(width()) / height();
+  for (int g = 0; g < m_->ngeom; ++g) frame_.model_has_floor |= m_->geom_type[g] == mjGEOM_PLANE;
 }
 
 // The free camera when up is world +z: azimuth from the view direction, level.
@@ -137,7 +148,12 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, const ChainInfo& chai
 // the free camera's frustum and eye separation; mjv_updateCamera leaves those alone.
 void OffscreenRenderer::set_camera(const Eigen::Vector3d& pivot) {
   mjv_defaultCamera(&cam_);
-  for (int i = 0; i < 3; ++i) cam_.lookat[i] = pivot[i];
+  // the gym's ground shows below the swing: the view's centre a little below the pivot, the
+  // top of the swing (one reach up) still in view
+  const Eigen::Vector3d centre = settings_.scene == SceneStyle::gym
+                                     ? Eigen::Vector3d(pivot - kCentreDrop * reach_ * view_.col(2))
+                                     : pivot;
+  for (int i = 0; i < 3; ++i) cam_.lookat[i] = centre[i];
   // the circle of radius margin * reach around the pivot fits the narrower field of view
   const double half_fovy = 0.5 * m_->vis.global.fovy * M_PI / 180;
   const double aspect = static_cast<double>(width()) / height();
@@ -157,7 +173,7 @@ void OffscreenRenderer::set_camera(const Eigen::Vector3d& pivot) {
   const double znear = m_->vis.map.znear * m_->stat.extent;
   for (int view = 0; view < 2; ++view) {
     const double side = (view ? 0.5 : -0.5) * m_->vis.global.ipd;
-    const Eigen::Vector3d eye = pivot - cam_.distance * forward + side * right;
+    const Eigen::Vector3d eye = centre - cam_.distance * forward + side * right;
     mjvGLCamera& c = scn->camera[view];
     for (int i = 0; i < 3; ++i) {
       c.pos[i] = static_cast<float>(eye[i]);
@@ -188,46 +204,49 @@ void OffscreenRenderer::pose(const Eigen::VectorXd& qpos) {
   mj_camlight(m_.get(), d_.get());
 }
 
-// a white wall behind the chain, lit past saturation: the plain background
-// (MuJoCo clears to black when there is no skybox)
-void OffscreenRenderer::add_background() {
+void OffscreenRenderer::add_decor(const Trail* trail) {
   mjvScene* scn = scn_.get();
-  if (!settings_.plain || scn->ngeom >= scn->maxgeom) return;
-  const double behind = 4 * reach_ + 1;
-  const double depth = cam_.distance + behind;
-  const double half = 2 * depth * std::tan(0.5 * m_->vis.global.fovy * M_PI / 180) *
-                      std::max(1.0, static_cast<double>(width()) / height());
-  const mjtNum size[3] = {half, 0.01, half};
-  // centred behind the pivot along the view, its axes those of the view (thin along forward)
-  mjtNum pos[3], mat[9];
-  for (int i = 0; i < 3; ++i) {
-    pos[i] = cam_.lookat[i] + behind * view_(i, 1);
-    for (int j = 0; j < 3; ++j) mat[3 * i + j] = view_(i, j);
+  add_scene_decor(scn, settings_.scene, frame_);
+  if (trail) {
+    const float red[4] = {0.86f, 0.13f, 0.33f, 0.95f};
+    add_trail(scn, *trail, red, 0.016 * reach_);
   }
-  const float white[4] = {1, 1, 1, 1};
-  mjvGeom* g = scn->geoms + scn->ngeom++;
-  mjv_initGeom(g, mjGEOM_BOX, size, pos, mat, white);
-  g->category = mjCAT_DECOR;
-  g->emission = 1;
-  g->specular = 0;
-  g->shininess = 0;
+}
+
+// centred at the bottom, over the ground, in the big font (MuJoCo 2.2's overlay grid has no
+// centre)
+void OffscreenRenderer::draw_title(const std::string& title) {
+  mjrContext* con = con_.get();
+  int width = 0;
+  for (const char c : title) width += con->charWidthBig[static_cast<unsigned char>(c) & 127];
+  const float x =
+      0.5f * static_cast<float>(this->width() - width) / static_cast<float>(this->width());
+  const float y = 0.6f * static_cast<float>(con->charHeightBig) / static_cast<float>(height());
+  mjr_text(mjFONT_BIG, title.c_str(), con, x, y, 1, 1, 1);
 }
 
 void OffscreenRenderer::render_scene(const Overlay* overlay) {
-  add_background();
   mjrContext* con = con_.get();
   mjr_render(viewport_, scn_.get(), con);
+  if (overlay && !overlay->title.empty()) draw_title(overlay->title);
   if (overlay && settings_.overlay && !overlay->names.empty()) {
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport_, overlay->names.c_str(),
                 overlay->values.empty() ? nullptr : overlay->values.c_str(), con);
   }
 }
 
-void OffscreenRenderer::draw(const Eigen::VectorXd& qpos, const Overlay& overlay) {
+void OffscreenRenderer::draw(const Eigen::VectorXd& qpos, const Overlay& overlay,
+                             const Trail* trail) {
   gl_.make_current();
   pose(qpos);
   mjv_updateScene(m_.get(), d_.get(), &opt_, nullptr, &cam_, mjCAT_ALL, scn_.get());
+  add_decor(trail);
   render_scene(&overlay);
+}
+
+Eigen::Vector3d OffscreenRenderer::toes(const Eigen::VectorXd& qpos) {
+  pose(qpos);
+  return toes_position(m_.get(), d_.get(), toes_in_body_);
 }
 
 void OffscreenRenderer::draw_poses(const std::vector<Eigen::VectorXd>& poses, double thin) {

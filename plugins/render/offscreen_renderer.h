@@ -8,7 +8,9 @@
 // turn counter-clockwise on screen) and up against gravity, centred on the bar,
 // with the whole circle the chain can sweep in view. The shipped models (axis
 // world -y, gravity -z) are seen along +y, x to the right.
-// The background is plain white; shadows, reflections, skybox, fog and haze are off.
+// What is drawn behind the chain is RenderSettings::scene (render/scene_decor.h): a plain white
+// wall, or the gym; with `plain`, shadows, reflections, skybox, fog and haze are off. The gym
+// scene frames the pivot a little above centre, so that the ground shows below the swing.
 // The GL context is current on the thread that made the renderer: use it there only.
 #pragma once
 
@@ -21,6 +23,7 @@
 
 #include "plugins/mujoco/chain.h"
 #include "plugins/mujoco/mujoco_handles.h"
+#include "plugins/render/scene_decor.h"
 
 struct osmesa_context;  // <GL/osmesa.h>'s OSMesaContext points to one
 
@@ -38,7 +41,8 @@ struct RenderSettings {
   int samples = 4;      // samples = 4: multisamples of the off-screen buffer (0: none)
   int slices = 28;      // slices = 28: facets around capsules and spheres (MuJoCo's default)
   bool overlay = true;  // overlay = true: draw the text block (time, revolutions, ...)
-  bool plain = true;    // plain = true: white background, no shadows/reflection/skybox/fog/haze
+  bool plain = true;    // plain = true: no shadows/reflection/skybox/fog/haze
+  SceneStyle scene = SceneStyle::gym;  // scene = gym: what is drawn behind the chain
   double margin = 1.2;  // margin = 1.2: framed radius / reach (room for links and joints)
 
   // throws FieldError (`size`) for a size the model cannot render
@@ -91,6 +95,7 @@ class Scene {
 // Two columns of text for the overlay block (top left): names and values, '\n' between lines.
 struct Overlay {
   std::string names, values;
+  std::string title;  // centred at the bottom, in the big font ("" for none)
 };
 
 class OffscreenRenderer {
@@ -103,8 +108,11 @@ class OffscreenRenderer {
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
-  // Draws the chain at qpos (and the overlay, if enabled) into the off-screen buffer.
-  void draw(const Eigen::VectorXd& qpos, const Overlay& overlay = {});
+  // Draws the chain at qpos (and the overlay, if enabled, and the trail, if given) into the
+  // off-screen buffer.
+  void draw(const Eigen::VectorXd& qpos, const Overlay& overlay = {}, const Trail* trail = nullptr);
+  // where the toes (toes_in_last_body) are at qpos, world frame
+  Eigen::Vector3d toes(const Eigen::VectorXd& qpos);
   // Draws several poses into one picture (a multi-exposure stick diagram):
   // links thinned by `thin`, poses listed first drawn lightest.
   void draw_poses(const std::vector<Eigen::VectorXd>& poses, double thin = 0.5);
@@ -120,7 +128,8 @@ class OffscreenRenderer {
  private:
   void pose(const Eigen::VectorXd& qpos);
   void set_camera(const Eigen::Vector3d& pivot);
-  void add_background();
+  void add_decor(const Trail* trail);
+  void draw_title(const std::string& title);
   void render_scene(const Overlay* overlay);
 
   RenderSettings settings_;
@@ -134,6 +143,8 @@ class OffscreenRenderer {
   mjvCamera cam_;         // free, or user when up is not +z (scn_'s GL cameras set once)
   mjrRect viewport_;
   double reach_;
+  SceneFrame frame_;              // where the decor goes
+  Eigen::Vector3d toes_in_body_;  // toes_in_last_body
 };
 
 }  // namespace gymsim

@@ -32,7 +32,7 @@ struct FramePlan {
 
 FramePlan plan_frames(const RecordSettings& s) {
   FramePlan p;
-  if (!s.video.empty()) p.times = frame_times(s.from, s.duration, s.fps);
+  if (!s.video.empty()) p.times = frame_times(s.from, s.duration, s.fps, s.speed);
   p.kinds.assign(p.times.size(), FramePlan::kFrame);
   const double snapshot_time = std::isnan(s.snapshot_time) ? s.from : s.snapshot_time;
   if (!s.snapshot.empty()) {
@@ -49,46 +49,67 @@ FramePlan plan_frames(const RecordSettings& s) {
   return p;
 }
 
-// The outputs, opened before any simulation (a bad path fails first): the video's encoder and
-// renderer (fast settings) with its encoder thread, and the snapshot's file and renderer (a
-// still, at full quality).
+// One run's part of the picture: its renderers (the video's, fast settings; the snapshot's, full
+// quality) and the toes' trail.
+struct Pane {
+  std::unique_ptr<OffscreenRenderer> video, still;
+  Trail trail;
+  std::vector<unsigned char> rgb;  // this pane's pixels, when there are several
+};
+
+// The outputs, opened before any simulation (a bad path fails first): the video's encoder with
+// its encoder thread, the snapshot's file, and one pane per run, side by side, the picture's
+// width shared between them.
 class Outputs {
  public:
-  Outputs(const Scenario& scenario, const RecordSettings& s) {
-    const mjModel* m = scenario.model.get();
+  Outputs(const std::vector<const Scenario*>& runs, const RecordSettings& s) {
     if (!s.video.empty()) encoder_ = std::make_unique<VideoEncoder>(s.video, s.video_encoder());
     if (!s.snapshot.empty()) snapshot_ = std::make_unique<AtomicFile>(s.snapshot);
-    if (encoder_) {
-      video_ = std::make_unique<OffscreenRenderer>(m, scenario.chain, s.render);
-      pixels_.resize(video_->frame_bytes());
-      if (s.queue > 0)
-        pipe_ = std::make_unique<EncoderThread>(*encoder_, video_->frame_bytes(), s.queue);
-    }
-    if (snapshot_) {
-      RenderSettings quality;
-      quality.width = s.render.width;
+    const int count = static_cast<int>(runs.size());
+    for (int i = 0; i < count; ++i) {
+      Pane& p = panes_.emplace_back(Pane{nullptr, nullptr, Trail(s.trail), {}});
+      RenderSettings fast = s.render, quality;
+      fast.width = s.render.width * (i + 1) / count - s.render.width * i / count;
+      quality.width = fast.width;
       quality.height = s.render.height;
-      still_ = std::make_unique<OffscreenRenderer>(m, scenario.chain, quality);
+      quality.scene = s.render.scene;
+      if (encoder_)
+        p.video = std::make_unique<OffscreenRenderer>(runs[i]->model.get(), runs[i]->chain, fast);
+      if (snapshot_)
+        p.still =
+            std::make_unique<OffscreenRenderer>(runs[i]->model.get(), runs[i]->chain, quality);
+    }
+    if (encoder_) {
+      pixels_.resize(static_cast<size_t>(3) * s.render.width * s.render.height);
+      if (s.queue > 0) pipe_ = std::make_unique<EncoderThread>(*encoder_, pixels_.size(), s.queue);
     }
   }
 
-  void draw(unsigned char kind, const MotionState& state, const Overlay& overlay) {
+  // the runs' states at one of the plan's times, with their overlays
+  void draw(unsigned char kind, const std::vector<const MotionState*>& states,
+            const std::vector<Overlay>& overlays) {
+    for (size_t i = 0; i < panes_.size(); ++i) {
+      Pane& p = panes_[i];
+      // the trail: the toes at the video's frames (a snapshot between frames adds none)
+      if (kind & FramePlan::kFrame && p.video && p.trail.enabled())
+        p.trail.add(states[i]->t, p.video->toes(states[i]->qpos));
+    }
     if (kind & FramePlan::kSnapshot) {
-      std::vector<unsigned char> rgb(still_->frame_bytes());
-      still_->draw(state.qpos, overlay);
-      still_->read(rgb.data());
-      write_png(*snapshot_, still_->width(), still_->height(), rgb.data());
+      std::vector<unsigned char> rgb(pixels_size(&Pane::still));
+      compose(&Pane::still, states, overlays, rgb.data());
+      write_png(*snapshot_, width(&Pane::still), panes_[0].still->height(), rgb.data());
     }
     if (!(kind & FramePlan::kFrame)) return;
-    video_->draw(state.qpos, overlay);
     if (pipe_) {
-      video_->read(pipe_->acquire());
+      compose(&Pane::video, states, overlays, pipe_->acquire());
       pipe_->submit();
     } else {
-      video_->read(pixels_.data());
+      compose(&Pane::video, states, overlays, pixels_.data());
       encoder_->add_frame(pixels_.data());
     }
   }
+
+  const Trail& trail() const { return panes_[0].trail; }
 
   // the snapshot still open: the run ended before its time
   bool snapshot_missing() const { return snapshot_ && snapshot_->get(); }
@@ -106,9 +127,44 @@ class Outputs {
   }
 
  private:
+  using Renderer = std::unique_ptr<OffscreenRenderer> Pane::*;
+
+  int width(Renderer which) const {
+    int w = 0;
+    for (const Pane& p : panes_) w += (p.*which)->width();
+    return w;
+  }
+  size_t pixels_size(Renderer which) const {
+    return static_cast<size_t>(3) * width(which) * (panes_[0].*which)->height();
+  }
+
+  // draws each pane and puts them side by side into `rgb` (rows bottom first, as GL reads them)
+  void compose(Renderer which, const std::vector<const MotionState*>& states,
+               const std::vector<Overlay>& overlays, unsigned char* rgb) {
+    for (size_t i = 0; i < panes_.size(); ++i) {
+      Pane& p = panes_[i];
+      const Trail* trail = p.trail.enabled() ? &p.trail : nullptr;
+      (p.*which)->draw(states[i]->qpos, overlays[i], trail);
+      if (panes_.size() == 1) {
+        (p.*which)->read(rgb);
+        return;
+      }
+      p.rgb.resize((p.*which)->frame_bytes());
+      (p.*which)->read(p.rgb.data());
+    }
+    const size_t row = static_cast<size_t>(3) * width(which);
+    size_t left = 0;
+    for (Pane& p : panes_) {
+      const size_t pane_row = static_cast<size_t>(3) * (p.*which)->width();
+      for (int y = 0; y < (p.*which)->height(); ++y)
+        std::copy_n(p.rgb.data() + y * pane_row, pane_row, rgb + y * row + left);
+      left += pane_row;
+    }
+  }
+
   std::unique_ptr<VideoEncoder> encoder_;
   std::unique_ptr<AtomicFile> snapshot_;
-  std::unique_ptr<OffscreenRenderer> video_, still_;
+  std::vector<Pane> panes_;
   std::unique_ptr<EncoderThread> pipe_;
   std::vector<unsigned char> pixels_;
 };
@@ -142,6 +198,8 @@ void RecordSettings::validate() const {
       !(snapshot_time >= 0 && (video.empty() || snapshot_time < duration)))
     throw FieldError("snapshot_time", "must be in [0, duration)");
   if (queue < 0 || queue > 64) throw FieldError("queue", "must be in [0, 64]");
+  if (!(trail >= 0 && trail <= 60)) throw FieldError("trail", "must be in [0, 60] s");
+  if (speed < 1 || speed > 100) throw FieldError("speed", "must be a whole number in [1, 100]");
   if (!video.empty()) {
     check_video_path(video);
     video_encoder().validate();  // the picture's size as H.264 yuv420p takes it (even)
@@ -156,21 +214,95 @@ EncoderSettings RecordSettings::video_encoder() const {
   return es;
 }
 
+namespace {
+
+// the title over a pane: its label, when there are several
+Overlay with_title(Overlay o, const std::string& label) {
+  o.title = label;
+  return o;
+}
+
+}  // namespace
+
+nlohmann::json record_summary_json(const Scenario& scenario, const RecordResult& r,
+                                   const RecordSettings& s) {
+  nlohmann::json j = summary_json(scenario, r);  // the run's keys, as gymsim run has them
+  j["size"] = {s.render.width, s.render.height};
+  if (!s.video.empty()) {
+    j["video"] = s.video;
+    j["encoder"] = r.encoder;
+    j["fps"] = s.fps;
+    j["from"] = s.from;
+    j["frames"] = r.frames;
+    j["bytes"] = r.bytes;
+    j["ms_per_frame"] = r.ms_per_frame;
+  }
+  if (!s.snapshot.empty()) {
+    j["snapshot"] = s.snapshot;
+    j["snapshot_time"] = std::isnan(s.snapshot_time) ? s.from : s.snapshot_time;
+  }
+  return j;
+}
+
+std::string run_label(const Scenario& scenario) {
+  switch (scenario.controller()) {
+    case ControllerKind::none:
+      return "free motion";
+    case ControllerKind::ddfc:
+      return "DDFC";
+    case ControllerKind::composite:
+      return "composite control";
+  }
+  return to_string(scenario.controller());
+}
+
 RecordResult record(const Scenario& scenario, Controller& controller, const RecordSettings& s,
                     const Progress& progress, const Interrupt& interrupt) {
+  return record_side_by_side({{&scenario, &controller, ""}}, s, progress, interrupt);
+}
+
+RecordResult record_side_by_side(const std::vector<RecordedRun>& runs, const RecordSettings& s,
+                                 const Progress& progress, const Interrupt& interrupt,
+                                 std::vector<RunResult>* others) {
   const auto wall_start = Clock::now();
   s.validate();
-  const mjModel* m = scenario.model.get();
-  s.render.validate(m);
-  Outputs out(scenario, s);
+  if (runs.empty() || runs.size() > 4) throw std::invalid_argument("side by side: 1 to 4 runs");
+  std::vector<const Scenario*> scenarios;
+  for (const RecordedRun& run : runs) {
+    scenarios.push_back(run.scenario);
+    RenderSettings pane = s.render;
+    pane.width = s.render.width / static_cast<int>(runs.size());
+    pane.validate(run.scenario->model.get());
+  }
+  Outputs out(scenarios, s);
   const FramePlan plan = plan_frames(s);
-  const ControllerKind kind = scenario.controller();
-
+  // the runs on the right first, their states at the plan's times kept
+  std::vector<std::vector<MotionState>> kept(runs.size());
+  for (size_t j = 1; j < runs.size(); ++j) {
+    kept[j].resize(plan.times.size());
+    size_t reached = 0;
+    const RunResult rj = simulate_at(
+        *runs[j].scenario, *runs[j].controller, plan.duration, plan.times,
+        [&](size_t i, const MotionState& state) { kept[j][reached = i] = state; }, progress,
+        interrupt);
+    // a run that ended early (diverged, stopped) stays where it ended
+    for (size_t i = reached + 1; i < kept[j].size(); ++i) kept[j][i] = kept[j][reached];
+    if (others) others->push_back(rj);
+  }
   RecordResult r;
+  std::vector<const MotionState*> states(runs.size());
+  std::vector<Overlay> overlays(runs.size());
   static_cast<RunResult&>(r) = simulate_at(
-      scenario, controller, plan.duration, plan.times,
+      *runs[0].scenario, *runs[0].controller, plan.duration, plan.times,
       [&](size_t i, const MotionState& state) {
-        out.draw(plan.kinds[i], state, overlay_text(m, kind, state, s.render.width));
+        for (size_t j = 0; j < runs.size(); ++j) {
+          states[j] = j ? &kept[j][i] : &state;
+          const Scenario& sj = *runs[j].scenario;
+          overlays[j] = with_title(overlay_text(sj.model.get(), sj.controller(), *states[j],
+                                                s.render.width / static_cast<int>(runs.size())),
+                                   runs[j].label);
+        }
+        out.draw(plan.kinds[i], states, overlays);
       },
       progress, interrupt);
   if (out.snapshot_missing()) {
@@ -178,6 +310,7 @@ RecordResult record(const Scenario& scenario, Controller& controller, const Reco
                              " at t = " + fmt::format("{:g}", r.t_end) + " s, before the snapshot");
   }
   out.finish(s.video, r);
+  r.trail.assign(out.trail().points().begin(), out.trail().points().end());
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   r.ms_per_frame = r.frames ? 1e3 * r.wall_seconds / static_cast<double>(r.frames) : 0;
   return r;

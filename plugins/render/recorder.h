@@ -6,6 +6,7 @@
 #pragma once
 
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "plugins/base/progress.h"
@@ -13,6 +14,7 @@
 #include "plugins/render/offscreen_renderer.h"
 #include "plugins/render/video_encoder.h"
 #include "plugins/scenario/scenario.h"
+#include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/closed_loop.h"
 
 namespace gymsim {
@@ -25,6 +27,8 @@ struct RecordSettings {
   int fps = EncoderSettings{}.fps;
   std::string video;     // video = "": the MP4 to write ("" for none)
   std::string snapshot;  // snapshot = "": a PNG of one frame ("" for none)
+  double trail = 1;      // trail = 1: seconds of the toes' path drawn behind them (0: none)
+  int speed = 1;  // speed = 1: simulated seconds per second of video (every speed-th k / fps)
   double snapshot_time = std::numeric_limits<double>::quiet_NaN();  // [s]; NaN: `from`
   RenderSettings render = fast_render();
   EncoderSettings encoder = fast_encoder();
@@ -42,10 +46,11 @@ struct RecordSettings {
 
 // the run's result (its wall_seconds: the whole job, encoding included) and the video's
 struct RecordResult : RunResult {
-  long frames = 0;          // frames written to the video
-  double ms_per_frame = 0;  // wall time per video frame [ms]
-  long long bytes = 0;      // size of the video file
-  std::string encoder;      // the H.264 encoder used (libx264)
+  long frames = 0;                  // frames written to the video
+  double ms_per_frame = 0;          // wall time per video frame [ms]
+  long long bytes = 0;              // size of the video file
+  std::string encoder;              // the H.264 encoder used (libx264)
+  std::vector<Trail::Point> trail;  // the toes' path drawn in the last frame, oldest first
 };
 
 // Renders the scenario's motion. Every output is written under a temporary name and renamed when
@@ -53,5 +58,31 @@ struct RecordResult : RunResult {
 RecordResult record(const Scenario& scenario, Controller& controller,
                     const RecordSettings& settings, const Progress& progress = {},
                     const Interrupt& interrupt = {});
+
+// The summary a render reports: the run's (summary_json), the picture's size, the video's
+// frames, encoder, bytes and time per frame, the snapshot's time.
+nlohmann::json record_summary_json(const Scenario& scenario, const RecordResult& result,
+                                   const RecordSettings& settings);
+
+// A run's title in a picture of several: what moves it ("free motion", "DDFC", "composite
+// control").
+std::string run_label(const Scenario& scenario);
+
+// A run in a picture of several: its scenario, its controller (used for this run only) and the
+// title over its pane.
+struct RecordedRun {
+  const Scenario* scenario;
+  Controller* controller;
+  std::string label;
+};
+
+// Several runs side by side, the first on the left, on one frame clock and one camera rule, each
+// pane the picture's width shared out (1280x720 for two: two panes of 640x720). The first run
+// drives the video (its result is returned, and its run ends it); the others are simulated
+// first and their results go to `others`, in order.
+RecordResult record_side_by_side(const std::vector<RecordedRun>& runs,
+                                 const RecordSettings& settings, const Progress& progress = {},
+                                 const Interrupt& interrupt = {},
+                                 std::vector<RunResult>* others = nullptr);
 
 }  // namespace gymsim

@@ -21,6 +21,23 @@ void StickSettings::validate() const {
   if (path.empty()) throw FieldError("path", "is empty: give the PNG to write");
 }
 
+nlohmann::json stick_summary_json(const Scenario& scenario, const StickResult& r,
+                                  const StickSettings& s) {
+  nlohmann::json j = summary_json(scenario, r);
+  j["picture"] = s.path;
+  j["size"] = {s.render.width, s.render.height};
+  j["revolution"] = {r.t_from, r.t_to};
+  j["period"] = r.t_to - r.t_from;
+  j["instants"] = r.instants;
+  return j;
+}
+
+RenderSettings StickSettings::plain_scene() {
+  RenderSettings r;
+  r.scene = SceneStyle::plain;
+  return r;
+}
+
 StickResult draw_stick(const Scenario& scenario, Controller& controller, const StickSettings& s,
                        const Progress& progress, const Interrupt& interrupt) {
   s.validate();

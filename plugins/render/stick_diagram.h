@@ -7,6 +7,7 @@
 #include "plugins/control/controller.h"
 #include "plugins/render/offscreen_renderer.h"
 #include "plugins/scenario/scenario.h"
+#include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/closed_loop.h"
 
 namespace gymsim {
@@ -17,7 +18,9 @@ struct StickSettings {
   int instants = 16;  // instants = 16: poses evenly spaced over that revolution
   double thin = 0.5;  // thin = 0.5: link and joint radii relative to the video's
   std::string path;   // path = "": the PNG to write
-  RenderSettings render;
+  RenderSettings render = plain_scene();  // the papers' figures: a white wall behind
+
+  static RenderSettings plain_scene();
 
   void validate() const;  // throws FieldError
 };
@@ -30,6 +33,11 @@ struct StickResult : RunResult {
 // The chain at `instants` evenly spaced times of the last full revolution (between the last two
 // section crossings) within `duration`, the earliest palest. Throws std::runtime_error if the
 // run has fewer than two crossings.
+// The summary a stick diagram reports: the run's (summary_json), the picture, its size, the
+// revolution drawn and its period, the instants.
+nlohmann::json stick_summary_json(const Scenario& scenario, const StickResult& result,
+                                  const StickSettings& settings);
+
 StickResult draw_stick(const Scenario& scenario, Controller& controller,
                        const StickSettings& settings, const Progress& progress = {},
                        const Interrupt& interrupt = {});
