@@ -81,6 +81,7 @@ endif()
 # OSMesa off-screen rendering, FFmpeg's libraries, libpng
 gymsim_plugin(render gymsim_batch
   render/encoder_thread.cc
+  render/insets.cc
   render/motion_sampler.cc
   render/offscreen_renderer.cc
   render/overlay.cc

@@ -127,6 +127,7 @@ std::string Docs::render() const {
                    {"set", "--set", kSet},
                    {"snapshot", "--snapshot", ""},
                    {"snapshot_time", "--snapshot-time", ""},
+                   {"plots", "--plots", "a string"},
                    {"controller", "", kController},
                    {"progress", "", kProgress}},
                   std::string("the dict gymsim render prints.\n") + kRaises);

@@ -283,7 +283,7 @@ py::dict sweep(const std::string& path, const py::dict& vary, std::optional<long
 py::object render(const std::string& path, const std::string& out, std::optional<double> duration,
                   double start, int fps, std::pair<int, int> size, const py::object& set,
                   const std::optional<std::string>& snapshot, std::optional<double> snapshot_time,
-                  const py::object& law, bool progress) {
+                  const std::string& plots, const py::object& law, bool progress) {
   const Renames names{{"overrides", "set"}, {"video", "out"}, {"from", "start"}};
   return translated(names, [&] {
     std::vector<std::string> overrides = overrides_of(set);
@@ -297,6 +297,7 @@ py::object render(const std::string& path, const std::string& out, std::optional
     s.fps = fps;
     std::tie(s.render.width, s.render.height) = size;
     if (snapshot_time) s.snapshot_time = *snapshot_time;
+    s.plots = plots;
     s.validate();
     s.render.validate(scenario.model.get());
     Controller controller = controller_for(scenario, law, progress);
@@ -406,8 +407,8 @@ PYBIND11_MODULE(_gymsim, m) {
         py::arg("duration") = py::none(), py::arg("start") = rec.from, py::arg("fps") = rec.fps,
         py::arg("size") = std::make_pair(rec.render.width, rec.render.height),
         py::arg("set") = py::none(), py::arg("snapshot") = py::none(),
-        py::arg("snapshot_time") = py::none(), py::arg("controller") = py::none(),
-        py::arg("progress") = false);
+        py::arg("snapshot_time") = py::none(), py::arg("plots") = rec.plots,
+        py::arg("controller") = py::none(), py::arg("progress") = false);
   const StickSettings st;
   m.def("stick", &stick, docs.stick().c_str(), py::arg("scenario"), py::arg("out"),
         py::arg("duration") = py::none(), py::arg("instants") = st.instants,

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "plugins/render/insets.h"
 #include "plugins/render/motion_sampler.h"
 #include "plugins/scenario/controller_factory.h"
 #include "plugins/sim/closed_loop.h"
@@ -219,7 +220,7 @@ struct LastSample final : RunObserver {
 
 // Frame k is the state at exactly k / fps, and the frame times do not perturb
 // the trajectory: the loop ends bit for bit where run_closed_loop ends, holds
-// and section crossings included.
+// and section crossings included; with the insets' observer too.
 void expect_frames_exact_and_run_unperturbed(const std::string& scenario_file, double duration,
                                              int fps, size_t frames) {
   SCOPED_TRACE(scenario_file);
@@ -229,14 +230,18 @@ void expect_frames_exact_and_run_unperturbed(const std::string& scenario_file, d
   times.push_back(duration);  // and the end, to compare with run_closed_loop
   std::vector<MotionState> states;
   Controller controller = make_controller(scenario);
-  const RunResult m =
-      simulate_at(scenario, controller, duration, times, [&](size_t i, const MotionState& s) {
-        EXPECT_EQ(s.t, times[i]);
-        if (i < frames) {
-          EXPECT_EQ(s.t, static_cast<double>(i) / fps);
-        }
-        states.push_back(s);
-      });
+  // the insets' data watch the same loop: each frame sees the crossings up to its time
+  InsetData insets(scenario.chain.n - 1);
+  const RunResult m = simulate_at(scenario, controller, duration, times,
+                                  [&](size_t i, const MotionState& s) {
+                                    EXPECT_EQ(s.t, times[i]);
+                                    if (i < frames) {
+                                      EXPECT_EQ(s.t, static_cast<double>(i) / fps);
+                                    }
+                                    EXPECT_EQ(insets.crossings(), s.sections) << "t = " << s.t;
+                                    states.push_back(s);
+                                  },
+                                  {}, {}, {&insets});
   ASSERT_EQ(states.size(), times.size());
 
   LastSample last;

@@ -1,4 +1,5 @@
 // bench_render [SCENARIO.xml] [--duration S] [--fps N] [--size WxH] [--out DIR] [--variants]
+//     [--plots LIST]
 //
 // Renders the same motion (default: 10 s of models/scenarios/free-grm1-case1.xml
 // at 1280x720, 60 fps) twice in one process and prints the wall times as JSON:
@@ -9,7 +10,8 @@
 //            behind a queue of frames, no multisampling, 16 facets, libx264
 //            veryfast/animation
 // --variants adds the two halves (threading alone, settings alone) to say
-// where the gain comes from. Not a test: the numbers depend on the machine.
+// where the gain comes from; --plots the shipped recorder's insets (default: the controller's,
+// "none" for the picture without them). Not a test: the numbers depend on the machine.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -108,7 +110,7 @@ struct Options {
   int fps = 60, width = 1280, height = 720;
   bool variants = false, naive = true, help = false;
   int samples = -1, slices = -1, x264_threads = -1, queue = -1;
-  std::string preset, tune = "-";
+  std::string preset, tune = "-", plots;
 };
 
 Options parse(int argc, char** argv) {
@@ -141,6 +143,8 @@ Options parse(int argc, char** argv) {
       o.x264_threads = std::stoi(value());
     } else if (a == "--queue") {
       o.queue = std::stoi(value());
+    } else if (a == "--plots") {
+      o.plots = value();
     } else if (a == "--no-naive") {
       o.naive = false;
     } else if (a == "--variants") {
@@ -168,6 +172,7 @@ RecordSettings shipped_settings(const Options& o) {
   if (o.tune != "-") s.encoder.tune = o.tune;
   if (o.x264_threads >= 0) s.encoder.threads = o.x264_threads;
   if (o.queue >= 0) s.queue = o.queue;
+  if (!o.plots.empty()) s.plots = o.plots;
   return s;
 }
 
@@ -197,7 +202,7 @@ int main(int argc, char** argv) {
     if (o.help) {
       std::puts(
           "bench_render [SCENARIO.xml] [--duration S] [--fps N] [--size WxH] [--out DIR] "
-          "[--variants]");
+          "[--variants] [--plots LIST]");
       return 0;
     }
     std::filesystem::create_directories(o.out);
@@ -211,9 +216,13 @@ int main(int argc, char** argv) {
     j["fps"] = o.fps;
     j["size"] = {o.width, o.height};
     j["threads"] = std::thread::hardware_concurrency();
-    j["shipped_settings"] = {{"samples", s.render.samples},       {"slices", s.render.slices},
-                             {"preset", s.encoder.preset},        {"tune", s.encoder.tune},
-                             {"x264_threads", s.encoder.threads}, {"queue", s.queue}};
+    j["shipped_settings"] = {{"samples", s.render.samples},
+                             {"slices", s.render.slices},
+                             {"preset", s.encoder.preset},
+                             {"tune", s.encoder.tune},
+                             {"x264_threads", s.encoder.threads},
+                             {"queue", s.queue},
+                             {"plots", s.plots}};
     if (o.naive) {
       std::fprintf(stderr, "bench_render: naive loop...\n");
       j["naive"] = naive(scenario, o.duration, o.fps, o.width, o.height, o.out + "/naive.mp4");

@@ -1,5 +1,5 @@
 // gymsim render SCENARIO.xml -o FILE.mp4 [--duration S] [--from S] [--fps N] [--size WxH]
-//     [--snapshot FILE.png] [--snapshot-time S] [--set K=V]...
+//     [--snapshot FILE.png] [--snapshot-time S] [--overlay on|off] [--plots LIST] [--set K=V]...
 // gymsim stick SCENARIO.xml -o FILE.png [--duration S] [--instants N] [--size WxH] [--set K=V]...
 #include <fmt/format.h>
 
@@ -11,6 +11,7 @@
 
 #include "plugins/base/exit_status.h"
 #include "plugins/base/field_error.h"
+#include "plugins/render/insets.h"
 #include "plugins/render/recorder.h"
 #include "plugins/render/stick_diagram.h"
 #include "plugins/scenario/controller_factory.h"
@@ -50,6 +51,7 @@ Command add_render(CLI::App& app) {
     RecordSettings settings;
     std::string size;
     std::optional<double> snapshot_time;
+    std::string overlay = "on";
   };
   auto args = std::make_shared<Args>();
   RecordSettings& o = args->settings;  // the options fill it, over its defaults
@@ -64,6 +66,13 @@ Command add_render(CLI::App& app) {
   c->add_option("--snapshot", o.snapshot, "also (or only) write one frame as a PNG");
   c->add_option("--snapshot-time", args->snapshot_time,
                 "time of the snapshot [s] (default --from)");
+  c->add_option("--overlay", args->overlay, "the numbers in the top-left corner: on or off")
+      ->capture_default_str();
+  c->add_option("--plots", o.plots,
+                "insets: a comma list of step_norm (|x(k) - x(k-1)| per crossing), torques (the "
+                "last 10 s), distance (composite control's to its target), or none; auto: those "
+                "that apply to the controller")
+      ->capture_default_str();
   auto run = [args] {
     RecordSettings s = args->settings;
     parse_size(args->size, s.render);
@@ -74,12 +83,16 @@ Command add_render(CLI::App& app) {
         throw FieldError("snapshot_time", "must be a finite time [s]");
       s.snapshot_time = *args->snapshot_time;
     }
+    if (args->overlay != "on" && args->overlay != "off")
+      throw FieldError("overlay", "'" + args->overlay + "': expected on or off");
+    s.render.overlay = args->overlay == "on";
     s.validate();
     s.render.validate(scenario.model.get());
     probe_output(s.video);
     probe_output(s.snapshot);
     // the controller's design (which may refuse) comes before any output
     Controller controller = make_controller(scenario, notes_to_stderr());
+    plots_for(s.plots, scenario, controller);  // a plot that does not apply, before the output
     std::fprintf(stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d%s%s\n",
                  scenario.path.c_str(), to_string(controller.kind), s.from, s.duration, s.fps,
                  s.render.width, s.render.height,

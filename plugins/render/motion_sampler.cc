@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "plugins/base/field_error.h"
 
@@ -14,6 +15,50 @@ void copy_step_state(const MotionStep& step, bool end, MotionState& out) {
   out.qvel = end ? step.qvel1 : step.qvel0;
   out.revolutions = end ? step.revolutions1 : step.revolutions0;
 }
+
+// the closed loop of `gymsim run` up to `duration`, keeping no trajectory samples
+RunResult run_for_pictures(const Scenario& scenario, Controller& controller, double duration,
+                           const Observers& observers, const Progress& progress,
+                           const Interrupt& interrupt) {
+  RunSpec spec = scenario.run_spec();  // run.converge_tol as the scenario sets it
+  spec.settings.duration = duration;
+  spec.settings.log_dt = duration;  // no trajectory samples are kept
+  spec.interrupt = interrupt;
+  return run_controller(spec, controller, observers, progress);
+}
+
+// The states at the frame times of each step, handed to at(); those at the end of a step that
+// crossed the section wait for the crossing's record, so that the observers before this one
+// have seen it.
+class FrameWatcher final : public RunObserver {
+ public:
+  FrameWatcher(const Scenario& scenario, const std::vector<double>& times, size_t next,
+               const std::function<void(size_t, const MotionState&)>& at)
+      : interpolant_(scenario), times_(times), next_(next), at_(at) {}
+
+  void step(const MotionStep& step) override {
+    for (; next_ < times_.size() && times_[next_] <= step.t1; ++next_) {
+      interpolant_.state_at(step, times_[next_], state_);
+      if (step.crossed && times_[next_] == step.t1) {
+        pending_.emplace_back(next_, state_);
+      } else {
+        at_(next_, state_);
+      }
+    }
+  }
+  void section(const SectionRecord&) override {
+    for (const auto& [i, state] : pending_) at_(i, state);
+    pending_.clear();
+  }
+
+ private:
+  StepInterpolant interpolant_;
+  const std::vector<double>& times_;
+  size_t next_;
+  const std::function<void(size_t, const MotionState&)>& at_;
+  MotionState state_;
+  std::vector<std::pair<size_t, MotionState>> pending_;
+};
 
 }  // namespace
 
@@ -29,11 +74,7 @@ RunResult simulate_steps(const Scenario& scenario, Controller& controller, doubl
    private:
     const std::function<void(const MotionStep&)>& f_;
   } watcher(on_step);
-  RunSpec spec = scenario.run_spec();  // run.converge_tol as the scenario sets it
-  spec.settings.duration = duration;
-  spec.settings.log_dt = duration;  // no trajectory samples are kept
-  spec.interrupt = interrupt;
-  return run_controller(spec, controller, {&watcher}, progress);
+  return run_for_pictures(scenario, controller, duration, {&watcher}, progress, interrupt);
 }
 
 StepInterpolant::StepInterpolant(const Scenario& scenario)
@@ -67,12 +108,12 @@ void StepInterpolant::state_at(const MotionStep& step, double t, MotionState& ou
 RunResult simulate_at(const Scenario& scenario, Controller& controller, double duration,
                       const std::vector<double>& times,
                       const std::function<void(size_t, const MotionState&)>& at,
-                      const Progress& progress, const Interrupt& interrupt) {
+                      const Progress& progress, const Interrupt& interrupt,
+                      const Observers& observers) {
   for (size_t i = 0; i < times.size(); ++i) {
     if (!(times[i] >= 0 && times[i] <= duration) || (i && times[i] < times[i - 1]))
       throw std::invalid_argument("simulate_at: times must ascend within [0, duration]");
   }
-  StepInterpolant interpolant(scenario);
   MotionState state;
   size_t next = 0;
   // times at the start
@@ -83,15 +124,10 @@ RunResult simulate_at(const Scenario& scenario, Controller& controller, double d
     state.u = Eigen::VectorXd::Zero(scenario.chain.n - 1);
     at(next, state);
   }
-  return simulate_steps(
-      scenario, controller, duration,
-      [&](const MotionStep& step) {
-        for (; next < times.size() && times[next] <= step.t1; ++next) {
-          interpolant.state_at(step, times[next], state);
-          at(next, state);
-        }
-      },
-      progress, interrupt);
+  FrameWatcher watcher(scenario, times, next, at);
+  Observers all = observers;
+  all.push_back(&watcher);  // last: the others have seen each step and crossing first
+  return run_for_pictures(scenario, controller, duration, all, progress, interrupt);
 }
 
 std::vector<double> frame_times(double from, double duration, int fps) {

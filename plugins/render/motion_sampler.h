@@ -48,11 +48,13 @@ class StepInterpolant {
 };
 
 // The loop with states at the given times (ascending, within [0, duration]): at(i, state) for
-// times[i].
+// times[i]. `observers` watch the same loop, and have seen everything up to a time (the
+// crossing located there included) before at() is called for it.
 RunResult simulate_at(const Scenario& scenario, Controller& controller, double duration,
                       const std::vector<double>& times,
                       const std::function<void(size_t, const MotionState&)>& at,
-                      const Progress& progress = {}, const Interrupt& interrupt = {});
+                      const Progress& progress = {}, const Interrupt& interrupt = {},
+                      const Observers& observers = {});
 
 // Frame times k / fps in [from, duration): k = ceil(from fps) .. ceil(duration fps) - 1.
 std::vector<double> frame_times(double from, double duration, int fps);

@@ -217,10 +217,13 @@ void OffscreenRenderer::render_scene(const Overlay* overlay) {
   add_background();
   mjrContext* con = con_.get();
   mjr_render(viewport_, scn_.get(), con);
-  if (overlay && settings_.overlay && !overlay->names.empty()) {
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport_, overlay->names.c_str(),
+  if (!overlay) return;
+  if (settings_.overlay && !overlay->names.empty()) {
+    const mjrRect box = overlay->text_box.width > 0 ? overlay->text_box : viewport_;
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, box, overlay->names.c_str(),
                 overlay->values.empty() ? nullptr : overlay->values.c_str(), con);
   }
+  for (const auto& [rect, figure] : overlay->figures) mjr_figure(rect, figure, con);
 }
 
 void OffscreenRenderer::draw(const Eigen::VectorXd& qpos, const Overlay& overlay) {

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plugins/mujoco/chain.h"
@@ -88,9 +89,13 @@ class Scene {
   mjvScene scn_;
 };
 
-// Two columns of text for the overlay block (top left): names and values, '\n' between lines.
+// What is drawn over the picture: two columns of text (names and values, '\n' between lines)
+// in the top-left corner of `text_box` (empty: the picture's), and figures (not owned) in their
+// rectangles (pixels from the bottom left).
 struct Overlay {
   std::string names, values;
+  mjrRect text_box = {0, 0, 0, 0};
+  std::vector<std::pair<mjrRect, mjvFigure*>> figures;
 };
 
 class OffscreenRenderer {
@@ -103,7 +108,8 @@ class OffscreenRenderer {
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
-  // Draws the chain at qpos (and the overlay, if enabled) into the off-screen buffer.
+  // Draws the chain at qpos, the overlay's text (if enabled) and its figures into the
+  // off-screen buffer.
   void draw(const Eigen::VectorXd& qpos, const Overlay& overlay = {});
   // Draws several poses into one picture (a multi-exposure stick diagram):
   // links thinned by `thin`, poses listed first drawn lightest.

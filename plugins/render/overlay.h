@@ -1,5 +1,6 @@
-// The overlay text of a video frame: time, revolutions, controller state, torques, last pulse,
-// in two columns; one short column for pictures narrower than 640 pixels.
+// The overlay text of a video frame, a few short lines for a corner of the picture: time,
+// revolutions, the controller's state and (`torques`: unless an inset plots them) the torques, or
+// DDFC's last pulse.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -13,6 +14,6 @@
 namespace gymsim {
 
 Overlay overlay_text(const mjModel* m, ControllerKind controller, const MotionState& s,
-                     int width = 1280);
+                     bool torques = true);
 
 }  // namespace gymsim

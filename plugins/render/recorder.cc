@@ -13,6 +13,7 @@
 #include "plugins/base/atomic_file.h"
 #include "plugins/base/field_error.h"
 #include "plugins/render/encoder_thread.h"
+#include "plugins/render/insets.h"
 #include "plugins/render/motion_sampler.h"
 #include "plugins/render/overlay.h"
 #include "plugins/render/png_file.h"
@@ -142,6 +143,9 @@ void RecordSettings::validate() const {
       !(snapshot_time >= 0 && (video.empty() || snapshot_time < duration)))
     throw FieldError("snapshot_time", "must be in [0, duration)");
   if (queue < 0 || queue > 64) throw FieldError("queue", "must be in [0, 64]");
+  parse_plots(plots);  // the names; whether they apply to the controller: in record()
+  if (!(plot_window > 0) || !std::isfinite(plot_window))
+    throw FieldError("plot_window", "must be a positive time [s]");
   if (!video.empty()) {
     check_video_path(video);
     video_encoder().validate();  // the picture's size as H.264 yuv420p takes it (even)
@@ -162,17 +166,22 @@ RecordResult record(const Scenario& scenario, Controller& controller, const Reco
   s.validate();
   const mjModel* m = scenario.model.get();
   s.render.validate(m);
+  Insets insets(scenario, controller, s.plots, s.render, s.plot_window);
   Outputs out(scenario, s);
   const FramePlan plan = plan_frames(s);
   const ControllerKind kind = scenario.controller();
+  const std::vector<Plot>& plots = insets.plots();
+  const bool torques = std::find(plots.begin(), plots.end(), Plot::torques) == plots.end();
 
   RecordResult r;
-  static_cast<RunResult&>(r) = simulate_at(
-      scenario, controller, plan.duration, plan.times,
-      [&](size_t i, const MotionState& state) {
-        out.draw(plan.kinds[i], state, overlay_text(m, kind, state, s.render.width));
-      },
-      progress, interrupt);
+  static_cast<RunResult&>(r) = simulate_at(scenario, controller, plan.duration, plan.times,
+                                           [&](size_t i, const MotionState& state) {
+                                             Overlay overlay =
+                                                 overlay_text(m, kind, state, torques);
+                                             insets.add_to(state, overlay);
+                                             out.draw(plan.kinds[i], state, overlay);
+                                           },
+                                           progress, interrupt, {insets.observer()});
   if (out.snapshot_missing()) {
     throw std::runtime_error("cannot write " + s.snapshot + ": the run " + to_string(r.status) +
                              " at t = " + fmt::format("{:g}", r.t_end) + " s, before the snapshot");

@@ -1,8 +1,8 @@
 // Videos of a scenario's motion: an H.264 MP4 of frames at t = k / fps, and PNG snapshots.
 //
 // The motion is the closed loop of `gymsim run` (render/motion_sampler.h), drawn off-screen
-// (render/offscreen_renderer.h) and encoded on a thread of its own behind a queue of frames
-// (render/encoder_thread.h).
+// (render/offscreen_renderer.h) with live plots (render/insets.h) and encoded on a thread of its
+// own behind a queue of frames (render/encoder_thread.h).
 #pragma once
 
 #include <limits>
@@ -29,6 +29,10 @@ struct RecordSettings {
   RenderSettings render = fast_render();
   EncoderSettings encoder = fast_encoder();
   int queue = 4;  // queue = 4: frames between drawing and the encoder thread (0: no thread)
+  // plots = "auto": the insets (render/insets.h), a comma list of step_norm, torques, distance;
+  // "none"; "auto": those that apply to the controller
+  std::string plots = "auto";
+  double plot_window = 10;  // plot_window = 10: time the torques inset shows [s]
 
   // The shipped speed settings (measured in tools/bench_render.cc): a stick picture needs no
   // 4x multisampling or 28-facet capsules, and flat colours encode fast.

@@ -253,6 +253,10 @@ def test_errors_are_python_exceptions_with_the_command_lines_lines():
         gymsim.run(FREE, set={"no.such.thing": 1})
     with pytest.raises(ValueError, match="fps must be in"):
         gymsim.render(FREE, "/tmp/never.mp4", fps=0)
+    with pytest.raises(ValueError, match="plots 'steps': expected"):
+        gymsim.render(FREE, "/tmp/never.mp4", plots="steps")
+    with pytest.raises(ValueError, match="plots 'distance' needs composite"):
+        gymsim.render(FREE, "/tmp/never.mp4", duration=0.5, plots="distance")
     with pytest.raises(ValueError):
         gymsim.shoot(GRM1, qd1=7.483, guess=[1.0, 2.0, 3.0, 4.0])
     with pytest.raises(ValueError, match="tau"):
@@ -394,7 +398,7 @@ def option_texts(command):
     ("linearize", ["model", "--state", "--tau", "--threads", "--full", "--input-step"]),
     ("lyapunov", ["model", "--state", "--duration", "--transient"]),
     ("sweep", ["scenario", "--vary", "--samples", "--seed", "--threads", "--duration"]),
-    ("render", ["scenario", "--fps", "--from", "--size", "--snapshot"]),
+    ("render", ["scenario", "--fps", "--from", "--size", "--snapshot", "--plots"]),
     ("stick", ["scenario", "--instants", "--size"]),
 ])
 def test_help_says_what_the_command_lines_help_says(name, options):
