@@ -171,16 +171,16 @@ RecordResult record(const Scenario& scenario, Controller& controller, const Reco
   const FramePlan plan = plan_frames(s);
   const ControllerKind kind = scenario.controller();
   const std::vector<Plot>& plots = insets.plots();
+  // the numbers list the torques unless an inset plots them
   const bool torques = std::find(plots.begin(), plots.end(), Plot::torques) == plots.end();
+  const auto frame = [&](size_t i, const MotionState& state) {
+    Overlay overlay = overlay_text(m, kind, state, torques);
+    insets.add_to(state, overlay);
+    out.draw(plan.kinds[i], state, overlay);
+  };
 
   RecordResult r;
-  static_cast<RunResult&>(r) = simulate_at(scenario, controller, plan.duration, plan.times,
-                                           [&](size_t i, const MotionState& state) {
-                                             Overlay overlay =
-                                                 overlay_text(m, kind, state, torques);
-                                             insets.add_to(state, overlay);
-                                             out.draw(plan.kinds[i], state, overlay);
-                                           },
+  static_cast<RunResult&>(r) = simulate_at(scenario, controller, plan.duration, plan.times, frame,
                                            progress, interrupt, {insets.observer()});
   if (out.snapshot_missing()) {
     throw std::runtime_error("cannot write " + s.snapshot + ": the run " + to_string(r.status) +
