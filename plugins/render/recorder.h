@@ -29,8 +29,8 @@ struct RecordSettings {
   RenderSettings render = fast_render();
   EncoderSettings encoder = fast_encoder();
   int queue = 4;  // queue = 4: frames between drawing and the encoder thread (0: no thread)
-  // plots = "auto": the insets (render/insets.h), a comma list of step_norm, torques, distance;
-  // "none"; "auto": those that apply to the controller
+  // plots = "auto": the insets (render/insets.h), a comma list of step_norm, torques and
+  // distance, or "none"; "auto": those that apply to the controller
   std::string plots = "auto";
   double plot_window = 10;  // plot_window = 10: time the torques inset shows [s]
 
