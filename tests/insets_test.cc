@@ -176,7 +176,7 @@ TEST(InsetLayout, CornersStayOffTheChainAndInsideThePicture) {
   }
 }
 
-TEST(Plots, ParseTheDocumentedNamesAndNothingElse) {
+TEST(InsetPlots, ParseTheDocumentedNamesAndNothingElse) {
   EXPECT_EQ(parse_plots("step_norm, torques"), (std::vector<Plot>{Plot::step_norm, Plot::torques}));
   EXPECT_EQ(parse_plots("distance"), (std::vector<Plot>{Plot::distance}));
   EXPECT_EQ(parse_plots(" none "), std::vector<Plot>{});
