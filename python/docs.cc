@@ -132,6 +132,7 @@ std::string Docs::render() const {
                    {"speed", "--speed", ""},
                    {"compare", "--compare", ""},
                    {"compare_set", "--compare-set", kSet},
+                   {"plots", "--plots", "a string"},
                    {"controller", "", kController + std::string(" (the run on the left)")},
                    {"progress", "", kProgress}},
                   std::string("the dict gymsim render prints.\n") + kRaises);

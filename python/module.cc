@@ -285,7 +285,7 @@ py::object render(const std::string& path, const std::string& out, std::optional
                   const std::optional<std::string>& snapshot, std::optional<double> snapshot_time,
                   const std::string& scene, double trail, int speed,
                   const std::optional<std::string>& compare, const py::object& compare_set,
-                  const py::object& law, bool progress) {
+                  const std::string& plots, const py::object& law, bool progress) {
   const Renames names{{"overrides", "set"}, {"video", "out"}, {"from", "start"}};
   return translated(names, [&] {
     std::vector<std::string> overrides = overrides_of(set);
@@ -309,6 +309,7 @@ py::object render(const std::string& path, const std::string& out, std::optional
     s.render.scene = parse_scene_style(scene);
     std::tie(s.render.width, s.render.height) = size;
     if (snapshot_time) s.snapshot_time = *snapshot_time;
+    s.plots = plots;
     s.validate();
     s.render.validate(scenario.model.get());
     Controller controller = controller_for(scenario, law, progress);
@@ -408,8 +409,8 @@ PYBIND11_MODULE(_gymsim, m) {
         py::arg("snapshot_time") = py::none(),
         py::arg("scene") = std::string(to_string(rec.render.scene)), py::arg("trail") = rec.trail,
         py::arg("speed") = rec.speed, py::arg("compare") = py::none(),
-        py::arg("compare_set") = py::none(), py::arg("controller") = py::none(),
-        py::arg("progress") = false);
+        py::arg("compare_set") = py::none(), py::arg("plots") = rec.plots,
+        py::arg("controller") = py::none(), py::arg("progress") = false);
   const StickSettings st;
   m.def("stick", &stick, docs.stick().c_str(), py::arg("scenario"), py::arg("out"),
         py::arg("duration") = py::none(), py::arg("instants") = st.instants,

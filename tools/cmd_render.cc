@@ -1,6 +1,6 @@
 // gymsim render SCENARIO.xml -o FILE.mp4 [--duration S] [--from S] [--fps N] [--speed K]
 //     [--size WxH] [--scene gym|plain] [--trail S] [--snapshot FILE.png] [--snapshot-time S]
-//     [--compare B.xml] [--compare-set K=V]... [--set K=V]...
+//     [--overlay on|off] [--plots LIST] [--compare B.xml] [--compare-set K=V]... [--set K=V]...
 // gymsim stick SCENARIO.xml -o FILE.png [--duration S] [--instants N] [--size WxH] [--set K=V]...
 #include <fmt/format.h>
 
@@ -12,6 +12,7 @@
 
 #include "plugins/base/exit_status.h"
 #include "plugins/base/field_error.h"
+#include "plugins/render/insets.h"
 #include "plugins/render/recorder.h"
 #include "plugins/render/stick_diagram.h"
 #include "plugins/scenario/controller_factory.h"
@@ -59,6 +60,7 @@ struct RenderArgs {
   std::string size, scene, compare;
   std::vector<std::string> compare_sets;
   std::optional<double> snapshot_time;
+  std::string overlay = "on";
 };
 
 // the settings from the arguments, checked against the scenario
@@ -72,6 +74,9 @@ RecordSettings record_settings(const RenderArgs& args, const Scenario& scenario)
       throw FieldError("snapshot_time", "must be a finite time [s]");
     s.snapshot_time = *args.snapshot_time;
   }
+  if (args.overlay != "on" && args.overlay != "off")
+    throw FieldError("overlay", "'" + args.overlay + "': expected on or off");
+  s.render.overlay = args.overlay == "on";
   s.validate();
   s.render.validate(scenario.model.get());
   return s;
@@ -96,6 +101,9 @@ int render_command(const RenderArgs& args) {
   Controller controller = make_controller(scenario, notes_to_stderr());
   std::optional<Controller> right_controller;
   if (right) right_controller.emplace(make_controller(*right, notes_to_stderr()));
+  // a plot that does not apply to a controller, before the output
+  plots_for(s.plots, scenario, controller);
+  if (right) plots_for(s.plots, *right, *right_controller);
   std::fprintf(stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d%s%s%s\n",
                scenario.path.c_str(), to_string(controller.kind), s.from, s.duration, s.fps,
                s.render.width, s.render.height,
@@ -137,6 +145,13 @@ Command add_render(CLI::App& app) {
   c->add_option("--snapshot", o.snapshot, "also (or only) write one frame as a PNG");
   c->add_option("--snapshot-time", args->snapshot_time,
                 "time of the snapshot [s] (default --from)");
+  c->add_option("--overlay", args->overlay, "the numbers in the top-left corner: on or off")
+      ->capture_default_str();
+  c->add_option("--plots", o.plots,
+                "insets: a comma list of step_norm (|x(k) - x(k-1)| per crossing), torques (the "
+                "last 10 s), distance (composite control's to its target), or none; auto: those "
+                "that apply to the controller")
+      ->capture_default_str();
   c->add_option("--compare", args->compare,
                 "another scenario, drawn on the right of this one: same camera, same clock, "
                 "each labelled");

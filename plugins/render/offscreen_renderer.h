@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plugins/mujoco/chain.h"
@@ -92,10 +93,14 @@ class Scene {
   mjvScene scn_;
 };
 
-// Two columns of text for the overlay block (top left): names and values, '\n' between lines.
+// What is drawn over the picture: two columns of text (names and values, '\n' between lines)
+// in the top-left corner of `text_box` (empty: the picture's), and figures (not owned) in their
+// rectangles (pixels from the bottom left).
 struct Overlay {
   std::string names, values;
   std::string title;  // centred at the bottom, in the big font ("" for none)
+  mjrRect text_box = {0, 0, 0, 0};
+  std::vector<std::pair<mjrRect, mjvFigure*>> figures;
 };
 
 class OffscreenRenderer {
@@ -108,8 +113,8 @@ class OffscreenRenderer {
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
-  // Draws the chain at qpos (and the overlay, if enabled, and the trail, if given) into the
-  // off-screen buffer.
+  // Draws the chain at qpos, the trail (if given), the overlay's text (if enabled) and its
+  // figures into the off-screen buffer.
   void draw(const Eigen::VectorXd& qpos, const Overlay& overlay = {}, const Trail* trail = nullptr);
   // where the toes (toes_in_last_body) are at qpos, world frame
   Eigen::Vector3d toes(const Eigen::VectorXd& qpos);

@@ -13,6 +13,7 @@
 #include "plugins/base/atomic_file.h"
 #include "plugins/base/field_error.h"
 #include "plugins/render/encoder_thread.h"
+#include "plugins/render/insets.h"
 #include "plugins/render/motion_sampler.h"
 #include "plugins/render/overlay.h"
 #include "plugins/render/png_file.h"
@@ -49,6 +50,9 @@ FramePlan plan_frames(const RecordSettings& s) {
   return p;
 }
 
+// the width of pane i of `count` side by side in a picture `width` wide
+int pane_width(int width, int i, int count) { return width * (i + 1) / count - width * i / count; }
+
 // One run's part of the picture: its renderers (the video's, fast settings; the snapshot's, full
 // quality) and the toes' trail.
 struct Pane {
@@ -69,7 +73,7 @@ class Outputs {
     for (int i = 0; i < count; ++i) {
       Pane& p = panes_.emplace_back(Pane{nullptr, nullptr, Trail(s.trail), {}});
       RenderSettings fast = s.render, quality;
-      fast.width = s.render.width * (i + 1) / count - s.render.width * i / count;
+      fast.width = pane_width(s.render.width, i, count);
       quality.width = fast.width;
       quality.height = s.render.height;
       quality.scene = s.render.scene;
@@ -200,6 +204,9 @@ void RecordSettings::validate() const {
   if (queue < 0 || queue > 64) throw FieldError("queue", "must be in [0, 64]");
   if (!(trail >= 0 && trail <= 60)) throw FieldError("trail", "must be in [0, 60] s");
   if (speed < 1 || speed > 100) throw FieldError("speed", "must be a whole number in [1, 100]");
+  parse_plots(plots);  // the names; whether they apply to the controller: in record()
+  if (!(plot_window > 0) || !std::isfinite(plot_window))
+    throw FieldError("plot_window", "must be a positive time [s]");
   if (!video.empty()) {
     check_video_path(video);
     video_encoder().validate();  // the picture's size as H.264 yuv420p takes it (even)
@@ -216,10 +223,16 @@ EncoderSettings RecordSettings::video_encoder() const {
 
 namespace {
 
-// the title over a pane: its label, when there are several
-Overlay with_title(Overlay o, const std::string& label) {
-  o.title = label;
-  return o;
+// a pane's overlay at `state`: the numbers (the torques among them unless an inset plots
+// them), the insets, and its label as the title when there are several panes
+Overlay pane_overlay(const Scenario& scenario, Insets& insets, const MotionState& state,
+                     const std::string& label) {
+  const std::vector<Plot>& plots = insets.plots();
+  const bool torques = std::find(plots.begin(), plots.end(), Plot::torques) == plots.end();
+  Overlay overlay = overlay_text(scenario.model.get(), scenario.controller(), state, torques);
+  insets.add_to(state, overlay);
+  overlay.title = label;
+  return overlay;
 }
 
 }  // namespace
@@ -267,44 +280,45 @@ RecordResult record_side_by_side(const std::vector<RecordedRun>& runs, const Rec
   const auto wall_start = Clock::now();
   s.validate();
   if (runs.empty() || runs.size() > 4) throw std::invalid_argument("side by side: 1 to 4 runs");
+  const int count = static_cast<int>(runs.size());
   std::vector<const Scenario*> scenarios;
-  for (const RecordedRun& run : runs) {
-    scenarios.push_back(run.scenario);
+  std::vector<std::unique_ptr<Insets>> insets;  // each run's, fed by its own run
+  for (int j = 0; j < count; ++j) {
+    scenarios.push_back(runs[j].scenario);
     RenderSettings pane = s.render;
-    pane.width = s.render.width / static_cast<int>(runs.size());
-    pane.validate(run.scenario->model.get());
+    pane.width = pane_width(s.render.width, j, count);
+    pane.validate(runs[j].scenario->model.get());
+    insets.push_back(std::make_unique<Insets>(*runs[j].scenario, *runs[j].controller, s.plots, pane,
+                                              s.plot_window));
   }
   Outputs out(scenarios, s);
   const FramePlan plan = plan_frames(s);
   // the runs on the right first, their states at the plan's times kept
   std::vector<std::vector<MotionState>> kept(runs.size());
-  for (size_t j = 1; j < runs.size(); ++j) {
+  for (int j = 1; j < count; ++j) {
     kept[j].resize(plan.times.size());
     size_t reached = 0;
-    const RunResult rj = simulate_at(
-        *runs[j].scenario, *runs[j].controller, plan.duration, plan.times,
-        [&](size_t i, const MotionState& state) { kept[j][reached = i] = state; }, progress,
-        interrupt);
+    const RunResult rj =
+        simulate_at(*runs[j].scenario, *runs[j].controller, plan.duration, plan.times,
+                    [&](size_t i, const MotionState& state) { kept[j][reached = i] = state; },
+                    progress, interrupt, {insets[j]->observer()});
     // a run that ended early (diverged, stopped) stays where it ended
     for (size_t i = reached + 1; i < kept[j].size(); ++i) kept[j][i] = kept[j][reached];
     if (others) others->push_back(rj);
   }
-  RecordResult r;
   std::vector<const MotionState*> states(runs.size());
   std::vector<Overlay> overlays(runs.size());
-  static_cast<RunResult&>(r) = simulate_at(
-      *runs[0].scenario, *runs[0].controller, plan.duration, plan.times,
-      [&](size_t i, const MotionState& state) {
-        for (size_t j = 0; j < runs.size(); ++j) {
-          states[j] = j ? &kept[j][i] : &state;
-          const Scenario& sj = *runs[j].scenario;
-          overlays[j] = with_title(overlay_text(sj.model.get(), sj.controller(), *states[j],
-                                                s.render.width / static_cast<int>(runs.size())),
-                                   runs[j].label);
-        }
-        out.draw(plan.kinds[i], states, overlays);
-      },
-      progress, interrupt);
+  const auto frame = [&](size_t i, const MotionState& state) {
+    for (int j = 0; j < count; ++j) {
+      states[j] = j ? &kept[j][i] : &state;
+      overlays[j] = pane_overlay(*runs[j].scenario, *insets[j], *states[j], runs[j].label);
+    }
+    out.draw(plan.kinds[i], states, overlays);
+  };
+  RecordResult r;
+  static_cast<RunResult&>(r) =
+      simulate_at(*runs[0].scenario, *runs[0].controller, plan.duration, plan.times, frame,
+                  progress, interrupt, {insets[0]->observer()});
   if (out.snapshot_missing()) {
     throw std::runtime_error("cannot write " + s.snapshot + ": the run " + to_string(r.status) +
                              " at t = " + fmt::format("{:g}", r.t_end) + " s, before the snapshot");

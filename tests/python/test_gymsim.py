@@ -253,6 +253,10 @@ def test_errors_are_python_exceptions_with_the_command_lines_lines():
         gymsim.run(FREE, set={"no.such.thing": 1})
     with pytest.raises(ValueError, match="fps must be in"):
         gymsim.render(FREE, "/tmp/never.mp4", fps=0)
+    with pytest.raises(ValueError, match="plots 'steps': expected"):
+        gymsim.render(FREE, "/tmp/never.mp4", plots="steps")
+    with pytest.raises(ValueError, match="plots 'distance' needs composite"):
+        gymsim.render(FREE, "/tmp/never.mp4", duration=0.5, plots="distance")
     with pytest.raises(ValueError):
         gymsim.shoot(GRM1, qd1=7.483, guess=[1.0, 2.0, 3.0, 4.0])
     with pytest.raises(ValueError, match="tau"):
@@ -364,14 +368,15 @@ def rss_kib():
 
 def test_no_leak_over_a_thousand_short_runs():
     law = lambda t, q, qd: np.zeros(2)  # noqa: E731
-    for _ in range(100):  # allocators settle
+    rss = []
+    for _ in range(1200):
         gymsim.run(FREE, duration=0.02, controller=law)
-    before = rss_kib()
-    for _ in range(1000):
-        gymsim.run(FREE, duration=0.02, controller=law)
-    grown = rss_kib() - before
-    # a leak of one model (~50 KiB) or one run's arrays per run would grow by 50 MB or more
-    assert grown < 8 * 1024, f"RSS grew by {grown} KiB over 1000 runs"
+        rss.append(rss_kib())
+    # the resident set swings by ~16 MiB as the allocator takes and returns mjData's blocks;
+    # its peaks do not grow: a leak of one model (~50 KiB) or one run's arrays a run would
+    # raise the peak of the last 200 runs over that of runs 200-400 by 30 MB or more
+    grown = max(rss[1000:]) - max(rss[200:400])
+    assert grown < 4 * 1024, f"the peak RSS grew by {grown} KiB over 800 runs"
 
 
 # --- help ------------------------------------------------------------------------------------
@@ -394,7 +399,7 @@ def option_texts(command):
     ("linearize", ["model", "--state", "--tau", "--threads", "--full", "--input-step"]),
     ("lyapunov", ["model", "--state", "--duration", "--transient"]),
     ("sweep", ["scenario", "--vary", "--samples", "--seed", "--threads", "--duration"]),
-    ("render", ["scenario", "--fps", "--from", "--size", "--snapshot"]),
+    ("render", ["scenario", "--fps", "--from", "--size", "--snapshot", "--plots"]),
     ("stick", ["scenario", "--instants", "--size"]),
 ])
 def test_help_says_what_the_command_lines_help_says(name, options):
