@@ -8,7 +8,7 @@
 #   control    controller runtimes: DDFC design, auto design and law; composite control
 #   scenario   the parameter table, scenario files, the controller factory, run summaries
 #   batch      sweeps over parameters, on threads and MPI ranks
-#   render     off-screen pictures: renderer, encoder, video recorder, stick diagrams
+#   render     off-screen pictures: renderer, encoder, video recorder, stick diagrams and videos
 #
 # A file may include headers of its own folder, of folders earlier in this list and of
 # controllers/ (Eigen-only control mathematics); never of a later folder, of tools/ or of
@@ -86,7 +86,9 @@ gymsim_plugin(render gymsim_batch
   render/overlay.cc
   render/png_file.cc
   render/recorder.cc
+  render/stick_canvas.cc
   render/stick_diagram.cc
+  render/stick_figure.cc
   render/video_encoder.cc
 )
 target_link_libraries(gymsim_render PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG)
