@@ -127,6 +127,9 @@ std::string Docs::render() const {
                    {"set", "--set", kSet},
                    {"snapshot", "--snapshot", ""},
                    {"snapshot_time", "--snapshot-time", ""},
+                   {"style", "--style", ""},
+                   {"stick_instants", "--stick-instants", ""},
+                   {"stick_every", "--stick-every", ""},
                    {"controller", "", kController},
                    {"progress", "", kProgress}},
                   std::string("the dict gymsim render prints.\n") + kRaises);

@@ -283,6 +283,7 @@ py::dict sweep(const std::string& path, const py::dict& vary, std::optional<long
 py::object render(const std::string& path, const std::string& out, std::optional<double> duration,
                   double start, int fps, std::pair<int, int> size, const py::object& set,
                   const std::optional<std::string>& snapshot, std::optional<double> snapshot_time,
+                  const std::string& style, int stick_instants, double stick_every,
                   const py::object& law, bool progress) {
   const Renames names{{"overrides", "set"}, {"video", "out"}, {"from", "start"}};
   return translated(names, [&] {
@@ -297,8 +298,11 @@ py::object render(const std::string& path, const std::string& out, std::optional
     s.fps = fps;
     std::tie(s.render.width, s.render.height) = size;
     if (snapshot_time) s.snapshot_time = *snapshot_time;
+    s.style = style;
+    s.stick_instants = stick_instants;
+    s.stick_every = stick_every;
     s.validate();
-    s.render.validate(scenario.model.get());
+    s.validate_picture(scenario.model.get());
     Controller controller = controller_for(scenario, law, progress);
     SignalWatch watch;
     const Progress report = progress_to_stderr("render", progress);
@@ -307,6 +311,12 @@ py::object render(const std::string& path, const std::string& out, std::optional
     nlohmann::json j = summary_json(scenario, r);
     if (!law.is_none()) j["controller"] = "python";
     j["size"] = {s.render.width, s.render.height};
+    j["style"] = s.style;
+    if (s.style == "stick") {
+      const StickTrail trail = s.stick_trail();
+      j["stick_instants"] = trail.instants;
+      j["stick_every"] = static_cast<double>(trail.stride) / trail.fps;
+    }
     if (!s.video.empty()) {
       j["video"] = s.video;
       j["encoder"] = r.encoder;
@@ -406,8 +416,9 @@ PYBIND11_MODULE(_gymsim, m) {
         py::arg("duration") = py::none(), py::arg("start") = rec.from, py::arg("fps") = rec.fps,
         py::arg("size") = std::make_pair(rec.render.width, rec.render.height),
         py::arg("set") = py::none(), py::arg("snapshot") = py::none(),
-        py::arg("snapshot_time") = py::none(), py::arg("controller") = py::none(),
-        py::arg("progress") = false);
+        py::arg("snapshot_time") = py::none(), py::arg("style") = rec.style,
+        py::arg("stick_instants") = rec.stick_instants, py::arg("stick_every") = rec.stick_every,
+        py::arg("controller") = py::none(), py::arg("progress") = false);
   const StickSettings st;
   m.def("stick", &stick, docs.stick().c_str(), py::arg("scenario"), py::arg("out"),
         py::arg("duration") = py::none(), py::arg("instants") = st.instants,

@@ -1,5 +1,6 @@
 // gymsim render SCENARIO.xml -o FILE.mp4 [--duration S] [--from S] [--fps N] [--size WxH]
-//     [--snapshot FILE.png] [--snapshot-time S] [--set K=V]...
+//     [--snapshot FILE.png] [--snapshot-time S] [--style video|stick] [--stick-instants N]
+//     [--stick-every S] [--set K=V]...
 // gymsim stick SCENARIO.xml -o FILE.png [--duration S] [--instants N] [--size WxH] [--set K=V]...
 #include <fmt/format.h>
 
@@ -21,12 +22,13 @@ namespace gymsim::tools {
 namespace {
 
 // --size WxH, its default the picture's own; the sizes themselves are checked by RenderSettings
-void add_size(CLI::App* c, std::string& size, const RenderSettings& defaults) {
+void add_size(CLI::App* c, std::string& size, const RenderSettings& defaults,
+              const std::string& more = "") {
   size = fmt::format("{}x{}", defaults.width, defaults.height);
-  c->add_option(
-       "--size", size,
-       "picture size WxH [pixels], at most the model's offwidth x offheight (even for a video)")
-      ->capture_default_str();
+  const std::string text =
+      "picture size WxH [pixels], at most the model's offwidth x offheight (even for a video" +
+      more + ")";
+  c->add_option("--size", size, text)->capture_default_str();
 }
 
 void parse_size(const std::string& text, RenderSettings& r) {
@@ -40,6 +42,20 @@ void parse_size(const std::string& text, RenderSettings& r) {
   } catch (const std::out_of_range&) {
     throw FieldError("size", "'" + text + "': out of range");
   }
+}
+
+// --style and the stick figure's trail
+void add_style(CLI::App* c, RecordSettings& o) {
+  c->add_option("--style", o.style,
+                "video: MuJoCo's 3-D picture; stick: a 2-D stick figure (links as lines, joints "
+                "as dots, earlier instants fading behind)")
+      ->capture_default_str();
+  c->add_option("--stick-instants", o.stick_instants,
+                "--style stick: earlier instants drawn behind the current one (0..64)")
+      ->capture_default_str();
+  c->add_option("--stick-every", o.stick_every,
+                "--style stick: time between those instants [s], rounded to whole frames")
+      ->capture_default_str();
 }
 
 }  // namespace
@@ -56,7 +72,7 @@ Command add_render(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "render", "off-screen H.264 MP4 (yuv420p) of a scenario's motion, and PNG snapshots");
   args->scenario.add_to(c);
-  add_size(c, args->size, o.render);
+  add_size(c, args->size, o.render, "; --style stick: any size in 16..7680 x 16..4320");
   c->add_option("-o,--out", o.video, "the video file (.mp4)");
   c->add_option("--fps", o.fps, "frames per second of simulated time")->capture_default_str();
   c->add_option("--from", o.from, "time of the first frame [s]; the motion is simulated from 0")
@@ -64,6 +80,7 @@ Command add_render(CLI::App& app) {
   c->add_option("--snapshot", o.snapshot, "also (or only) write one frame as a PNG");
   c->add_option("--snapshot-time", args->snapshot_time,
                 "time of the snapshot [s] (default --from)");
+  add_style(c, o);
   auto run = [args] {
     RecordSettings s = args->settings;
     parse_size(args->size, s.render);
@@ -75,20 +92,26 @@ Command add_render(CLI::App& app) {
       s.snapshot_time = *args->snapshot_time;
     }
     s.validate();
-    s.render.validate(scenario.model.get());
+    s.validate_picture(scenario.model.get());
     probe_output(s.video);
     probe_output(s.snapshot);
     // the controller's design (which may refuse) comes before any output
     Controller controller = make_controller(scenario, notes_to_stderr());
-    std::fprintf(stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d%s%s\n",
+    std::fprintf(stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d, %s%s%s\n",
                  scenario.path.c_str(), to_string(controller.kind), s.from, s.duration, s.fps,
-                 s.render.width, s.render.height,
+                 s.render.width, s.render.height, s.style.c_str(),
                  s.video.empty() ? "" : (", video " + s.video).c_str(),
                  s.snapshot.empty() ? "" : (", snapshot " + s.snapshot).c_str());
     const RecordResult r = record(scenario, controller, s, progress_for("render"));
     progress_done();
     nlohmann::json j = summary_json(scenario, r);  // the run's keys, as gymsim run has them
     j["size"] = {s.render.width, s.render.height};
+    j["style"] = s.style;
+    if (s.style == "stick") {
+      const StickTrail trail = s.stick_trail();
+      j["stick_instants"] = trail.instants;
+      j["stick_every"] = static_cast<double>(trail.stride) / trail.fps;
+    }
     if (!s.video.empty()) {
       j["video"] = s.video;
       j["encoder"] = r.encoder;

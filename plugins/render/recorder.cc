@@ -16,17 +16,19 @@
 #include "plugins/render/motion_sampler.h"
 #include "plugins/render/overlay.h"
 #include "plugins/render/png_file.h"
+#include "plugins/render/stick_figure.h"
 
 namespace gymsim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The times to draw: the video's frames and the snapshot's time among them.
+// The times to draw: the video's frames and the snapshot's time among them (and, in the stick
+// style, the earlier instants those pictures show, kept but not drawn: kind 0).
 struct FramePlan {
   enum : unsigned char { kFrame = 1, kSnapshot = 2 };
   std::vector<double> times;
-  std::vector<unsigned char> kinds;  // kFrame, kSnapshot or both, per time
+  std::vector<unsigned char> kinds;  // kFrame, kSnapshot, both, or 0, per time
   double duration = 0;               // simulated up to here [s]
 };
 
@@ -49,22 +51,42 @@ FramePlan plan_frames(const RecordSettings& s) {
   return p;
 }
 
+// the trail's times of every picture of the plan, merged in as kind 0
+void add_trail_times(const StickTrail& trail, FramePlan& p) {
+  std::vector<double> all = p.times;
+  for (double t : p.times) {
+    const std::vector<double> earlier = trail.times(t);
+    all.insert(all.end(), earlier.begin(), earlier.end());
+  }
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  std::vector<unsigned char> kinds(all.size(), 0);
+  for (size_t i = 0, j = 0; i < all.size(); ++i)
+    if (j < p.times.size() && p.times[j] == all[i]) kinds[i] = p.kinds[j++];
+  p.times = std::move(all);
+  p.kinds = std::move(kinds);
+}
+
 // The outputs, opened before any simulation (a bad path fails first): the video's encoder and
 // renderer (fast settings) with its encoder thread, and the snapshot's file and renderer (a
-// still, at full quality).
+// still, at full quality); in the stick style one stick figure draws both.
 class Outputs {
  public:
-  Outputs(const Scenario& scenario, const RecordSettings& s) {
+  Outputs(const Scenario& scenario, const RecordSettings& s)
+      : width_(s.render.width), height_(s.render.height) {
     const mjModel* m = scenario.model.get();
     if (!s.video.empty()) encoder_ = std::make_unique<VideoEncoder>(s.video, s.video_encoder());
     if (!s.snapshot.empty()) snapshot_ = std::make_unique<AtomicFile>(s.snapshot);
-    if (encoder_) {
-      video_ = std::make_unique<OffscreenRenderer>(m, scenario.chain, s.render);
-      pixels_.resize(video_->frame_bytes());
-      if (s.queue > 0)
-        pipe_ = std::make_unique<EncoderThread>(*encoder_, video_->frame_bytes(), s.queue);
+    if (s.style == "stick") {
+      stick_ = std::make_unique<StickFigure>(m, scenario.chain, width_, height_, s.render.margin,
+                                             s.stick_trail());
     }
-    if (snapshot_) {
+    if (encoder_) {
+      if (!stick_) video_ = std::make_unique<OffscreenRenderer>(m, scenario.chain, s.render);
+      pixels_.resize(frame_bytes());
+      if (s.queue > 0) pipe_ = std::make_unique<EncoderThread>(*encoder_, frame_bytes(), s.queue);
+    }
+    if (snapshot_ && !stick_) {
       RenderSettings quality;
       quality.width = s.render.width;
       quality.height = s.render.height;
@@ -73,19 +95,20 @@ class Outputs {
   }
 
   void draw(unsigned char kind, const MotionState& state, const Overlay& overlay) {
+    if (stick_) stick_->remember(state.t, state.qpos);
     if (kind & FramePlan::kSnapshot) {
-      std::vector<unsigned char> rgb(still_->frame_bytes());
-      still_->draw(state.qpos, overlay);
-      still_->read(rgb.data());
-      write_png(*snapshot_, still_->width(), still_->height(), rgb.data());
+      std::vector<unsigned char> rgb(frame_bytes());
+      picture(still_.get(), state, overlay);
+      read(still_.get(), rgb.data());
+      write_png(*snapshot_, width_, height_, rgb.data());
     }
     if (!(kind & FramePlan::kFrame)) return;
-    video_->draw(state.qpos, overlay);
+    picture(video_.get(), state, overlay);
     if (pipe_) {
-      video_->read(pipe_->acquire());
+      read(video_.get(), pipe_->acquire());
       pipe_->submit();
     } else {
-      video_->read(pixels_.data());
+      read(video_.get(), pixels_.data());
       encoder_->add_frame(pixels_.data());
     }
   }
@@ -111,6 +134,25 @@ class Outputs {
   std::unique_ptr<OffscreenRenderer> video_, still_;
   std::unique_ptr<EncoderThread> pipe_;
   std::vector<unsigned char> pixels_;
+  std::unique_ptr<StickFigure> stick_;  // the stick style's pictures (no renderer then)
+  int width_, height_;
+
+  size_t frame_bytes() const { return static_cast<size_t>(3) * width_ * height_; }
+  // draws the state with the renderer, or as the stick figure in that style
+  void picture(OffscreenRenderer* renderer, const MotionState& state, const Overlay& overlay) {
+    if (stick_) {
+      stick_->draw(state.t, state.qpos);
+    } else {
+      renderer->draw(state.qpos, overlay);
+    }
+  }
+  void read(OffscreenRenderer* renderer, unsigned char* rgb) {
+    if (stick_) {
+      stick_->read(rgb);
+    } else {
+      renderer->read(rgb);
+    }
+  }
 };
 
 }  // namespace
@@ -142,10 +184,33 @@ void RecordSettings::validate() const {
       !(snapshot_time >= 0 && (video.empty() || snapshot_time < duration)))
     throw FieldError("snapshot_time", "must be in [0, duration)");
   if (queue < 0 || queue > 64) throw FieldError("queue", "must be in [0, 64]");
+  if (style != "video" && style != "stick")
+    throw FieldError("style", "'" + style + "': must be video or stick");
+  if (stick_instants < 0 || stick_instants > 64)
+    throw FieldError("stick_instants", "must be in [0, 64]");
+  if (!(stick_every > 0 && stick_every <= 10))
+    throw FieldError("stick_every", "must be in (0, 10] s");
   if (!video.empty()) {
     check_video_path(video);
     video_encoder().validate();  // the picture's size as H.264 yuv420p takes it (even)
   }
+}
+
+void RecordSettings::validate_picture(const mjModel* m) const {
+  if (style != "stick") {
+    render.validate(m);
+    return;
+  }
+  validate_stick_size(render.width, render.height);
+  if (!(render.margin >= 1)) throw FieldError("margin", "must be at least 1");
+}
+
+StickTrail RecordSettings::stick_trail() const {
+  StickTrail trail;
+  trail.instants = stick_instants;
+  trail.fps = fps;
+  trail.stride = static_cast<int>(std::max(1L, std::lround(stick_every * fps)));
+  return trail;
 }
 
 EncoderSettings RecordSettings::video_encoder() const {
@@ -161,9 +226,10 @@ RecordResult record(const Scenario& scenario, Controller& controller, const Reco
   const auto wall_start = Clock::now();
   s.validate();
   const mjModel* m = scenario.model.get();
-  s.render.validate(m);
+  s.validate_picture(m);
   Outputs out(scenario, s);
-  const FramePlan plan = plan_frames(s);
+  FramePlan plan = plan_frames(s);
+  if (s.style == "stick") add_trail_times(s.stick_trail(), plan);
   const ControllerKind kind = scenario.controller();
 
   RecordResult r;

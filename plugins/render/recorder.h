@@ -11,6 +11,7 @@
 #include "plugins/base/progress.h"
 #include "plugins/control/controller.h"
 #include "plugins/render/offscreen_renderer.h"
+#include "plugins/render/stick_figure.h"
 #include "plugins/render/video_encoder.h"
 #include "plugins/scenario/scenario.h"
 #include "plugins/sim/closed_loop.h"
@@ -29,6 +30,11 @@ struct RecordSettings {
   RenderSettings render = fast_render();
   EncoderSettings encoder = fast_encoder();
   int queue = 4;  // queue = 4: frames between drawing and the encoder thread (0: no thread)
+  // style = "video": MuJoCo's 3-D picture ("video") or a 2-D stick figure ("stick",
+  // render/stick_figure.h: any size in 16..7680 x 16..4320, not bound by the off-screen buffer)
+  std::string style = "video";
+  int stick_instants = StickTrail{}.instants;  // stick_instants = 8: earlier poses shown (0..64)
+  double stick_every = 0.05;  // stick_every = 0.05: time between them [s], in whole frames
 
   // The shipped speed settings (measured in tools/bench_render.cc): a stick picture needs no
   // 4x multisampling or 28-facet capsules, and flat colours encode fast.
@@ -36,6 +42,11 @@ struct RecordSettings {
   static EncoderSettings fast_encoder();
 
   void validate() const;  // throws FieldError
+  // the picture's settings for the model (a 3-D picture: RenderSettings::validate; a stick
+  // figure: its size); throws FieldError
+  void validate_picture(const mjModel* m) const;
+  // the stick style's trail: `stick_every` rounded to a whole number of frames, at least one
+  StickTrail stick_trail() const;
   // `encoder` with the picture's size and the frame rate
   EncoderSettings video_encoder() const;
 };

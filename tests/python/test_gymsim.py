@@ -156,6 +156,13 @@ def test_render_and_stick_equal_the_command_line(tmp_path):
     c = cli("render", FREE, "-o", w, "--duration", "0.5", "--fps", "30", "--size", "320x240")
     assert without_wall(j) == without_wall({**c, "video": v, "bytes": j["bytes"]})
     assert j["frames"] == 15 and os.path.getsize(v) == j["bytes"]
+    # the stick style too
+    j = gymsim.render(FREE, v, duration=0.5, fps=30, size=(320, 240), style="stick",
+                      stick_instants=4)
+    c = cli("render", FREE, "-o", w, "--duration", "0.5", "--fps", "30", "--size", "320x240",
+            "--style", "stick", "--stick-instants", "4")
+    assert without_wall(j) == without_wall({**c, "video": v, "bytes": j["bytes"]})
+    assert j["style"] == "stick" and j["stick_instants"] == 4 and j["frames"] == 15
     p = str(tmp_path / "s.png")
     s = gymsim.stick(FREE, p, duration=3, instants=8, size=(320, 240))
     assert s["instants"] == 8 and os.path.getsize(p) > 0
@@ -253,6 +260,8 @@ def test_errors_are_python_exceptions_with_the_command_lines_lines():
         gymsim.run(FREE, set={"no.such.thing": 1})
     with pytest.raises(ValueError, match="fps must be in"):
         gymsim.render(FREE, "/tmp/never.mp4", fps=0)
+    with pytest.raises(ValueError, match="style 'cartoon': must be video or stick"):
+        gymsim.render(FREE, "/tmp/never.mp4", style="cartoon")
     with pytest.raises(ValueError):
         gymsim.shoot(GRM1, qd1=7.483, guess=[1.0, 2.0, 3.0, 4.0])
     with pytest.raises(ValueError, match="tau"):
@@ -394,7 +403,8 @@ def option_texts(command):
     ("linearize", ["model", "--state", "--tau", "--threads", "--full", "--input-step"]),
     ("lyapunov", ["model", "--state", "--duration", "--transient"]),
     ("sweep", ["scenario", "--vary", "--samples", "--seed", "--threads", "--duration"]),
-    ("render", ["scenario", "--fps", "--from", "--size", "--snapshot"]),
+    ("render", ["scenario", "--fps", "--from", "--size", "--snapshot", "--style",
+                "--stick-instants", "--stick-every"]),
     ("stick", ["scenario", "--instants", "--size"]),
 ])
 def test_help_says_what_the_command_lines_help_says(name, options):
