@@ -8,8 +8,12 @@
 //   shipped  gymsim's recorder (plugins/render/recorder.h): encoding on its own thread
 //            behind a queue of frames, no multisampling, 16 facets, libx264
 //            veryfast/animation
+//   stick    the shipped recorder in the stick style (--style stick: a 2-D stick figure drawn
+//            on the CPU, 8 earlier instants), with its ratio to the 3-D video per frame, and
+//            the stick figure's drawing alone (draw and read a frame, no encoding)
 // --variants adds the two halves (threading alone, settings alone) to say
-// where the gain comes from. Not a test: the numbers depend on the machine.
+// where the gain comes from; --no-stick leaves the stick style out. Not a test: the numbers
+// depend on the machine.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -24,6 +28,7 @@
 #include "plugins/render/motion_sampler.h"
 #include "plugins/render/overlay.h"
 #include "plugins/render/recorder.h"
+#include "plugins/render/stick_figure.h"
 #include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario.h"
 
@@ -100,13 +105,31 @@ nlohmann::json shipped(const Scenario& scenario, const RecordSettings& s) {
           {"bytes", r.bytes}};
 }
 
+// the stick figure's own cost per frame: remember, draw and read, without encoding [ms]
+double stick_draw_ms(const Scenario& scenario, const RecordSettings& s) {
+  StickFigure figure(scenario.model.get(), scenario.chain, s.render.width, s.render.height,
+                     s.render.margin, s.stick_trail());
+  std::vector<unsigned char> rgb(figure.frame_bytes());
+  Controller controller = make_controller(scenario);
+  double seconds = 0;
+  const std::vector<double> times = frame_times(0, s.duration, s.fps);
+  simulate_at(scenario, controller, s.duration, times, [&](size_t, const MotionState& m) {
+    const auto t = Clock::now();
+    figure.remember(m.t, m.qpos);
+    figure.draw(m.t, m.qpos);
+    figure.read(rgb.data());
+    seconds += since(t);
+  });
+  return 1e3 * seconds / static_cast<double>(times.size());
+}
+
 // the command line: the motion, the picture, and knobs for exploring the shipped settings
 struct Options {
   std::string scenario = std::string(GYMSIM_MODELS_DIR) + "/scenarios/free-grm1-case1.xml";
   std::string out = std::filesystem::temp_directory_path() / "gymsim_bench_render";
   double duration = 10;
   int fps = 60, width = 1280, height = 720;
-  bool variants = false, naive = true, help = false;
+  bool variants = false, naive = true, stick = true, help = false;
   int samples = -1, slices = -1, x264_threads = -1, queue = -1;
   std::string preset, tune = "-";
 };
@@ -143,6 +166,8 @@ Options parse(int argc, char** argv) {
       o.queue = std::stoi(value());
     } else if (a == "--no-naive") {
       o.naive = false;
+    } else if (a == "--no-stick") {
+      o.stick = false;
     } else if (a == "--variants") {
       o.variants = true;
     } else if (a == "--help" || a == "-h") {
@@ -197,7 +222,7 @@ int main(int argc, char** argv) {
     if (o.help) {
       std::puts(
           "bench_render [SCENARIO.xml] [--duration S] [--fps N] [--size WxH] [--out DIR] "
-          "[--variants]");
+          "[--variants] [--no-naive] [--no-stick]");
       return 0;
     }
     std::filesystem::create_directories(o.out);
@@ -220,6 +245,16 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "bench_render: shipped recorder...\n");
     j["shipped"] = shipped(scenario, s);
+    if (o.stick) {
+      std::fprintf(stderr, "bench_render: shipped recorder, stick style...\n");
+      RecordSettings stick = s;
+      stick.style = "stick";
+      stick.video = o.out + "/stick.mp4";
+      j["stick"] = shipped(scenario, stick);
+      j["stick"]["ms_draw"] = stick_draw_ms(scenario, stick);
+      j["stick_over_video_per_frame"] =
+          j["stick"]["ms_per_frame"].get<double>() / j["shipped"]["ms_per_frame"].get<double>();
+    }
     if (o.variants) variants(scenario, o, s, j);
     if (o.naive)
       j["ratio"] =
