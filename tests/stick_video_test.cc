@@ -134,7 +134,10 @@ TEST(StickFigure, TheJointDotsLieAtTheProjectedJoints) {
   const int width = 640, height = 480;
   StickTrail none;
   none.instants = 0;
-  StickFigure figure(m.get(), chain, width, height, 1.2, none);
+  RenderSettings picture;
+  picture.width = width;
+  picture.height = height;
+  StickFigure figure(m.get(), chain, picture, none);
   const Eigen::VectorXd q = vec({0.7, -0.9, 0.5});
   const std::vector<Eigen::Vector2d> world = gymnast_points(q);
   // the renderer's framing: the circle of 1.2 reach fills the shorter side, the bar at the centre
@@ -199,8 +202,7 @@ std::vector<unsigned char> expected_picture(const Scenario& scenario, const Reco
   const double t = static_cast<double>(k) / s.fps;
   std::vector<double> times = s.stick_trail().times(t);
   times.push_back(t);
-  StickFigure figure(scenario.model.get(), scenario.chain, s.render.width, s.render.height,
-                     s.render.margin, s.stick_trail());
+  StickFigure figure(scenario.model.get(), scenario.chain, s.render, s.stick_trail());
   Controller controller = make_controller(scenario);
   simulate_at(scenario, controller, s.duration, times, [&](size_t i, const MotionState& state) {
     EXPECT_EQ(state.t, times[i]);
@@ -311,6 +313,18 @@ TEST_F(StickVideo, AnyEvenSizeReadsBackAsH264WithItsFrames) {
   const testing::RgbImage png = testing::read_png(snap.string());
   EXPECT_EQ(png.width, 2400);
   EXPECT_EQ(png.height, 600);
+
+  // a snapshot off the frame clock has its trail too: more ink than the pose alone
+  auto ink_at = [&](const std::string& instants) {
+    const Result s =
+        gymsim("render " + model_path(kFree) + " --style stick --snapshot " + snap.string() +
+               " --snapshot-time 1.2345 --size 480x360 " + "--stick-instants " + instants);
+    EXPECT_EQ(s.code, 0) << s.err;
+    long n = 0;
+    for (unsigned char v : testing::read_png(snap.string()).rgb) n += v < 235;
+    return n;
+  };
+  EXPECT_GT(ink_at("8"), 2 * ink_at("0"));
 }
 
 TEST_F(StickVideo, BadStyleOrStickSettingsAreOneLineErrors) {

@@ -107,8 +107,7 @@ nlohmann::json shipped(const Scenario& scenario, const RecordSettings& s) {
 
 // the stick figure's own cost per frame: remember, draw and read, without encoding [ms]
 double stick_draw_ms(const Scenario& scenario, const RecordSettings& s) {
-  StickFigure figure(scenario.model.get(), scenario.chain, s.render.width, s.render.height,
-                     s.render.margin, s.stick_trail());
+  StickFigure figure(scenario.model.get(), scenario.chain, s.render, s.stick_trail());
   std::vector<unsigned char> rgb(figure.frame_bytes());
   Controller controller = make_controller(scenario);
   double seconds = 0;

@@ -78,8 +78,7 @@ class Outputs {
     if (!s.video.empty()) encoder_ = std::make_unique<VideoEncoder>(s.video, s.video_encoder());
     if (!s.snapshot.empty()) snapshot_ = std::make_unique<AtomicFile>(s.snapshot);
     if (s.style == "stick") {
-      stick_ = std::make_unique<StickFigure>(m, scenario.chain, width_, height_, s.render.margin,
-                                             s.stick_trail());
+      stick_ = std::make_unique<StickFigure>(m, scenario.chain, s.render, s.stick_trail());
     }
     if (encoder_) {
       if (!stick_) video_ = std::make_unique<OffscreenRenderer>(m, scenario.chain, s.render);

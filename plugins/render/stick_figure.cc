@@ -92,19 +92,20 @@ std::vector<double> StickTrail::times(double t) const {
   return out;
 }
 
-StickFigure::StickFigure(const mjModel* m, const ChainInfo& chain, int width, int height,
-                         double margin, const StickTrail& trail)
+StickFigure::StickFigure(const mjModel* m, const ChainInfo& chain, const RenderSettings& picture,
+                         const StickTrail& trail)
     : m_(m),
       d_(make_data(m)),
       trail_(trail),
+      clock_(picture.overlay),
       view_(view_frame(chain.axis, vec3(m->opt.gravity))),
-      canvas_(checked_width(width, height), height) {
-  if (!(margin >= 1)) throw FieldError("margin", "must be at least 1");
+      canvas_(checked_width(picture.width, picture.height), picture.height) {
+  if (!(picture.margin >= 1)) throw FieldError("margin", "must be at least 1");
   // the pivot as the renderer has it: joint 1's anchor at the reference pose
   mj_kinematics(m_, d_.get());
   pivot_ = vec3(d_->xanchor);
   // the circle of radius margin * reach fills the shorter side, as the renderer frames it
-  scale_ = std::min(width, height) / (2 * margin * std::max(chain.reach, 1e-3));
+  scale_ = std::min(width(), height()) / (2 * picture.margin * std::max(chain.reach, 1e-3));
   for (int b = 1; b <= chain.n; ++b) colour_.push_back(body_colour(m, b));
 }
 
@@ -166,9 +167,10 @@ void StickFigure::draw(double t, const Eigen::VectorXd& qpos) {
   draw_pose(points(qpos), true, 0);
   canvas_.disc(centre, std::max(2.0, kBarRadius * side), kBar);
   canvas_.disc(centre, std::max(0.5, 0.4 * kBarRadius * side), kWhite);
+  if (!clock_) return;
   // the time, top left
   const double cell = std::max(1.0, std::round(kTextCell * side));  // crisp: whole pixels
-  canvas_.text(fmt::format("t = {:.2f} s", t), Eigen::Vector2d(4 * cell, height() - 4 * cell), cell,
+  canvas_.text(fmt::format("t = {:.3f} s", t), Eigen::Vector2d(4 * cell, height() - 4 * cell), cell,
                kJoint);
 }
 

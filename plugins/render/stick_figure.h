@@ -17,6 +17,7 @@
 
 #include "plugins/mujoco/chain.h"
 #include "plugins/mujoco/mujoco_handles.h"
+#include "plugins/render/offscreen_renderer.h"
 #include "plugins/render/stick_canvas.h"
 
 namespace gymsim {
@@ -38,8 +39,9 @@ struct StickTrail {
 
 class StickFigure {
  public:
-  // The model must outlive the figure. Throws FieldError (`size`) for a size out of range.
-  StickFigure(const mjModel* m, const ChainInfo& chain, int width, int height, double margin,
+  // The picture's width, height, margin and overlay (the time) from `picture`; the model must
+  // outlive the figure. Throws FieldError (`size`, `margin`) for a picture out of range.
+  StickFigure(const mjModel* m, const ChainInfo& chain, const RenderSettings& picture,
               const StickTrail& trail);
 
   // A world point in pixels: x to the right, y up from the picture's bottom-left corner.
@@ -50,7 +52,7 @@ class StickFigure {
   // Keeps the pose at t for the trails of the pictures at t and later (times ascending).
   void remember(double t, const Eigen::VectorXd& qpos);
   // The picture at t: the upright, the poses remembered at the trail's times (the oldest
-  // palest; missing ones left out), the pose qpos, the bar, the time (top left).
+  // palest; missing ones left out), the pose qpos, the bar, the time (top left, with the overlay).
   void draw(double t, const Eigen::VectorXd& qpos);
 
   const StickCanvas& canvas() const { return canvas_; }
@@ -68,6 +70,7 @@ class StickFigure {
   const mjModel* m_;
   DataPtr d_;
   StickTrail trail_;
+  bool clock_;            // the time drawn
   Eigen::Matrix3d view_;  // view_frame() of the chain
   Eigen::Vector3d pivot_;
   double scale_;                         // pixels per metre
