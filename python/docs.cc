@@ -133,6 +133,9 @@ std::string Docs::render() const {
                    {"compare", "--compare", ""},
                    {"compare_set", "--compare-set", kSet},
                    {"plots", "--plots", "a string"},
+                   {"style", "--style", ""},
+                   {"stick_instants", "--stick-instants", ""},
+                   {"stick_every", "--stick-every", ""},
                    {"controller", "", kController + std::string(" (the run on the left)")},
                    {"progress", "", kProgress}},
                   std::string("the dict gymsim render prints.\n") + kRaises);

@@ -285,7 +285,8 @@ py::object render(const std::string& path, const std::string& out, std::optional
                   const std::optional<std::string>& snapshot, std::optional<double> snapshot_time,
                   const std::string& scene, double trail, int speed,
                   const std::optional<std::string>& compare, const py::object& compare_set,
-                  const std::string& plots, const py::object& law, bool progress) {
+                  const std::string& plots, const std::string& style, int stick_instants,
+                  double stick_every, const py::object& law, bool progress) {
   const Renames names{{"overrides", "set"}, {"video", "out"}, {"from", "start"}};
   return translated(names, [&] {
     std::vector<std::string> overrides = overrides_of(set);
@@ -310,8 +311,11 @@ py::object render(const std::string& path, const std::string& out, std::optional
     std::tie(s.render.width, s.render.height) = size;
     if (snapshot_time) s.snapshot_time = *snapshot_time;
     s.plots = plots;
+    s.style = style;
+    s.stick_instants = stick_instants;
+    s.stick_every = stick_every;
     s.validate();
-    s.render.validate(scenario.model.get());
+    s.validate_picture(scenario.model.get());
     Controller controller = controller_for(scenario, law, progress);
     std::optional<Controller> right_controller;
     if (right) right_controller.emplace(controller_for(*right, py::none(), progress));
@@ -410,7 +414,9 @@ PYBIND11_MODULE(_gymsim, m) {
         py::arg("scene") = std::string(to_string(rec.render.scene)), py::arg("trail") = rec.trail,
         py::arg("speed") = rec.speed, py::arg("compare") = py::none(),
         py::arg("compare_set") = py::none(), py::arg("plots") = rec.plots,
-        py::arg("controller") = py::none(), py::arg("progress") = false);
+        py::arg("style") = rec.style, py::arg("stick_instants") = rec.stick_instants,
+        py::arg("stick_every") = rec.stick_every, py::arg("controller") = py::none(),
+        py::arg("progress") = false);
   const StickSettings st;
   m.def("stick", &stick, docs.stick().c_str(), py::arg("scenario"), py::arg("out"),
         py::arg("duration") = py::none(), py::arg("instants") = st.instants,

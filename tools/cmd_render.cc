@@ -1,6 +1,7 @@
 // gymsim render SCENARIO.xml -o FILE.mp4 [--duration S] [--from S] [--fps N] [--speed K]
 //     [--size WxH] [--scene gym|plain] [--trail S] [--snapshot FILE.png] [--snapshot-time S]
-//     [--overlay on|off] [--plots LIST] [--compare B.xml] [--compare-set K=V]... [--set K=V]...
+//     [--overlay on|off] [--plots LIST] [--style video|stick] [--stick-instants N]
+//     [--stick-every S] [--compare B.xml] [--compare-set K=V]... [--set K=V]...
 // gymsim stick SCENARIO.xml -o FILE.png [--duration S] [--instants N] [--size WxH] [--set K=V]...
 #include <fmt/format.h>
 
@@ -24,17 +25,18 @@ namespace {
 
 // --size WxH and --scene, their defaults the picture's own; the sizes themselves are checked by
 // RenderSettings
-void add_size(CLI::App* c, std::string& size, std::string& scene, const RenderSettings& defaults) {
+void add_size(CLI::App* c, std::string& size, std::string& scene, const RenderSettings& defaults,
+              const std::string& more = "") {
   scene = to_string(defaults.scene);
   c->add_option("--scene", scene,
                 "behind the chain: gym (a backdrop, the ground, the bar's frame; a model's own "
                 "floor is kept) or plain (a white wall)")
       ->capture_default_str();
   size = fmt::format("{}x{}", defaults.width, defaults.height);
-  c->add_option(
-       "--size", size,
-       "picture size WxH [pixels], at most the model's offwidth x offheight (even for a video)")
-      ->capture_default_str();
+  const std::string text =
+      "picture size WxH [pixels], at most the model's offwidth x offheight (even for a video" +
+      more + ")";
+  c->add_option("--size", size, text)->capture_default_str();
 }
 
 void parse_size(const std::string& text, RenderSettings& r) {
@@ -48,6 +50,20 @@ void parse_size(const std::string& text, RenderSettings& r) {
   } catch (const std::out_of_range&) {
     throw FieldError("size", "'" + text + "': out of range");
   }
+}
+
+// --style and the stick figure's trail
+void add_style(CLI::App* c, RecordSettings& o) {
+  c->add_option("--style", o.style,
+                "video: MuJoCo's 3-D picture; stick: a 2-D stick figure (links as lines, joints "
+                "as dots, earlier instants fading behind)")
+      ->capture_default_str();
+  c->add_option("--stick-instants", o.stick_instants,
+                "--style stick: earlier instants drawn behind the current one (0..64)")
+      ->capture_default_str();
+  c->add_option("--stick-every", o.stick_every,
+                "--style stick: time between those instants [s], rounded to whole frames")
+      ->capture_default_str();
 }
 
 }  // namespace
@@ -78,7 +94,7 @@ RecordSettings record_settings(const RenderArgs& args, const Scenario& scenario)
     throw FieldError("overlay", "'" + args.overlay + "': expected on or off");
   s.render.overlay = args.overlay == "on";
   s.validate();
-  s.render.validate(scenario.model.get());
+  s.validate_picture(scenario.model.get());
   return s;
 }
 
@@ -104,9 +120,9 @@ int render_command(const RenderArgs& args) {
   // a plot that does not apply to a controller, before the output
   plots_for(s.plots, scenario, controller);
   if (right) plots_for(s.plots, *right, *right_controller);
-  std::fprintf(stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d%s%s%s\n",
+  std::fprintf(stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d, %s%s%s%s\n",
                scenario.path.c_str(), to_string(controller.kind), s.from, s.duration, s.fps,
-               s.render.width, s.render.height,
+               s.render.width, s.render.height, s.style.c_str(),
                s.video.empty() ? "" : (", video " + s.video).c_str(),
                s.snapshot.empty() ? "" : (", snapshot " + s.snapshot).c_str(),
                right ? (", beside " + right->path + " (" + run_label(*right) + ")").c_str() : "");
@@ -128,7 +144,8 @@ Command add_render(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "render", "off-screen H.264 MP4 (yuv420p) of a scenario's motion, and PNG snapshots");
   args->scenario.add_to(c);
-  add_size(c, args->size, args->scene, o.render);
+  add_size(c, args->size, args->scene, o.render,
+           "; --style stick: any size in 16..7680 x 16..4320");
   c->add_option("-o,--out", o.video, "the video file (.mp4)");
   c->add_option("--trail", o.trail, "seconds of the toes' path drawn behind them (0: none)")
       ->capture_default_str();
@@ -158,6 +175,7 @@ Command add_render(CLI::App& app) {
   c->add_option("--compare-set", args->compare_sets,
                 "the scenario on the right is this one with this override, name=value "
                 "(repeatable; with --compare, over that one)");
+  add_style(c, o);
   Command command{[args] { return render_command(*args); }, ScenarioArgs::flags()};
   command.flags["video"] = "-o";
   return command;

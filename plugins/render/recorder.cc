@@ -17,6 +17,7 @@
 #include "plugins/render/motion_sampler.h"
 #include "plugins/render/overlay.h"
 #include "plugins/render/png_file.h"
+#include "plugins/render/stick_figure.h"
 
 namespace gymsim {
 namespace {
@@ -50,15 +51,47 @@ FramePlan plan_frames(const RecordSettings& s) {
   return p;
 }
 
+// the trail's times of every picture of the plan, merged in as kind 0
+void add_trail_times(const StickTrail& trail, FramePlan& p) {
+  std::vector<double> all = p.times;
+  for (double t : p.times) {
+    const std::vector<double> earlier = trail.times(t);
+    all.insert(all.end(), earlier.begin(), earlier.end());
+  }
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  std::vector<unsigned char> kinds(all.size(), 0);
+  for (size_t i = 0, j = 0; i < all.size(); ++i)
+    if (j < p.times.size() && p.times[j] == all[i]) kinds[i] = p.kinds[j++];
+  p.times = std::move(all);
+  p.kinds = std::move(kinds);
+}
+
 // the width of pane i of `count` side by side in a picture `width` wide
 int pane_width(int width, int i, int count) { return width * (i + 1) / count - width * i / count; }
 
 // One run's part of the picture: its renderers (the video's, fast settings; the snapshot's, full
-// quality) and the toes' trail.
+// quality) and the toes' trail, or in the stick style the stick figure that draws both.
 struct Pane {
   std::unique_ptr<OffscreenRenderer> video, still;
+  std::unique_ptr<StickFigure> stick;
   Trail trail;
   std::vector<unsigned char> rgb;  // this pane's pixels, when there are several
+
+  // the video's or the snapshot's renderer
+  using Renderer = std::unique_ptr<OffscreenRenderer> Pane::*;
+  int width(Renderer which) const { return stick ? stick->width() : (this->*which)->width(); }
+  int height(Renderer which) const { return stick ? stick->height() : (this->*which)->height(); }
+  // draws the state (with its overlay and the trail) and reads the picture into rgb
+  void draw(Renderer which, const MotionState& state, const Overlay& overlay, unsigned char* out) {
+    if (stick) {
+      stick->draw(state.t, state.qpos);
+      stick->read(out);
+      return;
+    }
+    (this->*which)->draw(state.qpos, overlay, trail.enabled() ? &trail : nullptr);
+    (this->*which)->read(out);
+  }
 };
 
 // The outputs, opened before any simulation (a bad path fails first): the video's encoder with
@@ -71,12 +104,17 @@ class Outputs {
     if (!s.snapshot.empty()) snapshot_ = std::make_unique<AtomicFile>(s.snapshot);
     const int count = static_cast<int>(runs.size());
     for (int i = 0; i < count; ++i) {
-      Pane& p = panes_.emplace_back(Pane{nullptr, nullptr, Trail(s.trail), {}});
+      Pane& p = panes_.emplace_back(Pane{nullptr, nullptr, nullptr, Trail(s.trail), {}});
       RenderSettings fast = s.render, quality;
       fast.width = pane_width(s.render.width, i, count);
       quality.width = fast.width;
       quality.height = s.render.height;
       quality.scene = s.render.scene;
+      if (s.style == "stick") {
+        p.stick = std::make_unique<StickFigure>(runs[i]->model.get(), runs[i]->chain, fast,
+                                                s.stick_trail());
+        continue;
+      }
       if (encoder_)
         p.video = std::make_unique<OffscreenRenderer>(runs[i]->model.get(), runs[i]->chain, fast);
       if (snapshot_)
@@ -94,6 +132,7 @@ class Outputs {
             const std::vector<Overlay>& overlays) {
     for (size_t i = 0; i < panes_.size(); ++i) {
       Pane& p = panes_[i];
+      if (p.stick) p.stick->remember(states[i]->t, states[i]->qpos);
       // the trail: the toes at the video's frames (a snapshot between frames adds none)
       if (kind & FramePlan::kFrame && p.video && p.trail.enabled())
         p.trail.add(states[i]->t, p.video->toes(states[i]->qpos));
@@ -101,7 +140,7 @@ class Outputs {
     if (kind & FramePlan::kSnapshot) {
       std::vector<unsigned char> rgb(pixels_size(&Pane::still));
       compose(&Pane::still, states, overlays, rgb.data());
-      write_png(*snapshot_, width(&Pane::still), panes_[0].still->height(), rgb.data());
+      write_png(*snapshot_, width(&Pane::still), panes_[0].height(&Pane::still), rgb.data());
     }
     if (!(kind & FramePlan::kFrame)) return;
     if (pipe_) {
@@ -131,36 +170,34 @@ class Outputs {
   }
 
  private:
-  using Renderer = std::unique_ptr<OffscreenRenderer> Pane::*;
+  using Renderer = Pane::Renderer;
 
   int width(Renderer which) const {
     int w = 0;
-    for (const Pane& p : panes_) w += (p.*which)->width();
+    for (const Pane& p : panes_) w += p.width(which);
     return w;
   }
   size_t pixels_size(Renderer which) const {
-    return static_cast<size_t>(3) * width(which) * (panes_[0].*which)->height();
+    return static_cast<size_t>(3) * width(which) * panes_[0].height(which);
   }
 
   // draws each pane and puts them side by side into `rgb` (rows bottom first, as GL reads them)
   void compose(Renderer which, const std::vector<const MotionState*>& states,
                const std::vector<Overlay>& overlays, unsigned char* rgb) {
+    if (panes_.size() == 1) {
+      panes_[0].draw(which, *states[0], overlays[0], rgb);
+      return;
+    }
     for (size_t i = 0; i < panes_.size(); ++i) {
       Pane& p = panes_[i];
-      const Trail* trail = p.trail.enabled() ? &p.trail : nullptr;
-      (p.*which)->draw(states[i]->qpos, overlays[i], trail);
-      if (panes_.size() == 1) {
-        (p.*which)->read(rgb);
-        return;
-      }
-      p.rgb.resize((p.*which)->frame_bytes());
-      (p.*which)->read(p.rgb.data());
+      p.rgb.resize(static_cast<size_t>(3) * p.width(which) * p.height(which));
+      p.draw(which, *states[i], overlays[i], p.rgb.data());
     }
     const size_t row = static_cast<size_t>(3) * width(which);
     size_t left = 0;
     for (Pane& p : panes_) {
-      const size_t pane_row = static_cast<size_t>(3) * (p.*which)->width();
-      for (int y = 0; y < (p.*which)->height(); ++y)
+      const size_t pane_row = static_cast<size_t>(3) * p.width(which);
+      for (int y = 0; y < p.height(which); ++y)
         std::copy_n(p.rgb.data() + y * pane_row, pane_row, rgb + y * row + left);
       left += pane_row;
     }
@@ -204,6 +241,12 @@ void RecordSettings::validate() const {
   if (queue < 0 || queue > 64) throw FieldError("queue", "must be in [0, 64]");
   if (!(trail >= 0 && trail <= 60)) throw FieldError("trail", "must be in [0, 60] s");
   if (speed < 1 || speed > 100) throw FieldError("speed", "must be a whole number in [1, 100]");
+  if (style != "video" && style != "stick")
+    throw FieldError("style", "'" + style + "': must be video or stick");
+  if (stick_instants < 0 || stick_instants > 64)
+    throw FieldError("stick_instants", "must be in [0, 64]");
+  if (!(stick_every > 0 && stick_every <= 10))
+    throw FieldError("stick_every", "must be in (0, 10] s");
   parse_plots(plots);  // the names; whether they apply to the controller: in record()
   if (!(plot_window > 0) || !std::isfinite(plot_window))
     throw FieldError("plot_window", "must be a positive time [s]");
@@ -211,6 +254,23 @@ void RecordSettings::validate() const {
     check_video_path(video);
     video_encoder().validate();  // the picture's size as H.264 yuv420p takes it (even)
   }
+}
+
+void RecordSettings::validate_picture(const mjModel* m) const {
+  if (style != "stick") {
+    render.validate(m);
+    return;
+  }
+  validate_stick_size(render.width, render.height);
+  if (!(render.margin >= 1)) throw FieldError("margin", "must be at least 1");
+}
+
+StickTrail RecordSettings::stick_trail() const {
+  StickTrail trail;
+  trail.instants = stick_instants;
+  trail.fps = fps;
+  trail.stride = static_cast<int>(std::max(1L, std::lround(stick_every * fps)));
+  return trail;
 }
 
 EncoderSettings RecordSettings::video_encoder() const {
@@ -241,6 +301,12 @@ nlohmann::json record_summary_json(const Scenario& scenario, const RecordResult&
                                    const RecordSettings& s) {
   nlohmann::json j = summary_json(scenario, r);  // the run's keys, as gymsim run has them
   j["size"] = {s.render.width, s.render.height};
+  j["style"] = s.style;
+  if (s.style == "stick") {
+    const StickTrail trail = s.stick_trail();
+    j["stick_instants"] = trail.instants;
+    j["stick_every"] = static_cast<double>(trail.stride) / trail.fps;
+  }
   if (!s.video.empty()) {
     j["video"] = s.video;
     j["encoder"] = r.encoder;
@@ -285,14 +351,15 @@ RecordResult record_side_by_side(const std::vector<RecordedRun>& runs, const Rec
   std::vector<std::unique_ptr<Insets>> insets;  // each run's, fed by its own run
   for (int j = 0; j < count; ++j) {
     scenarios.push_back(runs[j].scenario);
-    RenderSettings pane = s.render;
-    pane.width = pane_width(s.render.width, j, count);
-    pane.validate(runs[j].scenario->model.get());
-    insets.push_back(std::make_unique<Insets>(*runs[j].scenario, *runs[j].controller, s.plots, pane,
-                                              s.plot_window));
+    RecordSettings pane = s;
+    pane.render.width = pane_width(s.render.width, j, count);
+    pane.validate_picture(runs[j].scenario->model.get());
+    insets.push_back(std::make_unique<Insets>(*runs[j].scenario, *runs[j].controller, s.plots,
+                                              pane.render, s.plot_window));
   }
   Outputs out(scenarios, s);
-  const FramePlan plan = plan_frames(s);
+  FramePlan plan = plan_frames(s);
+  if (s.style == "stick") add_trail_times(s.stick_trail(), plan);
   // the runs on the right first, their states at the plan's times kept
   std::vector<std::vector<MotionState>> kept(runs.size());
   for (int j = 1; j < count; ++j) {
