@@ -209,7 +209,7 @@ void OffscreenRenderer::add_decor(const Trail* trail) {
   add_scene_decor(scn, settings_.scene, frame_);
   if (trail) {
     const float red[4] = {0.86f, 0.13f, 0.33f, 0.95f};
-    add_trail(scn, *trail, red, 0.016 * reach_);
+    add_trail(scn, *trail, red, std::max(2.0, height() / 240.0));
   }
 }
 

@@ -102,7 +102,11 @@ void add_trail(mjvScene* scn, const Trail& trail, const float rgba[4], double wi
   for (size_t i = 1; i < n; ++i) {
     const float age = static_cast<float>(i) / static_cast<float>(n - 1);  // 1: the newest
     const float c[4] = {rgba[0], rgba[1], rgba[2], rgba[3] * age};
-    add_segment(scn, p[i - 1].position, p[i].position, 0.5 * width * (0.4 + 0.6 * age), c, 0.6f);
+    // a GL line (a capsule per segment costs llvmpipe as much as the rest of the frame)
+    mjvGeom* g = add_geom(scn, mjGEOM_LINE, Eigen::Vector3d::Constant(width), p[i - 1].position,
+                          Eigen::Matrix3d::Identity(), c, 1);
+    const Eigen::Vector3d &a = p[i - 1].position, &b = p[i].position;
+    if (g) mjv_makeConnector(g, mjGEOM_LINE, width, a[0], a[1], a[2], b[0], b[1], b[2]);
   }
 }
 

@@ -56,8 +56,8 @@ class Trail {
   std::deque<Point> points_;
 };
 
-// Adds the trail as segments fading from `rgba` (the newest) to transparent (the oldest),
-// `width` thick [m].
+// Adds the trail as line segments fading from `rgba` (the newest) to transparent (the oldest),
+// `width` pixels wide.
 void add_trail(mjvScene* scn, const Trail& trail, const float rgba[4], double width);
 
 }  // namespace gymsim
