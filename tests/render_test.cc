@@ -366,5 +366,37 @@ TEST(FrameLoop, TheTrailIsTheToesAtPastFrames) {
   EXPECT_NEAR((toes_position(m.get(), d.get(), toes) - joint).norm(), 0.879 + 0.04148, 1e-12);
 }
 
+// Side by side: each pane's run ends bit for bit where it ends alone (the frame times perturb
+// neither), and with --speed the frames are every K-th of the k / fps clock
+TEST(FrameLoop, SideBySideRunsAreEachTheirOwnRunAndSpeedKeepsTheClock) {
+  const Scenario left = load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=8"});
+  const Scenario right =
+      load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=8", "controller=none"});
+  Controller cl = make_controller(left), cr = make_controller(right);
+  RecordSettings s;
+  s.video = (fs::temp_directory_path() / "gymsim-side-by-side-test.mp4").string();
+  s.duration = 8;
+  s.fps = 24;
+  s.speed = 2;
+  s.render.width = 320;
+  s.render.height = 180;
+  std::vector<RunResult> others;
+  const RecordResult r =
+      record_side_by_side({{&left, &cl, "DDFC"}, {&right, &cr, "free"}}, s, {}, {}, &others);
+  fs::remove(s.video);
+  EXPECT_EQ(r.frames, 96);  // 8 s at 24 fps, every second frame
+  ASSERT_EQ(others.size(), 1u);
+  Controller al = make_controller(left), ar = make_controller(right);
+  const RunResult alone_left = run_scenario(left, al), alone_right = run_scenario(right, ar);
+  EXPECT_EQ(r.final_state, alone_left.final_state);
+  EXPECT_EQ(r.sections, alone_left.sections);
+  EXPECT_EQ(others[0].final_state, alone_right.final_state);
+  EXPECT_EQ(others[0].sections, alone_right.sections);
+  EXPECT_NE(r.final_state, others[0].final_state);
+  const std::vector<double> t = frame_times(0, 8, 24, 2);
+  ASSERT_EQ(t.size(), 96u);
+  for (size_t k = 0; k < t.size(); ++k) EXPECT_EQ(t[k], static_cast<double>(2 * k) / 24);
+}
+
 }  // namespace
 }  // namespace gymsim

@@ -156,6 +156,13 @@ def test_render_and_stick_equal_the_command_line(tmp_path):
     c = cli("render", FREE, "-o", w, "--duration", "0.5", "--fps", "30", "--size", "320x240")
     assert without_wall(j) == without_wall({**c, "video": v, "bytes": j["bytes"]})
     assert j["frames"] == 15 and os.path.getsize(v) == j["bytes"]
+    # side by side: the right run's summary is the command line's too
+    j2 = gymsim.render(FREE, v, duration=0.5, fps=30, size=(320, 240),
+                       compare_set={"initial.qvel.1": 1})
+    c2 = cli("render", FREE, "-o", w, "--duration", "0.5", "--fps", "30", "--size", "320x240",
+             "--compare-set", "initial.qvel.1=1")
+    assert without_wall(j2["compare"]) == without_wall(c2["compare"])
+    assert j2["compare"]["final_state"] != j2["final_state"]
     # the stick style too
     j = gymsim.render(FREE, v, duration=0.5, fps=30, size=(320, 240), style="stick",
                       stick_instants=4)
