@@ -140,7 +140,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, const ChainInfo& chai
   frame_.distance = cam_.distance;
   frame_.half_fovy = 0.5 * m_->vis.global.fovy * M_PI / 180;
   frame_.aspect = static_cast<double>(width()) / height();
-  for (int g = 0; g < m_->ngeom; ++g) frame_.model_has_floor |= m_->geom_type[g] == mjGEOM_PLANE;
+  for (int i = 0; i < m_->ngeom; ++i) frame_.model_has_floor |= m_->geom_type[i] == mjGEOM_PLANE;
 }
 
 // The free camera when up is world +z: azimuth from the view direction, level.

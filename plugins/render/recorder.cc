@@ -266,11 +266,11 @@ void RecordSettings::validate_picture(const mjModel* m) const {
 }
 
 StickTrail RecordSettings::stick_trail() const {
-  StickTrail trail;
-  trail.instants = stick_instants;
-  trail.fps = fps;
-  trail.stride = static_cast<int>(std::max(1L, std::lround(stick_every * fps)));
-  return trail;
+  StickTrail t;
+  t.instants = stick_instants;
+  t.fps = fps;
+  t.stride = static_cast<int>(std::max(1L, std::lround(stick_every * fps)));
+  return t;
 }
 
 EncoderSettings RecordSettings::video_encoder() const {
