@@ -99,7 +99,10 @@ void Trail::add(double t, const Eigen::Vector3d& toes) {
 void add_trail(mjvScene* scn, const Trail& trail, const float rgba[4], double width) {
   const auto& p = trail.points();
   const size_t n = p.size();
-  for (size_t i = 1; i < n; ++i) {
+  // as many of the newest segments as the scene has room for (a long trail at a high frame
+  // rate has more than that: the oldest go)
+  const size_t room = static_cast<size_t>(std::max(0, scn->maxgeom - scn->ngeom));
+  for (size_t i = std::max<size_t>(1, n > room ? n - room : 1); i < n; ++i) {
     const float age = static_cast<float>(i) / static_cast<float>(n - 1);  // 1: the newest
     const float c[4] = {rgba[0], rgba[1], rgba[2], rgba[3] * age};
     // a GL line (a capsule per segment costs llvmpipe as much as the rest of the frame)
