@@ -4,8 +4,8 @@
 # scenario has them, qd2 and qd3 uniform on the ranges below), 300 s each, for the shipped
 # design and for the faster variants; median / 90th percentile / max time to step_norm < 1e-6
 # and max |u| over the starts.
-# Usage: scripts/ddfc-fast-capture.sh [SAMPLES] [SEED]   (after scripts/setup.sh; ~25 min on 2
-# cores at 100 samples)
+# Usage: scripts/ddfc-fast-capture.sh [SAMPLES] [SEED]   (after scripts/setup.sh; ~35 min on 2
+# cores at 100 samples; ROWS=REGEX runs only the rows whose label matches, e.g. ROWS='case II')
 set -euo pipefail
 cd "$(dirname "$0")/.."
 g=build/tools/gymsim
@@ -16,6 +16,7 @@ mkdir -p "$out"
 row() {  # label scenario qd2-range qd3-range [--set ...]
   local label=$1 scenario=$2 v1=$3 v2=$4 f
   shift 4
+  [[ -z "${ROWS:-}" || "$label" =~ $ROWS ]] || return 0
   f="$out/$(echo "$label" | tr -c 'A-Za-z0-9.\n' '-').csv"
   $g sweep "models/scenarios/$scenario" --vary "initial.qvel.1=$v1" --vary "initial.qvel.2=$v2" \
     --samples "$samples" --seed "$seed" --duration 300 --set ddfc.u_max=100 "$@" -o "$f" \
@@ -49,6 +50,9 @@ row "GRM-I case I, ddfc-grm1-case1-fast.xml (the fast stage at 0.1)" ddfc-grm1-c
 c2="ddfc-grm1-case2.xml 18.292:20.292 -19:-17.5"
 row "GRM-I case II, shipped (radial 0.9, eps 1)" $c2
 row "GRM-I case II, tau 10 ms" $c2 --set ddfc.tau=0.01
+row "GRM-I case II, tau 10 ms, eps 2" $c2 --set ddfc.tau=0.01 --set ddfc.epsilon=2
+row "GRM-I case II, ddfc-grm1-case2-fast.xml (+ the schedule to 0.8 below 0.003)" \
+  ddfc-grm1-case2-fast.xml 18.292:20.292 -19:-17.5
 g2="ddfc-grm2.xml 8.3:10.3 -7.04:-5.54"
 row "GRM-II, shipped (Table 4 poles, eps 1.5)" $g2
 row "GRM-II, tau 10 ms" $g2 --set ddfc.tau=0.01
@@ -57,3 +61,5 @@ row "GRM-II, tau 10 ms, schedule to 0.6 below 0.01 without redesign" $g2 --set d
   --set ddfc.fast_redesign=0
 row "GRM-II, the same with redesign" $g2 --set ddfc.tau=0.01 --set ddfc.fast_radius=0.6 \
   --set ddfc.fast_below=0.01 --set ddfc.fast_leave=0.05
+row "GRM-II, ddfc-grm2-fast.xml (tau 10 ms, poles 0.7/0.72 +- 0.1i, eps 1, schedule to 0.6)" \
+  ddfc-grm2-fast.xml 8.3:10.3 -7.04:-5.54

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <complex>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -35,8 +36,12 @@ Eigen::VectorXd case1_orbit_off_by(double offset) {
   return x;
 }
 
-const char* kScenarios[] = {"scenarios/ddfc-grm1-case1.xml", "scenarios/ddfc-grm1-case2.xml",
-                            "scenarios/ddfc-grm2.xml"};
+const char* kScenarios[] = {"scenarios/ddfc-grm1-case1.xml",
+                            "scenarios/ddfc-grm1-case2.xml",
+                            "scenarios/ddfc-grm2.xml",
+                            "scenarios/ddfc-grm1-case1-fast.xml",
+                            "scenarios/ddfc-grm1-case2-fast.xml",
+                            "scenarios/ddfc-grm2-fast.xml"};
 
 // records the input seen at every step, to check where pulses start and end
 class InputLog final : public RunObserver {
@@ -269,6 +274,35 @@ TEST(DdfcRun, FastCaptureWithinAHundredNewtonMetres) {
   EXPECT_LE(r.max_abs_u, 100);
   EXPECT_NEAR(r.controller["spectral_radius"].get<double>(), 0.6, 1e-6);
   EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), 0.1, 1e-6);
+}
+
+// GRM-II within 100 N m (docs/ddfc.md): Table 4's small rotation per revolution with a faster
+// decay (poles 0.7 +- 0.1i, 0.72 +- 0.1i: spectral radius |0.72 + 0.1i|), the schedule's 0.6,
+// and from Table 4's start a convergence well before the shipped ddfc-grm2.xml's with the same
+// torque limit (81.6 s from this start with u_max = 100).
+TEST(DdfcRun, Grm2FastCapturesWithinAHundredNewtonMetres) {
+  const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm2-fast.xml"));
+  const RunResult r = run_scenario(sc);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.t_converged, 55);  // measured 48.69 s
+  EXPECT_LE(r.max_abs_u, 100);
+  EXPECT_NEAR(r.controller["spectral_radius"].get<double>(), std::abs(std::complex(0.72, 0.1)),
+              1e-6);
+  EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), 0.6, 1e-6);
+}
+
+// Case II within 100 N m: 10 ms pulses, epsilon 2 and the schedule to 0.8 below 0.003 converge
+// from Table 2 case II's start (the shipped ddfc-grm1-case2.xml with u_max = 100: 163.0 s).
+TEST(DdfcRun, Case2FastConvergesWithinAHundredNewtonMetres) {
+  const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm1-case2-fast.xml"));
+  const RunResult r = run_scenario(sc);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.t_converged, 130);  // measured 114.84 s
+  EXPECT_LE(r.max_abs_u, 100);
+  EXPECT_NEAR(r.controller["spectral_radius"].get<double>(), 0.9, 1e-6);
+  EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), 0.8, 1e-6);
 }
 
 // A start that settles on another member of the family (qd1 6.23 against the design's 6.7): the

@@ -343,7 +343,7 @@ TEST(ShippedModels, CompileToTheSameModelAsMujocoCompilesThem) {
       if (f.path().extension() == ".xml") files.push_back(f.path());
     }
   }
-  ASSERT_GE(files.size(), 16u);  // 4 robots, 12 scenarios
+  ASSERT_GE(files.size(), 18u);  // 4 robots, 14 scenarios
   for (const fs::path& file : files) {
     std::array<char, 1024> error{};
     const ModelPtr direct(mj_loadXML(file.c_str(), nullptr, error.data(), int(error.size())));
