@@ -259,50 +259,39 @@ TEST(DdfcRun, AutoDesignIsTheSameOnAnyNumberOfThreads) {
   std::printf("every run made: %.2f s\n", all.design_seconds);
 }
 
-// Fast capture within 100 N m (docs/ddfc.md): the capture stage's closed loop has the spectrum
-// placed (multipliers at 0.6, plus the compensator's zeros), the fast stage's 0.1, and from Table
-// 2 case I's start the nonlinear loop converges in well under half the time of
-// ddfc-grm1-case1.xml (72.8 s from this start without a torque limit; 110 s median over random
-// starts with 100 N m) with no pulse beyond 100 N m.
+// A scenario made to capture within 100 N m (docs/ddfc.md, "Fast capture within 100 N m"),
+// from its own start: it converges before t_max with no pulse beyond 100 N m, and the capture
+// stage's and the schedule's fast stage's closed loops have the spectral radii designed.
+void expect_capture_within_100(const char* file, double t_max, double capture, double fast) {
+  const RunResult r = run_scenario(load_scenario(model_path(file)));
+  std::printf("%s: below 1e-6 at %.2f s, max |u| %.1f N m\n", file, r.t_converged, r.max_abs_u);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
+  EXPECT_TRUE(r.converged) << file;
+  EXPECT_LT(r.t_converged, t_max) << file;
+  EXPECT_LE(r.max_abs_u, 100) << file;
+  EXPECT_NEAR(r.controller["spectral_radius"].get<double>(), capture, 1e-6) << file;
+  EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), fast, 1e-6) << file;
+}
+
+// Case I: multipliers at 0.6, the fast stage's 0.1; from Table 2 case I's start in well under
+// half the time of ddfc-grm1-case1.xml (72.8 s from this start without a torque limit; 110 s
+// median over random starts with 100 N m).
 TEST(DdfcRun, FastCaptureWithinAHundredNewtonMetres) {
-  const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm1-case1-fast.xml"));
-  const RunResult r = run_scenario(sc);
-  std::printf("fast: below 1e-6 at %.2f s, max |u| %.1f N m\n", r.t_converged, r.max_abs_u);
-  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
-  EXPECT_TRUE(r.converged);
-  EXPECT_LT(r.t_converged, 33);  // measured 27.49 s
-  EXPECT_LE(r.max_abs_u, 100);
-  EXPECT_NEAR(r.controller["spectral_radius"].get<double>(), 0.6, 1e-6);
-  EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), 0.1, 1e-6);
+  expect_capture_within_100("scenarios/ddfc-grm1-case1-fast.xml", 33, 0.6, 0.1);  // 27.49 s
 }
 
-// GRM-II within 100 N m (docs/ddfc.md): Table 4's small rotation per revolution with a faster
-// decay (poles 0.7 +- 0.1i, 0.72 +- 0.1i: spectral radius |0.72 + 0.1i|), the schedule's 0.6,
-// and from Table 4's start a convergence well before the shipped ddfc-grm2.xml's with the same
-// torque limit (81.6 s from this start with u_max = 100).
+// GRM-II: Table 4's small rotation per revolution with a faster decay (poles 0.7 +- 0.1i,
+// 0.72 +- 0.1i: spectral radius |0.72 + 0.1i|), the fast stage's 0.6; from Table 4's start well
+// before the shipped ddfc-grm2.xml with the same torque limit (81.6 s from this start).
 TEST(DdfcRun, Grm2FastCapturesWithinAHundredNewtonMetres) {
-  const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm2-fast.xml"));
-  const RunResult r = run_scenario(sc);
-  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
-  EXPECT_TRUE(r.converged);
-  EXPECT_LT(r.t_converged, 55);  // measured 48.69 s
-  EXPECT_LE(r.max_abs_u, 100);
-  EXPECT_NEAR(r.controller["spectral_radius"].get<double>(), std::abs(std::complex(0.72, 0.1)),
-              1e-6);
-  EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), 0.6, 1e-6);
+  expect_capture_within_100("scenarios/ddfc-grm2-fast.xml", 55, std::abs(std::complex(0.72, 0.1)),
+                            0.6);  // 48.69 s
 }
 
-// Case II within 100 N m: 10 ms pulses, epsilon 2 and the schedule to 0.8 below 0.003 converge
-// from Table 2 case II's start (the shipped ddfc-grm1-case2.xml with u_max = 100: 163.0 s).
+// Case II: 10 ms pulses, epsilon 2 and the schedule to 0.8 below 0.003 converge from Table 2
+// case II's start (the shipped ddfc-grm1-case2.xml with u_max = 100: 163.0 s).
 TEST(DdfcRun, Case2FastConvergesWithinAHundredNewtonMetres) {
-  const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm1-case2-fast.xml"));
-  const RunResult r = run_scenario(sc);
-  ASSERT_EQ(r.status, RunStatus::ok) << r.message;
-  EXPECT_TRUE(r.converged);
-  EXPECT_LT(r.t_converged, 130);  // measured 114.84 s
-  EXPECT_LE(r.max_abs_u, 100);
-  EXPECT_NEAR(r.controller["spectral_radius"].get<double>(), 0.9, 1e-6);
-  EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), 0.8, 1e-6);
+  expect_capture_within_100("scenarios/ddfc-grm1-case2-fast.xml", 130, 0.9, 0.8);  // 114.84 s
 }
 
 // A start that settles on another member of the family (qd1 6.23 against the design's 6.7): the
