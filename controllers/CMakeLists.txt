@@ -4,14 +4,9 @@
 find_library(SLICOT_LIBRARY slicot REQUIRED)
 find_package(LAPACK REQUIRED)
 
-add_library(gymsim_controllers STATIC
-  composite_law.cc
-  ddfc.cc
-  ddfc_law.cc
-  lqr.cc
-  pole_placement.cc
-  slicot_lock.cc
-)
+# every source of the folder: a controller's mathematics is its own files, listed nowhere else
+file(GLOB controller_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(gymsim_controllers STATIC ${controller_sources})
 target_include_directories(gymsim_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gymsim_controllers
   PUBLIC Eigen3::Eigen

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "controllers/field_error.h"
+
 namespace gymsim {
 namespace {
 
@@ -28,29 +30,29 @@ bool composite_hurwitz(double K2, double K3, double K4) {
 
 void CompositeParams::validate(int n) const {
   if (n < 2) reject("a chain needs at least 2 links");
-  if (!finite_positive(theta)) reject("composite.theta must be > 0");
-  if (!k.allFinite()) reject("composite.k must be finite");
-  if (!(k[0] > 0)) reject("composite.k: K1 must be > 0 (Theorem 1)");
+  if (!finite_positive(theta)) throw FieldError("theta", "must be > 0");
+  if (!k.allFinite()) throw FieldError("k", "must be finite");
+  if (!(k[0] > 0)) throw FieldError("k", "needs K1 > 0 (Theorem 1)");
   if (!composite_hurwitz(k[1], k[2], k[3])) {
-    reject(
-        "composite.k: s^3 + K4 s^2 + K3 s + K2 is not Hurwitz (needs K4 > 0, K2 > 0, K4 K3 > "
-        "K2; Theorem 1)");
+    throw FieldError("k",
+                     "gives s^3 + K4 s^2 + K3 s + K2 that is not Hurwitz (needs K4 > 0, K2 > 0, "
+                     "K4 K3 > K2; Theorem 1)");
   }
   if (center < 1 || center > n - 1) {
-    reject("composite.center_joint must be in [1, " + std::to_string(n - 1) +
-           "] (the index of an actuated joint; 1 is q2)");
+    throw FieldError("center", "must be in [1, " + std::to_string(n - 1) +
+                                   "] (the index of an actuated joint; 1 is q2)");
   }
   const Eigen::Index pairs = k_slow.size() / 2;
   if (k_slow.size() % 2 != 0 || (pairs != 1 && pairs != n - 2)) {
-    reject("composite.k_slow needs 2 values (K_i1, K_i2 for every other joint) or " +
-           std::to_string(2 * (n - 2)) + " (one pair per joint)");
+    throw FieldError("k_slow", "needs 2 values (K_i1, K_i2 for every other joint) or " +
+                                   std::to_string(2 * (n - 2)) + " (one pair per joint)");
   }
   for (Eigen::Index i = 0; i < k_slow.size(); ++i) {
-    if (!finite_positive(k_slow[i])) reject("composite.k_slow: every gain must be > 0");
+    if (!finite_positive(k_slow[i])) throw FieldError("k_slow", "needs every gain > 0");
   }
-  if (!(u_max >= 0) || !std::isfinite(u_max)) reject("composite.u_max must be >= 0");
+  if (!(u_max >= 0) || !std::isfinite(u_max)) throw FieldError("u_max", "must be >= 0");
   if (!(singular_tol >= 0) || !(singular_tol < 1))
-    reject("composite.singular_tol must be in [0, 1)");
+    throw FieldError("singular_tol", "must be in [0, 1)");
 }
 
 Eigen::Vector2d CompositeParams::slow_gains(int k_joint, int n) const {

@@ -2,7 +2,7 @@
 
 // Composite control of n-link chains passive at the pivot (paper 2, Zikmund, §4–5), on plain
 // matrices. Eigen only; the transformed coordinates come from the plugin
-// (plugins/control/composite_coordinates.h), which computes them from MuJoCo's model.
+// (plugins/control/composite/composite_coordinates.h), which computes them from MuJoCo's model.
 //
 // Coordinates (derived from the Lagrangian L = ½ q̇ᵀM(q)q̇ − V(q), kinetic symmetry in q1,
 // u1 = 0; the printed lines of the paper are damaged and were not used alone):

@@ -1,12 +1,14 @@
 # plugins/: everything that touches mjModel/mjData, one folder per concern, one static
 # library per folder. The folders stand in one include order, lowest first:
 #
-#   base       text parsing, Eigen -> JSON, files written whole, errors, exit status (no MuJoCo)
+#   base       text parsing, named parameters, Eigen -> JSON, files written whole, errors, exit
+#              status (no MuJoCo)
 #   mujoco     model and data handles, the mjcb_control trampoline, chain inspection, genmodel
 #   sim        section and simulator, Poincare map, control-law interfaces, the closed loop
 #   analysis   periodic orbits by shooting, Poincare-map Jacobians, Lyapunov spectra
-#   control    controller runtimes: DDFC design, auto design and law; composite control
-#   scenario   the parameter table, scenario files, the controller factory, run summaries
+#   control    the controllers, a folder each (control/<name>/) with its module,
+#              and their registry
+#   scenario   the parameter table, scenario files, a scenario's controller and run, summaries
 #   batch      sweeps over parameters, on threads and MPI ranks
 #   render     off-screen pictures: renderer, encoder, video recorder, stick diagrams and videos
 #
@@ -25,7 +27,9 @@ endfunction()
 
 gymsim_plugin(base "Eigen3::Eigen;nlohmann_json::nlohmann_json;fmt::fmt;Threads::Threads"
   base/atomic_file.cc
+  base/field_error.cc
   base/json_output.cc
+  base/parameters.cc
   base/text.cc
 )
 gymsim_plugin(mujoco "gymsim_base;mujoco::mujoco"
@@ -51,21 +55,17 @@ gymsim_plugin(analysis gymsim_sim
   analysis/lyapunov.cc
   analysis/periodic_orbit.cc
 )
+# one folder per controller, each registered by one line in control/registry.cc: its sources
+# are whatever its folder holds
+file(GLOB controller_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/control/*/*.cc)
 gymsim_plugin(control "gymsim_analysis;gymsim_controllers"
-  control/composite_coordinates.cc
-  control/composite_design.cc
-  control/composite_runtime.cc
   control/controller.cc
-  control/ddfc_auto_design.cc
-  control/ddfc_design.cc
-  control/ddfc_runtime.cc
-  control/joint_pd.cc
+  control/registry.cc
+  ${controller_sources}
 )
 gymsim_plugin(scenario gymsim_control
-  scenario/controller_factory.cc
   scenario/model_parameters.cc
   scenario/parameter_table.cc
-  scenario/parameters.cc
   scenario/scenario.cc
   scenario/scenario_run.cc
 )

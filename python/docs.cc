@@ -31,7 +31,7 @@ const char* const kSet = "a dict {name: value}, a value a number, bool, string o
 const char* const kController =
     "None: the scenario's own. A callable law(t, qpos, qvel) -> n-1 joint torques, sampled at "
     "every model step and held over it; or an object whose section(k, t, qpos, qvel) method "
-    "answers each located section crossing with (torques, duration) or None, like DDFC";
+    "answers each located section crossing with (torques, duration) or None";
 const char* const kProgress = "progress lines on sys.stderr";
 const char* const kRaises =
     "Raises ValueError for bad input, FileNotFoundError for a missing file, gymsim.Diverged "

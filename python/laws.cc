@@ -8,7 +8,6 @@
 #include <memory>
 #include <string>
 
-#include "plugins/control/joint_pd.h"
 #include "python/support.h"
 
 namespace gymsim::python {
@@ -94,19 +93,14 @@ class PythonSectionLaw final : public SectionLaw {
 }  // namespace
 
 Controller python_controller(const py::object& law, int nu) {
-  Controller c;
-  if (py::isinstance<JointPdGains>(law)) {
-    c.step_law = std::make_unique<JointPdLaw>(law.cast<JointPdGains>(), nu + 1);
-  } else if (py::hasattr(law, "section")) {
-    c.section_law = std::make_unique<PythonSectionLaw>(law, nu);
-  } else if (PyCallable_Check(law.ptr())) {
-    c.step_law = std::make_unique<PythonStepLaw>(law, nu);
-  } else {
+  if (py::hasattr(law, "section"))
+    return Controller("python", "Python law", std::make_unique<PythonSectionLaw>(law, nu));
+  if (!PyCallable_Check(law.ptr())) {
     throw py::type_error(
         "controller must be a callable law(t, qpos, qvel) or an object with a method "
         "section(k, t, qpos, qvel)");
   }
-  return c;
+  return Controller("python", "Python law", std::make_unique<PythonStepLaw>(law, nu));
 }
 
 }  // namespace gymsim::python

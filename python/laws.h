@@ -17,8 +17,8 @@ namespace gymsim::python {
 
 namespace py = pybind11;
 
-// A Controller around the Python law `law` (a callable, or an object with a section method) for
-// a chain with nu inputs, or the C++ law a gymsim.JointPD names; TypeError if it is neither.
+// A Controller named "python" around the Python law `law` (a callable, or an object with a
+// section method) for a chain with nu inputs; TypeError if it is neither.
 Controller python_controller(const py::object& law, int nu);
 
 }  // namespace gymsim::python

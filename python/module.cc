@@ -19,13 +19,11 @@
 #include "plugins/base/atomic_file.h"
 #include "plugins/base/json_output.h"
 #include "plugins/batch/sweep.h"
-#include "plugins/control/joint_pd.h"
 #include "plugins/mujoco/chain.h"
 #include "plugins/mujoco/model_builder.h"
 #include "plugins/mujoco/mujoco_handles.h"
 #include "plugins/render/recorder.h"
 #include "plugins/render/stick_diagram.h"
-#include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/parallel.h"
 #include "python/docs.h"
@@ -70,8 +68,7 @@ py::object run(const std::string& path, std::optional<double> duration, const py
     const RunResult r = without_gil(watch, [&] {
       return run_scenario(scenario, controller, {&record}, report, watch.interrupt());
     });
-    nlohmann::json summary = summary_json(scenario, r);
-    if (!law.is_none()) summary["controller"] = "python";
+    const nlohmann::json summary = summary_json(scenario, r);
     py::object result = py::module_::import("types").attr("SimpleNamespace")(
         py::arg("summary") = python_of(summary),
         py::arg("trajectory") = trajectory_of(record, scenario.chain.u_limited),
@@ -319,15 +316,14 @@ py::object render(const std::string& path, const std::string& out, std::optional
     Controller controller = controller_for(scenario, law, progress);
     std::optional<Controller> right_controller;
     if (right) right_controller.emplace(controller_for(*right, py::none(), progress));
-    std::vector<RecordedRun> runs{{&scenario, &controller, right ? run_label(scenario) : ""}};
-    if (right) runs.push_back({&*right, &*right_controller, run_label(*right)});
+    std::vector<RecordedRun> runs{{&scenario, &controller, right ? controller.title() : ""}};
+    if (right) runs.push_back({&*right, &*right_controller, right_controller->title()});
     SignalWatch watch;
     const Progress report = progress_to_stderr("render", progress);
     std::vector<RunResult> others;
     const RecordResult r = without_gil(
         watch, [&] { return record_side_by_side(runs, s, report, watch.interrupt(), &others); });
     nlohmann::json j = record_summary_json(scenario, r, s);
-    if (!law.is_none()) j["controller"] = "python";
     if (right) j["compare"] = summary_json(*right, others.at(0));
     py::object summary = python_of(j);
     raise_unless_ok(r.status, r.message, summary);
@@ -355,8 +351,7 @@ py::object stick(const std::string& path, const std::string& out, std::optional<
     const Progress report = progress_to_stderr("stick", progress);
     const StickResult r = without_gil(
         watch, [&] { return draw_stick(scenario, controller, s, report, watch.interrupt()); });
-    nlohmann::json j = stick_summary_json(scenario, r, s);
-    if (!law.is_none()) j["controller"] = "python";
+    const nlohmann::json j = stick_summary_json(scenario, r, s);
     py::object summary = python_of(j);
     raise_unless_ok(r.status, r.message, summary);
     return summary;
@@ -424,18 +419,6 @@ PYBIND11_MODULE(_gymsim, m) {
         py::arg("set") = py::none(), py::arg("controller") = py::none(),
         py::arg("progress") = false);
   m.def("max_threads", &max_threads, "The most worker threads a job may ask for.");
-  py::class_<JointPdGains>(m, "JointPD",
-                           "A PD law on the actuated joints in C++, u = -kp (q_j - target_j) - kd "
-                           "qd_j for j = 2..n: pass it as controller= (the baseline a Python law's "
-                           "cost per step is measured against)")
-      .def(py::init([](double kp, double kd, const py::object& target) {
-             JointPdGains g{kp, kd, {}};
-             if (!target.is_none()) g.target = vector_of(target, "target");
-             return g;
-           }),
-           py::arg("kp"), py::arg("kd"), py::arg("target") = py::none())
-      .def_readonly("kp", &JointPdGains::kp)
-      .def_readonly("kd", &JointPdGains::kd);
 }
 
 }  // namespace gymsim::python

@@ -139,17 +139,11 @@ py::dict sections_of(const RunRecord& r) {
 }
 
 std::string with_arguments(const std::string& message, const Renames& renames) {
-  static const std::regex quoted("`([A-Za-z0-9_.]+)`");
-  std::string out;
-  auto last = message.cbegin();
-  for (std::sregex_iterator it(message.begin(), message.end(), quoted), end; it != end; ++it) {
-    out.append(last, message.cbegin() + it->position());
-    const auto named = renames.find((*it)[1]);
-    out += named != renames.end() ? named->second : std::string((*it)[1]);
-    last = message.cbegin() + it->position() + it->length();
-  }
-  out.append(last, message.cend());
-  return out;
+  return with_field_names(message, [&](const std::string& field) -> std::optional<std::string> {
+    const auto named = renames.find(field);
+    if (named == renames.end()) return std::nullopt;
+    return named->second;
+  });
 }
 
 void raise_python(const std::exception& error, const Renames& renames) {

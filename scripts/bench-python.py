@@ -4,7 +4,7 @@
 usage: PYTHONPATH=build/python python3 scripts/bench-python.py [--duration S] [--repeat N]
 
 Prints JSON: steps per second (summary steps / wall_seconds, the best of N runs) of
-  per_step:    a joint PD law in Python (called at every 1 ms step) against gymsim.JointPD, the
+  per_step:    a joint PD law in Python (called at every 1 ms step) against controller=joint_pd, the
                same law in C++, on the free GRM-I scenario;
   per_section: a delayed-feedback law in Python (called once a revolution, answering with a
                5 ms pulse) against the C++ DDFC run of ddfc-grm1-case1.xml,
@@ -42,11 +42,11 @@ class DelayedFeedback:
         return np.clip(self.K @ (x - previous), -1.0, 1.0), 0.005
 
 
-def steps_per_second(repeat, scenario, duration, controller=None):
+def steps_per_second(repeat, scenario, duration, controller=None, set=None):
     best = 0.0
     for _ in range(repeat):
         law = controller() if isinstance(controller, type) else controller
-        s = gymsim.run(scenario, duration=duration, controller=law).summary
+        s = gymsim.run(scenario, duration=duration, controller=law, set=set).summary
         best = max(best, s["steps"] / s["wall_seconds"])
     return best
 
@@ -57,7 +57,8 @@ def main():
     p.add_argument("--repeat", type=int, default=3, help="runs per measurement (the best counts)")
     a = p.parse_args()
     step_py = steps_per_second(a.repeat, FREE, a.duration, pd)
-    step_cc = steps_per_second(a.repeat, FREE, a.duration, gymsim.JointPD(40.0, 4.0))
+    step_cc = steps_per_second(a.repeat, FREE, a.duration, None,
+                               {"controller": "joint_pd", "joint_pd.kp": 40.0, "joint_pd.kd": 4.0})
     section_py = steps_per_second(a.repeat, DDFC, a.duration, DelayedFeedback)
     section_cc = steps_per_second(a.repeat, DDFC, a.duration)
     print(json.dumps({

@@ -92,15 +92,15 @@ TEST_F(BadInputCli, UnreadableModel) {
 
 TEST_F(BadInputCli, Parameters) {
   expect_all({
-      {"run " + kFree + " --set no.such=1" + kRun, 1, "unknown parameter 'no.such'", "o"},
-      {"render " + kFree + " --set no.such=1 -o {dir}/v.mp4", 1, "unknown parameter 'no.such'",
+      {"run " + kFree + " --set no.such=1" + kRun, 1, "parameter no.such is unknown", "o"},
+      {"render " + kFree + " --set no.such=1 -o {dir}/v.mp4", 1, "parameter no.such is unknown",
        "v.mp4"},
-      {"stick " + kFree + " --set no.such=1 -o {dir}/p.png", 1, "unknown parameter 'no.such'",
+      {"stick " + kFree + " --set no.such=1 -o {dir}/p.png", 1, "parameter no.such is unknown",
        "p.png"},
-      {"sweep " + kFree + " --set no.such=1" + kSweep, 1, "unknown parameter 'no.such'", "s.csv"},
+      {"sweep " + kFree + " --set no.such=1" + kSweep, 1, "parameter no.such is unknown", "s.csv"},
       // a bad axis is one line, not a progress line and then the error
       {"sweep " + kFree + " --vary nosuch.param=0:1:3 -o {dir}/s.csv", 1,
-       "sweep point 0 (nosuch.param=0): unknown parameter 'nosuch.param'", "s.csv"},
+       "sweep point 0 (nosuch.param=0): parameter nosuch.param is unknown", "s.csv"},
       {"run " + kFree + " --set run.duration=nan" + kRun, 1,
        "parameter run.duration: not a finite number: 'nan'", "o"},
       {"run " + kFree + " --set run.duration=1e308" + kRun, 1,
@@ -148,9 +148,9 @@ TEST_F(BadInputCli, PulseLengthsAndTheDesignOrbit) {
       {"sweep " + kDdfc + " --set ddfc.tau=1e-300" + kSweep, 1, "ddfc.tau = 1e-300 " + pulse,
        "s.csv"},
       {"run " + kDdfc + " --set ddfc.orbit_qd1=0" + kRun, 1,
-       "gymsim: ddfc.orbit_qd1 must be a finite, non-zero rate", "o"},
+       "gymsim: parameter ddfc.orbit_qd1 must be a finite, non-zero rate", "o"},
       {"render " + kDdfc + " --set ddfc.orbit_qd1=0 -o {dir}/v.mp4", 1,
-       "gymsim: ddfc.orbit_qd1 must be", "v.mp4"},
+       "gymsim: parameter ddfc.orbit_qd1 must be", "v.mp4"},
       {"shoot " + kRobot + " --qd1 0", 1, "gymsim: --qd1 must be a finite, non-zero rate", ""},
   });
 }

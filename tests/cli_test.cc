@@ -184,7 +184,7 @@ TEST_F(Cli, BadFilesAreOneLineErrors) {
 TEST_F(Cli, BadParametersAreOneLineErrors) {
   const std::string run =
       "run " + model_path("scenarios/free-grm1-case1.xml") + " --out " + (dir_ / "r").string();
-  expect_one_line_error(run + " --set no.such=1", "unknown parameter 'no.such'");
+  expect_one_line_error(run + " --set no.such=1", "parameter no.such is unknown");
   expect_one_line_error(run + " --set initial.qpos=1,2", "needs 3 value(s)");
   expect_one_line_error(run + " --set initial.qvel.0=nan", "not a finite number");
   expect_one_line_error(run + " --set initial.qvel.7=1", "out of range");
@@ -199,7 +199,7 @@ TEST_F(Cli, BadParametersAreOneLineErrors) {
   const fs::path bad = write(
       "bad-scenario.xml", "<mujoco><include file='" + robot +
                               "'/><custom><numeric name='ddfc.mew' data='1'/></custom></mujoco>");
-  expect_one_line_error("run " + bad.string(), "unknown parameter 'ddfc.mew'");
+  expect_one_line_error("run " + bad.string(), "parameter ddfc.mew (in ");
   EXPECT_FALSE(fs::exists(dir_ / "r" / "summary.json"));
 }
 

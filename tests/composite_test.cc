@@ -16,11 +16,12 @@
 #include <vector>
 
 #include "controllers/composite_law.h"
-#include "plugins/control/composite_coordinates.h"
-#include "plugins/control/composite_design.h"
-#include "plugins/control/composite_internal.h"
-#include "plugins/scenario/controller_factory.h"
+#include "plugins/control/composite/composite_coordinates.h"
+#include "plugins/control/composite/composite_design.h"
+#include "plugins/control/composite/composite_internal.h"
+#include "plugins/control/composite/composite_module.h"
 #include "plugins/scenario/parameter_table.h"
+#include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/simulator.h"
 #include "tests/support/lagrangian.h"
 #include "tests/support/test_support.h"
@@ -478,7 +479,7 @@ TEST(CompositeLaw, LinearisedClosedLoopIsStableForEveryShippedScenario) {
       std::vector<std::string> set;
       if (*theta) set.push_back(theta);
       const Scenario sc = load_scenario(model_path(file), set);
-      const CompositeSettings s = read_composite(sc.params);
+      const CompositeSettings s = read_composite_settings(sc.params);
       CompositeCoordinates c(sc.model.get());
       const int n = c.n();
       std::vector<Eigen::VectorXd> joints = s.joint_targets(n);
@@ -505,7 +506,7 @@ TEST(CompositeLaw, LinearisedClosedLoopIsStableForEveryShippedScenario) {
 // printed p (= q1 minus the integral) each give an unstable linearised loop with K1 > 0.
 TEST(CompositeLaw, PrintedSignsOfXi1GiveAnUnstableLoop) {
   const Scenario sc = load_scenario(model_path("scenarios/composite-acrobot.xml"));
-  const CompositeSettings s = read_composite(sc.params);
+  const CompositeSettings s = read_composite_settings(sc.params);
   CompositeCoordinates c(sc.model.get());
   const CompositeTarget t = make_composite_target(c, CompositeParams{}, Eigen::VectorXd::Zero(1));
   auto largest_real = [&](const std::function<void(CompositeInputs&)>& map) {

@@ -2,7 +2,6 @@
 // (the scenario's model with its model.* values), and the chains it refuses.
 #include <gtest/gtest.h>
 
-#include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario_run.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/test_support.h"
@@ -19,7 +18,7 @@ const std::string kTorso = "model.link2.mass=35.07";  // the torso 5 % heavier (
 nlohmann::json design_of(const Scenario& sc) {
   Controller c = make_controller(sc);
   RunResult r;
-  c.report->end(r);
+  c.summary()->end(r);
   return r.controller;
 }
 

@@ -13,10 +13,11 @@
 
 #include "controllers/pole_placement.h"
 #include "plugins/analysis/periodic_orbit.h"
-#include "plugins/control/ddfc_auto_design.h"
-#include "plugins/control/ddfc_design.h"
+#include "plugins/base/field_error.h"
+#include "plugins/control/ddfc/ddfc_auto_design.h"
+#include "plugins/control/ddfc/ddfc_design.h"
+#include "plugins/control/ddfc/ddfc_module.h"
 #include "plugins/mujoco/model_builder.h"
-#include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/parameter_table.h"
 #include "plugins/scenario/scenario_run.h"
 #include "tests/support/test_support.h"
@@ -59,7 +60,7 @@ TEST(DdfcRun, EveryShippedScenarioIsSchur) {
   for (const char* file : kScenarios) {
     const Scenario sc = load_scenario(model_path(file));
     const DdfcDesign d = design_ddfc(sc.model.get(), sc.chain, sc.section(),
-                                     read_ddfc(sc.params, sc.initial_qvel()[0]));
+                                     read_ddfc_settings(sc.params, sc.initial_qvel()[0]));
     std::printf("%s: spectral radius of A_c %.6f\n", file, d.spectral_radius);
     EXPECT_TRUE(d.schur) << file;
     EXPECT_LT(d.spectral_radius, 1.0) << file;
@@ -223,7 +224,7 @@ TEST(DdfcRun, ARunStopsOnceCapturedOrEscaped) {
 TEST(DdfcRun, AutoDesignIsTheSameOnAnyNumberOfThreads) {
   const Scenario sc =
       load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"), {"ddfc.design=auto"});
-  DdfcSettings s = read_ddfc(sc.params, sc.initial_qvel()[0]);
+  DdfcSettings s = read_ddfc_settings(sc.params, sc.initial_qvel()[0]);
   const DdfcTrial trial{sc.initial_qpos(), sc.initial_qvel()};
   std::vector<DdfcDesign> designs;
   for (int threads : {1, 2, 4}) {
@@ -310,7 +311,7 @@ TEST(DdfcRun, TheFastStageIsDesignedAgainWhereItTakesOver) {
   EXPECT_TRUE(r.controller["fast_redesign_failures"].empty());
 
   const DdfcDesign base = design_ddfc(sc.model.get(), sc.chain, sc.section(),
-                                      read_ddfc(sc.params, sc.initial_qvel()[0]));
+                                      read_ddfc_settings(sc.params, sc.initial_qvel()[0]));
   Eigen::VectorXd x(6);
   x << r.fixed_point[0], r.fixed_point[1], r.fixed_point[2], r.fixed_point[3], r.fixed_point[4],
       r.fixed_point[5];
@@ -326,19 +327,19 @@ TEST(DdfcRun, ABadScheduleIsRefused) {
   const auto refusal = [&](std::vector<std::string> sets) {
     try {
       make_controller(load_scenario(fast, sets));
-    } catch (const std::exception& e) {
-      return std::string(e.what());
+    } catch (const FieldError& e) {
+      return with_field_names(e.what(), nullptr);
     }
     return std::string("accepted");
   };
   EXPECT_EQ(refusal({"ddfc.fast_radius=0.7"}),
-            "ddfc.fast_radius = 0.7 gives a closed loop no faster than the capture stage's "
-            "(spectral radius 0.7000 against 0.6000)");
+            "parameter ddfc.fast_radius = 0.7 gives a closed loop no faster than the capture "
+            "stage's (spectral radius 0.7000 against 0.6000)");
   EXPECT_EQ(refusal({"ddfc.fast_below=0.3"}),
-            "ddfc.fast_below = 0.3 must not exceed ddfc.fast_leave = 0.2");
-  EXPECT_EQ(refusal({"ddfc.fast_below=0"}), "ddfc.fast_below must be > 0");
+            "parameter ddfc.fast_below = 0.3 must not exceed ddfc.fast_leave = 0.2");
+  EXPECT_EQ(refusal({"ddfc.fast_below=0"}), "parameter ddfc.fast_below must be > 0");
   EXPECT_EQ(refusal({"ddfc.design=paper"}),
-            "ddfc.fast_radius needs ddfc.design = projected or auto");
+            "parameter ddfc.fast_radius needs ddfc.design = projected or auto");
 }
 
 // The auto design's trials have their own horizon (ddfc.auto_horizon): a run of 1 s and one of

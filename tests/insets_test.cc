@@ -15,7 +15,7 @@
 #include "plugins/base/text.h"
 #include "plugins/render/insets.h"
 #include "plugins/render/motion_sampler.h"
-#include "plugins/scenario/controller_factory.h"
+#include "plugins/scenario/scenario_run.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/test_support.h"
 #include "tests/support/video_reader.h"
@@ -72,7 +72,7 @@ TEST_F(InsetVideo, StepNormInsetIsTheRunsSectionsCsvUpToEachFrame) {
   Controller controller = make_controller(scenario);
   RenderSettings render;
   Insets insets(scenario, controller, "auto", render, 10);
-  ASSERT_EQ(insets.plots(), (std::vector<Plot>{Plot::step_norm, Plot::torques}));
+  ASSERT_EQ(insets.plots(), (std::vector<Plot>{{Plot::Kind::step_norm}, {Plot::Kind::torques}}));
   const std::vector<double> times = frame_times(0, duration, 10);
   size_t frames = 0;
   const auto frame = [&](size_t, const MotionState& s) {
@@ -104,7 +104,8 @@ TEST_F(InsetVideo, StepNormInsetIsTheRunsSectionsCsvUpToEachFrame) {
 
 // The torques inset: a 2 ms pulse inside a 100 ms bin shows at its full height.
 TEST(InsetData, TorqueEnvelopeKeepsAShortPulse) {
-  InsetData data(2);
+  const Controller none;
+  InsetData data(2, none);
   MotionStep step;
   for (int i = 0; i < 1000; ++i) {
     step.t0 = i * 1e-3;
@@ -133,10 +134,11 @@ TEST(InsetData, CompositeDistanceIsTheLawsOwn) {
   const Scenario scenario = load_scenario(model_path(kComposite), {"run.duration=20"});
   Controller controller = make_controller(scenario);
   Insets insets(scenario, controller, "auto", RenderSettings{}, 10);
-  ASSERT_EQ(insets.plots(), (std::vector<Plot>{Plot::torques, Plot::distance}));
+  ASSERT_EQ(insets.plots(), (std::vector<Plot>{{Plot::Kind::torques}, {Plot::Kind::signal, 0}}));
+  ASSERT_EQ(controller.signals().at(0).spec.name, "distance");
   simulate_at(scenario, controller, 20, {20.0}, [](size_t, const MotionState&) {}, {}, {},
               {insets.observer()});
-  const std::vector<InsetData::Point> d = insets.data().distance(20, 100);
+  const std::vector<InsetData::Point> d = insets.data().signal(0, 20, 100);
   ASSERT_EQ(d.size(), 200u);
   EXPECT_GT(d.front().y, 0.1);  // from (0.4, 2.0) ...
   EXPECT_LT(d.back().y, 1e-2);  // ... upright (converged by 17.3 s)
@@ -177,13 +179,15 @@ TEST(InsetLayout, CornersStayOffTheChainAndInsideThePicture) {
 }
 
 TEST(InsetPlots, ParseTheDocumentedNamesAndNothingElse) {
-  EXPECT_EQ(parse_plots("step_norm, torques"), (std::vector<Plot>{Plot::step_norm, Plot::torques}));
-  EXPECT_EQ(parse_plots("distance"), (std::vector<Plot>{Plot::distance}));
-  EXPECT_EQ(parse_plots(" none "), std::vector<Plot>{});
-  EXPECT_FALSE(parse_plots("auto").has_value());
+  const Plot step_norm{Plot::Kind::step_norm}, torques{Plot::Kind::torques};
+  const Plot distance{Plot::Kind::signal, 0};  // composite control's first signal
+  check_plots("step_norm, torques");
+  check_plots("distance");
+  check_plots(" none ");
+  check_plots("auto");
   for (const std::string bad : {"", "steps", "torques,", "torques,torques", "none,torques"}) {
     try {
-      parse_plots(bad);
+      check_plots(bad);
       ADD_FAILURE() << "'" << bad << "' parsed";
     } catch (const FieldError& e) {
       EXPECT_EQ(e.field(), "plots") << bad;
@@ -192,15 +196,16 @@ TEST(InsetPlots, ParseTheDocumentedNamesAndNothingElse) {
   // what applies to the controller
   const Scenario free = load_scenario(model_path("scenarios/free-grm1-case1.xml"));
   Controller none = make_controller(free);
-  EXPECT_EQ(plots_for("auto", free, none), std::vector<Plot>{Plot::step_norm});
-  EXPECT_EQ(plots_for("torques", free, none), std::vector<Plot>{Plot::torques});
+  EXPECT_EQ(plots_for("auto", free, none), std::vector<Plot>{step_norm});
+  EXPECT_EQ(plots_for("torques", free, none), std::vector<Plot>{torques});
   EXPECT_THROW(plots_for("distance", free, none), FieldError);
   const Scenario acrobot = load_scenario(model_path(kComposite));
   Controller composite = make_controller(acrobot);
-  EXPECT_EQ(plots_for("auto", acrobot, composite),
-            (std::vector<Plot>{Plot::torques, Plot::distance}));
+  EXPECT_EQ(plots_for("auto", acrobot, composite), (std::vector<Plot>{torques, distance}));
+  EXPECT_EQ(plots_for("distance, step_norm", acrobot, composite),
+            (std::vector<Plot>{distance, step_norm}));
   EXPECT_EQ(plots_for("none", acrobot, composite), std::vector<Plot>{});
-  EXPECT_EQ(plots_for("step_norm", acrobot, composite), std::vector<Plot>{Plot::step_norm});
+  EXPECT_EQ(plots_for("step_norm", acrobot, composite), std::vector<Plot>{step_norm});
 }
 
 TEST_F(InsetVideo, PlotsAndOverlayFlagsRefuseBadValuesInOneLine) {
@@ -209,8 +214,8 @@ TEST_F(InsetVideo, PlotsAndOverlayFlagsRefuseBadValuesInOneLine) {
   const std::string out = " -o " + video.string();
   expect_one_line_error(render + out + " --plots steps", "--plots 'steps': expected", video);
   expect_one_line_error(render + out + " --plots torques,torques", "twice", video);
-  expect_one_line_error(render + out + " --plots distance", "--plots 'distance' needs composite",
-                        video);
+  expect_one_line_error(render + out + " --plots distance",
+                        "--plots 'distance' is not a plot of this run", video);
   expect_one_line_error(render + out + " --overlay maybe", "--overlay 'maybe': expected on or off",
                         video);
 }

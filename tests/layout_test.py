@@ -14,12 +14,17 @@ Each check prints one line per violation and the script exits 1 if there is any:
   function-size   a C++ function of plugins/, controllers/, tools/ or python/ over 80 lines
   comments        a comment of plugins/, controllers/, tools/ or python/ that refers outside the
                   repository (DESIGN.md, an issue number), or the other doc-comment style (///)
+  controller      a controller (a folder of plugins/control/) named by more than
+                  MAX_CONTROLLER_FILES files of the library and its front ends outside its own
+                  (its folder, controllers/<name>*): a controller is its folder plus one line
+                  in plugins/control/registry.cc. Each controller's list is printed.
 """
 import os
 import re
 import sys
 
 MAX_FUNCTION_LINES = 80
+MAX_CONTROLLER_FILES = 4
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
 FLAG = re.compile(r'"[^"\n]*(?<![\w-])--[a-z][a-z0-9-]*')  # in a string
 FLAG_WORD = re.compile(r'(?<![\w-])--[a-z][a-z0-9-]*')    # in a comment
@@ -165,6 +170,25 @@ def function_sizes(text):
     return results
 
 
+def check_controllers(root, problems):
+    control = os.path.join(root, 'plugins', 'control')
+    names = sorted(d for d in os.listdir(control) if os.path.isdir(os.path.join(control, d)))
+    files = [f for top in ('controllers', 'plugins', 'tools', 'python')
+             for folder, _, fs in os.walk(os.path.join(root, top))
+             for f in (os.path.relpath(os.path.join(folder, x), root) for x in sorted(fs))
+             if f.endswith(('.h', '.cc', '.py', '.txt'))]
+    for name in names:
+        # DdfcSettings, ddfc_module, DDFC; joint_pd, JointPd
+        pattern = re.compile('(?<![A-Za-z])' + name.replace('_', '_?'), re.I)
+        own = (f'plugins/control/{name}/', f'controllers/{name}')
+        naming = [f for f in files if not f.startswith(own) and pattern.search(read(root, f))]
+        print(f'controller {name}: named by {len(naming)} file(s) outside its own: '
+              + ', '.join(naming))
+        if len(naming) > MAX_CONTROLLER_FILES:
+            problems.append(f'controller: {name} is named by {len(naming)} files outside its own '
+                            f'(at most {MAX_CONTROLLER_FILES}): {", ".join(naming)}')
+
+
 def main():
     root, order = sys.argv[1], sys.argv[2:]
     problems = []
@@ -172,6 +196,7 @@ def main():
              for f in sources(root, top)]
     graph = check_includes(root, order, files, problems)
     check_cycles(graph, problems)
+    check_controllers(root, problems)
     for path in files:
         top = path.split('/')[0]
         if top == 'tests':

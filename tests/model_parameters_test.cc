@@ -293,8 +293,9 @@ TEST_F(ModelParametersCli, BadValuesAreOneLineErrors) {
       write("bad.xml", "<mujoco><include file=\"" + model_path("gymnast-grm1.xml") +
                            "\"/><custom><numeric name=\"model.torso.mass\" "
                            "data=\"30\"/></custom></mujoco>");
-  expect_one_line_error("run " + file.string() + " --duration 1 --out " + out.string(),
-                        file.string() + ": parameter model.torso.mass: no body named 'torso'", out);
+  expect_one_line_error(
+      "run " + file.string() + " --duration 1 --out " + out.string(),
+      "parameter model.torso.mass (in " + file.string() + "): no body named 'torso'", out);
 }
 
 }  // namespace

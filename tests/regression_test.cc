@@ -15,7 +15,6 @@
 #include <filesystem>
 
 #include "plugins/render/recorder.h"
-#include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario_run.h"
 #include "tests/support/test_support.h"
 

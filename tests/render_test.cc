@@ -15,7 +15,7 @@
 #include "plugins/render/insets.h"
 #include "plugins/render/motion_sampler.h"
 #include "plugins/render/recorder.h"
-#include "plugins/scenario/controller_factory.h"
+#include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/closed_loop.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/png_reader.h"
@@ -234,7 +234,7 @@ void expect_frames_exact_and_run_unperturbed(const std::string& scenario_file, d
   std::vector<MotionState> states;
   Controller controller = make_controller(scenario);
   // the insets' data watch the same loop: each frame sees the crossings up to its time
-  InsetData insets(scenario.chain.n - 1);
+  InsetData insets(scenario.chain.n - 1, controller);
   const RunResult m = simulate_at(scenario, controller, duration, times,
                                   [&](size_t i, const MotionState& s) {
                                     EXPECT_EQ(s.t, times[i]);

@@ -54,19 +54,22 @@ TEST(Scenario, ARobotWithoutKeyframeStartsAtItsReferencePose) {
   EXPECT_EQ(s.chain.convention, Convention::chain);
 }
 
-// docs/parameters.md lists every parameter of the table, so the reference cannot fall behind;
-// a pattern (model.<body>.mass) is listed as the table writes it
-TEST(Scenario, EveryParameterIsDocumented) {
+// docs/parameters.md's table is the library's own (gymsim parameters --markdown), so the
+// reference cannot fall behind the code nor say what the code does not do
+TEST(Scenario, ParameterTableIsDocsParametersMd) {
   std::ifstream f(std::string(GYMSIM_MODELS_DIR) + "/../docs/parameters.md");
   ASSERT_TRUE(f) << "docs/parameters.md is missing";
   std::stringstream text;
   text << f.rdbuf();
-  for (const ParameterSpec& spec : parameter_specs()) {
+  const std::string begin = "<!-- generated: gymsim parameters --markdown -->\n";
+  const std::string end = "<!-- end generated -->";
+  const size_t a = text.str().find(begin), b = text.str().find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_EQ(text.str().substr(a + begin.size(), b - a - begin.size()), parameter_table_markdown())
+      << "run gymsim parameters --markdown and put its table into docs/parameters.md";
+  for (const ParameterSpec& spec : parameter_table().specs)
     EXPECT_NE(text.str().find("| `" + spec.name + "` |"), std::string::npos) << spec.name;
-  }
-  for (const ParameterSpec& spec : parameter_patterns()) {
-    EXPECT_NE(text.str().find("| `" + spec.name + "` |"), std::string::npos) << spec.name;
-  }
 }
 
 }  // namespace

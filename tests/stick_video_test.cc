@@ -13,7 +13,7 @@
 #include "plugins/render/recorder.h"
 #include "plugins/render/stick_canvas.h"
 #include "plugins/render/stick_figure.h"
-#include "plugins/scenario/controller_factory.h"
+#include "plugins/scenario/scenario_run.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/png_reader.h"
 #include "tests/support/test_support.h"

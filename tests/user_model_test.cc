@@ -14,7 +14,6 @@
 #include "plugins/analysis/linearize.h"
 #include "plugins/analysis/periodic_orbit.h"
 #include "plugins/mujoco/chain.h"
-#include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario.h"
 #include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/simulator.h"

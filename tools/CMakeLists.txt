@@ -5,6 +5,7 @@ add_library(gymsim_cli STATIC
   cmd_bench.cc
   cmd_genmodel.cc
   cmd_linearize.cc
+  cmd_parameters.cc
   cmd_lyapunov.cc
   cmd_plot.cc
   cmd_render.cc

@@ -31,8 +31,8 @@
 #include "plugins/render/overlay.h"
 #include "plugins/render/recorder.h"
 #include "plugins/render/stick_figure.h"
-#include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario.h"
+#include "plugins/scenario/scenario_run.h"
 
 namespace {
 
@@ -67,12 +67,11 @@ nlohmann::json naive(const Scenario& scenario, double duration, int fps, int wid
   VideoEncoder encoder(path, es);
   OffscreenRenderer renderer(scenario.model.get(), scenario.chain, rs);
   std::vector<unsigned char> rgb(renderer.frame_bytes());
-  const ControllerKind kind = scenario.controller();
   double draw = 0, read = 0, encode = 0;
   simulate_at(scenario, controller, duration, frame_times(0, duration, fps),
               [&](size_t, const MotionState& s) {
                 auto t = Clock::now();
-                renderer.draw(s.qpos, overlay_text(scenario.model.get(), kind, s));
+                renderer.draw(s.qpos, overlay_text(scenario.model.get(), controller, s));
                 draw += since(t);
                 t = Clock::now();
                 renderer.read(rgb.data());

@@ -17,9 +17,8 @@
 #include "plugins/analysis/periodic_orbit.h"
 #include "plugins/base/exit_status.h"
 #include "plugins/batch/sweep.h"
-#include "plugins/control/ddfc_auto_design.h"
-#include "plugins/scenario/controller_factory.h"
-#include "plugins/scenario/parameter_table.h"
+#include "plugins/control/ddfc/ddfc_auto_design.h"
+#include "plugins/control/ddfc/ddfc_module.h"
 #include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/parallel.h"
 #include "tools/commands.h"
@@ -168,7 +167,7 @@ void bench_auto_design(const std::string& models, nlohmann::json& j) {
   std::fprintf(stderr, "bench: ddfc auto design (GRM-I case I), now and sequential full-horizon\n");
   const Scenario sc =
       load_scenario(models + "/scenarios/ddfc-grm1-case1.xml", {"ddfc.design=auto"});
-  const DdfcSettings now = read_ddfc(sc.params, sc.initial_qvel()[0]);
+  const DdfcSettings now = read_ddfc_settings(sc.params, sc.initial_qvel()[0]);
   const DdfcTrial trial{sc.initial_qpos(), sc.initial_qvel()};
   DdfcSettings before = now;
   before.auto_horizon = sc.settings().duration;

@@ -16,7 +16,6 @@
 #include "plugins/render/insets.h"
 #include "plugins/render/recorder.h"
 #include "plugins/render/stick_diagram.h"
-#include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario_run.h"
 #include "tools/commands.h"
 
@@ -120,14 +119,14 @@ int render_command(const RenderArgs& args) {
   // a plot that does not apply to a controller, before the output
   plots_for(s.plots, scenario, controller);
   if (right) plots_for(s.plots, *right, *right_controller);
-  std::fprintf(stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d, %s%s%s%s\n",
-               scenario.path.c_str(), to_string(controller.kind), s.from, s.duration, s.fps,
-               s.render.width, s.render.height, s.style.c_str(),
-               s.video.empty() ? "" : (", video " + s.video).c_str(),
-               s.snapshot.empty() ? "" : (", snapshot " + s.snapshot).c_str(),
-               right ? (", beside " + right->path + " (" + run_label(*right) + ")").c_str() : "");
-  std::vector<RecordedRun> runs{{&scenario, &controller, right ? run_label(scenario) : ""}};
-  if (right) runs.push_back({&*right, &*right_controller, run_label(*right)});
+  std::fprintf(
+      stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d, %s%s%s%s\n",
+      scenario.path.c_str(), controller.name().c_str(), s.from, s.duration, s.fps, s.render.width,
+      s.render.height, s.style.c_str(), s.video.empty() ? "" : (", video " + s.video).c_str(),
+      s.snapshot.empty() ? "" : (", snapshot " + s.snapshot).c_str(),
+      right ? (", beside " + right->path + " (" + right_controller->title() + ")").c_str() : "");
+  std::vector<RecordedRun> runs{{&scenario, &controller, right ? controller.title() : ""}};
+  if (right) runs.push_back({&*right, &*right_controller, right_controller->title()});
   std::vector<RunResult> others;
   const RecordResult r = record_side_by_side(runs, s, progress_for("render"), {}, &others);
   progress_done();
@@ -165,9 +164,8 @@ Command add_render(CLI::App& app) {
   c->add_option("--overlay", args->overlay, "the numbers in the top-left corner: on or off")
       ->capture_default_str();
   c->add_option("--plots", o.plots,
-                "insets: a comma list of step_norm (|x(k) - x(k-1)| per crossing), torques (the "
-                "last 10 s), distance (composite control's to its target), or none; auto: those "
-                "that apply to the controller")
+                "insets: a comma list of " + plot_names() +
+                    ", or none; auto: those that apply to the controller")
       ->capture_default_str();
   c->add_option("--compare", args->compare,
                 "another scenario, drawn on the right of this one: same camera, same clock, "
@@ -206,7 +204,7 @@ Command add_stick(CLI::App& app) {
     probe_output(s.path);
     Controller controller = make_controller(scenario, notes_to_stderr());
     std::fprintf(stderr, "stick: %s, controller %s, %g s, %d instants, %dx%d, out %s\n",
-                 scenario.path.c_str(), to_string(controller.kind), s.duration, s.instants,
+                 scenario.path.c_str(), controller.name().c_str(), s.duration, s.instants,
                  s.render.width, s.render.height, s.path.c_str());
     const StickResult r = draw_stick(scenario, controller, s, progress_for("stick"));
     progress_done();

@@ -3,7 +3,6 @@
 #include <optional>
 
 #include "plugins/base/field_error.h"
-#include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/run_files.h"
 #include "tools/commands.h"
@@ -28,7 +27,7 @@ Command add_run(CLI::App& app) {
     Controller controller = make_controller(scenario, notes_to_stderr());
     RunFiles files(out, scenario.chain.n, scenario.chain.u_limited);
     std::fprintf(stderr, "run: %s, controller %s, %g s, out %s\n", scenario.path.c_str(),
-                 to_string(controller.kind), scenario.settings().duration, out.c_str());
+                 controller.name().c_str(), scenario.settings().duration, out.c_str());
     const RunResult result = run_scenario(scenario, controller, {&files}, progress_for("run"));
     progress_done();
     const nlohmann::json summary = summary_json(scenario, result);

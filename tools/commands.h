@@ -34,6 +34,7 @@ Command add_bench(CLI::App& app);
 Command add_render(CLI::App& app);  // render and stick: tools/cmd_render.cc
 Command add_stick(CLI::App& app);
 Command add_plot(CLI::App& app);
+Command add_parameters(CLI::App& app);
 
 // The scenario arguments of run, render and stick: the file, --set K=V..., --duration S.
 struct ScenarioArgs {
@@ -45,7 +46,7 @@ struct ScenarioArgs {
   Scenario load() const;  // with --duration as run.duration
 
   // the flags of the fields a scenario's errors name: overrides (--set); its parameters
-  // (`ddfc.orbit_qd1`, say) are named as they are
+  // (`run.duration`, say) are named as they are
   static std::map<std::string, std::string> flags();
 };
 

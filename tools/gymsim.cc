@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <exception>
 #include <map>
-#include <regex>
 #include <string>
 
 #include "plugins/base/exit_status.h"
+#include "plugins/base/field_error.h"
 #include "tools/commands.h"
 
 namespace {
@@ -17,24 +17,15 @@ using gymsim::tools::Command;
 
 // each `field` of a library message as the flag the subcommand has for it
 std::string with_flags(const std::string& message, const CLI::App& sub, const Command& command) {
-  static const std::regex quoted("`([A-Za-z0-9_.]+)`");
-  std::string out;
-  auto last = message.cbegin();
-  for (std::sregex_iterator it(message.begin(), message.end(), quoted), end; it != end; ++it) {
-    out.append(last, message.cbegin() + it->position());
-    const std::string field = (*it)[1];
-    std::string flag = "--" + field;
-    for (char& c : flag) c = c == '_' ? '-' : c;
-    const auto named = command.flags.find(field);
-    if (named != command.flags.end()) {
-      out += named->second;
-    } else {
-      out += sub.get_option_no_throw(flag) ? flag : field;
-    }
-    last = message.cbegin() + it->position() + it->length();
-  }
-  out.append(last, message.cend());
-  return out;
+  return gymsim::with_field_names(
+      message, [&](const std::string& field) -> std::optional<std::string> {
+        const auto named = command.flags.find(field);
+        if (named != command.flags.end()) return named->second;
+        std::string flag = "--" + field;
+        for (char& c : flag) c = c == '_' ? '-' : c;
+        if (field.find('.') == std::string::npos && sub.get_option_no_throw(flag)) return flag;
+        return std::nullopt;
+      });
 }
 
 // "unknown subcommand 'x' (one of: run, ...)" when the first argument is a word that names
@@ -65,8 +56,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "gymsim " GYMSIM_VERSION);
   std::map<CLI::App*, Command> commands;
-  for (Command (*adder)(CLI::App&) : {add_run, add_shoot, add_genmodel, add_linearize, add_lyapunov,
-                                      add_sweep, add_bench, add_render, add_stick, add_plot}) {
+  for (Command (*adder)(CLI::App&) :
+       {add_run, add_shoot, add_genmodel, add_linearize, add_lyapunov, add_sweep, add_bench,
+        add_render, add_stick, add_plot, add_parameters}) {
     const size_t before = app.get_subcommands({}).size();
     Command c = adder(app);
     commands[app.get_subcommands({}).at(before)] = std::move(c);

@@ -3,7 +3,7 @@
 
     plot_analysis.py basin SWEEP.csv -o FILE.png
         the basin of attraction of a sweep over two varied quantities (paper 2,
-        Fig. 8; DDFC's capture region around the orbit): each grid point coloured
+        Fig. 8; a law's capture region around the orbit): each grid point coloured
         by its time to converge, grey where it did not, black where singular.
         A sweep over one quantity gives a strip.
     plot_analysis.py lyapunov HISTORY.csv -o FILE.png

@@ -5,7 +5,7 @@
 // Section coordinates. On the section the section joint's angle is fixed
 // (q1 = level), so gymsim's section coordinates are the other 2n-1 components
 // z = (q2..qn, qd1..qdn) (for section.joint = 0). `full` keeps q1 as the paper
-// does; its row of A is then zero (eigenvalue 0; docs/ddfc.md).
+// does; its row of A is then zero (eigenvalue 0).
 //
 // Two independent routes for A:
 //  * finite differences: central differences of rollouts of P, one column per

@@ -1,4 +1,5 @@
-// Errors that name what is at fault in the library's own terms.
+// Errors that name what is at fault in the library's own terms: FieldError
+// (controllers/field_error.h) for a bad value of a named field, FileError for a file.
 //
 // A FileError is about a file that cannot be read or written; its error_code() is the errno
 // of why (ENOENT for a file that does not exist, EACCES, EISDIR, ...; 0 for another reason),
@@ -8,30 +9,17 @@
 // A message names a field of the library (a settings member, an argument) in backquotes:
 // `fps` must be in [1, 1000]; `vary` x: NAME=LO:HI needs `samples` M. The library never names a
 // command-line flag: the command line replaces each quoted field by its flag when it prints the
-// message (tools/gymsim.cc). A FieldError is such an error about one field: what() is the
-// quoted field, a space and the message.
+// message (tools/gymsim.cc).
 #pragma once
 
+#include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "controllers/field_error.h"
+
 namespace gymsim {
-
-class FieldError : public std::invalid_argument {
- public:
-  FieldError(std::string field, std::string message)
-      : std::invalid_argument("`" + field + "` " + message),
-        field_(std::move(field)),
-        message_(std::move(message)) {}
-
-  const std::string& field() const { return field_; }
-  const std::string& message() const { return message_; }  // what() without the field
-  // the same error about `field` (a caller's name for it: a parameter that filled it, say)
-  FieldError renamed(std::string field) const { return FieldError(std::move(field), message_); }
-
- private:
-  std::string field_, message_;
-};
 
 class FileError : public std::runtime_error {
  public:
@@ -42,5 +30,14 @@ class FileError : public std::runtime_error {
  private:
   int error_code_;
 };
+
+// `message` with each field it quotes (`fps`) named for a reader: as name(field) says, or when
+// that has no name for it, a scenario parameter (a dotted name: `run.duration`) as "parameter
+// run.duration" (the first one; later ones as "run.duration") and any other field as it is, without
+// the quotes. The command line names flags
+// this way, the Python module keyword arguments.
+std::string with_field_names(
+    const std::string& message,
+    const std::function<std::optional<std::string>(const std::string& field)>& name);
 
 }  // namespace gymsim

@@ -10,7 +10,6 @@
 
 #include "plugins/base/field_error.h"
 #include "plugins/base/text.h"
-#include "plugins/scenario/controller_factory.h"
 #include "plugins/scenario/scenario.h"
 #include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/parallel.h"

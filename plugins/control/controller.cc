@@ -2,31 +2,32 @@
 
 namespace gymsim {
 
-const char* to_string(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::none:
-      return "none";
-    case ControllerKind::ddfc:
-      return "ddfc";
-    case ControllerKind::composite:
-      return "composite";
-  }
-  return "?";
+Controller::Controller(std::string name, std::string title, Law law,
+                       std::unique_ptr<RunObserver> summary, std::vector<ControllerSignal> signals)
+    : name_(std::move(name)),
+      title_(std::move(title)),
+      law_(std::move(law)),
+      summary_(std::move(summary)),
+      signals_(std::move(signals)) {}
+
+ControlLaw Controller::law() const {
+  if (!law_) return std::monostate{};
+  return std::visit([](const auto& law) -> ControlLaw { return law.get(); }, *law_);
 }
 
-ControlLaw Controller::law() {
-  if (section_law) return section_law.get();
-  if (step_law) return step_law.get();
-  return std::monostate{};
+bool Controller::acts_at_sections() const {
+  return law_ && std::holds_alternative<std::unique_ptr<SectionLaw>>(*law_);
 }
 
 RunResult run_controller(const RunSpec& spec, Controller& controller, const Observers& others,
                          const Progress& progress) {
   Observers observers;
   observers.reserve(others.size() + 1);
-  if (controller.report) observers.push_back(controller.report.get());
+  if (controller.summary()) observers.push_back(controller.summary());
   for (RunObserver* o : others) observers.push_back(o);
-  return run_closed_loop(spec, controller.law(), observers, progress);
+  RunResult result = run_closed_loop(spec, controller.law(), observers, progress);
+  result.controller_name = controller.name();
+  return result;
 }
 
 }  // namespace gymsim

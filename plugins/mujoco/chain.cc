@@ -1,5 +1,7 @@
 #include "plugins/mujoco/chain.h"
 
+#include "plugins/base/field_error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -152,12 +154,13 @@ std::string geom_name(const mjModel* m, int g) {
 void check_input_limit(const ChainInfo& chain, double u_max, const std::string& field) {
   for (Eigen::Index j = 0; u_max > 0 && j < chain.u_lower.size(); ++j) {
     if (u_max <= chain.u_upper[j] && -u_max >= chain.u_lower[j]) continue;
-    throw std::invalid_argument(
-        "`" + field + "` = " + std::to_string(u_max) + " N m is beyond the torque range of joint " +
-        std::to_string(j + 2) + " ([" + std::to_string(chain.u_lower[j]) + ", " +
-        std::to_string(chain.u_upper[j]) +
-        "] N m, from the model's gear, ctrlrange and forcerange), so it would never act; lower it "
-        "or leave it 0 (the model's own limits then apply)");
+    throw FieldError(field, "= " + std::to_string(u_max) +
+                                " N m is beyond the torque range of joint " +
+                                std::to_string(j + 2) + " ([" + std::to_string(chain.u_lower[j]) +
+                                ", " + std::to_string(chain.u_upper[j]) +
+                                "] N m, from the model's gear, ctrlrange and forcerange), so it "
+                                "would never act; lower it "
+                                "or leave it 0 (the model's own limits then apply)");
   }
 }
 

@@ -40,7 +40,7 @@ Eigen::Vector3d toes_in_last_body(const mjModel* m);
 Eigen::Vector3d toes_position(const mjModel* m, const mjData* d, const Eigen::Vector3d& toes);
 
 // A law's own torque limit `u_max` (0: none) must lie inside every actuator's range, or it
-// would never act; throws std::invalid_argument naming `field` otherwise.
+// would never act; throws FieldError (`field`) otherwise.
 void check_input_limit(const ChainInfo& chain, double u_max, const std::string& field);
 
 // What can make the motion non-smooth, one line each ("contacts can act between geoms 'tip'

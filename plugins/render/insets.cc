@@ -1,6 +1,7 @@
 #include "plugins/render/insets.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,12 +10,12 @@
 
 #include "plugins/base/field_error.h"
 #include "plugins/base/text.h"
+#include "plugins/control/registry.h"
 
 namespace gymsim {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr Plot kPlots[] = {Plot::step_norm, Plot::torques, Plot::distance};
 constexpr size_t kMaxCrossings = mjMAXLINEPNT;  // the step_norm line's points
 constexpr float kLine[][3] = {{0.35f, 0.75f, 1}, {0.5f, 0.95f, 0.45f}, {1, 0.8f, 0.3f},
                               {1, 0.5f, 0.8f},   {0.8f, 0.8f, 0.8f},   {0.6f, 0.6f, 1}};
@@ -140,79 +141,105 @@ std::pair<int, int> corner_box(int width, int height, double r, int gap) {
 
 }  // namespace
 
-const char* to_string(Plot plot) {
-  switch (plot) {
-    case Plot::step_norm:
-      return "step_norm";
-    case Plot::torques:
-      return "torques";
-    case Plot::distance:
-      return "distance";
-  }
-  return "?";
-}
-
-std::optional<std::vector<Plot>> parse_plots(const std::string& list) {
+std::vector<Plot> plots_for(const std::string& list, const Scenario& scenario,
+                            const Controller& controller) {
+  const std::vector<ControllerSignal>& signals = controller.signals();
   const std::string all = trim(list);
-  if (all == "auto") return std::nullopt;
   std::vector<Plot> plots;
+  if (all == "auto") {
+    if (!controller.has_law() || controller.acts_at_sections())
+      plots.push_back({Plot::Kind::step_norm});
+    if (controller.has_law() && scenario.chain.n > 1) plots.push_back({Plot::Kind::torques});
+    for (size_t i = 0; i < signals.size(); ++i) plots.push_back({Plot::Kind::signal, i});
+    return plots;
+  }
   if (all == "none") return plots;
   for (const std::string& item : split(all, ',')) {
     const std::string name = trim(item);
-    const auto* found = std::find_if(std::begin(kPlots), std::end(kPlots),
-                                     [&](Plot p) { return name == to_string(p); });
-    if (found == std::end(kPlots)) {
-      throw FieldError("plots", "'" + name +
-                                    "': expected a comma list of step_norm, torques, distance, "
-                                    "or none or auto");
+    Plot p;
+    if (name == "step_norm") {
+      p = {Plot::Kind::step_norm};
+    } else if (name == "torques") {
+      if (scenario.chain.n < 2)
+        throw FieldError("plots", "'torques': the chain has no actuated joint");
+      p = {Plot::Kind::torques};
+    } else {
+      const auto known =
+          std::find_if(signals.begin(), signals.end(),
+                       [&](const ControllerSignal& s) { return s.spec.name == name; });
+      if (known == signals.end()) {
+        std::string shown;
+        for (const ControllerSignal& s : signals) shown += ", " + s.spec.name;
+        throw FieldError("plots",
+                         fmt::format("'{}' is not a plot of this run: expected a comma list "
+                                     "of step_norm, torques{} (the signals {} shows), or "
+                                     "none or auto",
+                                     name, shown, controller.title()));
+      }
+      p = {Plot::Kind::signal, static_cast<size_t>(known - signals.begin())};
     }
-    if (std::find(plots.begin(), plots.end(), *found) != plots.end())
+    if (std::find(plots.begin(), plots.end(), p) != plots.end())
       throw FieldError("plots", "'" + name + "' is listed twice");
-    plots.push_back(*found);
+    plots.push_back(p);
   }
   return plots;
 }
 
-std::vector<Plot> plots_for(const std::string& list, const Scenario& scenario,
-                            const Controller& controller) {
-  const bool law = controller.section_law || controller.step_law;
-  const bool composite = dynamic_cast<const CompositeStepLaw*>(controller.step_law.get());
-  const std::optional<std::vector<Plot>> given = parse_plots(list);
-  if (!given) {
-    std::vector<Plot> plots;
-    if (!controller.step_law) plots.push_back(Plot::step_norm);
-    if (law && scenario.chain.n > 1) plots.push_back(Plot::torques);
-    if (composite) plots.push_back(Plot::distance);
-    return plots;
+std::string plot_names() {
+  std::string names = "step_norm (per crossing), torques (the last seconds)";
+  for (const ControllerModule* m : controller_modules()) {
+    for (const SignalSpec& s : m->signals) names += fmt::format(", {} ({})", s.name, s.doc);
   }
-  for (const Plot p : *given) {
-    if (p == Plot::torques && scenario.chain.n < 2)
-      throw FieldError("plots", "'torques': the chain has no actuated joint");
-    if (p == Plot::distance && !composite) {
-      throw FieldError("plots", std::string("'distance' needs composite control (the run's is ") +
-                                    to_string(controller.kind) + ")");
-    }
-  }
-  return *given;
+  return names;
 }
 
-InsetData::InsetData(int nu, const CompositeStepLaw* composite) : nu_(nu), composite_(composite) {}
+void check_plots(const std::string& list) {
+  const std::string all = trim(list);
+  if (all == "auto" || all == "none") return;
+  std::vector<std::string> known = {"step_norm", "torques"}, seen;
+  for (const ControllerModule* m : controller_modules()) {
+    for (const SignalSpec& s : m->signals) known.push_back(s.name);
+  }
+  for (const std::string& item : split(all, ',')) {
+    const std::string name = trim(item);
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      throw FieldError("plots", fmt::format("'{}': expected a comma list of {}, or none or auto",
+                                            name, fmt::join(known, ", ")));
+    }
+    if (std::find(seen.begin(), seen.end(), name) != seen.end())
+      throw FieldError("plots", "'" + name + "' is listed twice");
+    seen.push_back(name);
+  }
+}
+
+InsetData::InsetData(int nu, const Controller& controller)
+    : nu_(nu),
+      controller_(controller),
+      signal_t_(controller.signals().size()),
+      signal_(controller.signals().size()) {}
 
 void InsetData::step(const MotionStep& step) {
   step_t_.push_back(step.t0);
   for (int j = 0; j < nu_; ++j) step_u_.push_back(j < step.u.size() ? step.u[j] : 0.0);
 }
 
+void InsetData::keep_signals(double t) {
+  const std::vector<ControllerSignal>& signals = controller_.signals();
+  for (size_t i = 0; i < signals.size(); ++i) {
+    const double v = signals[i].value();
+    if (!std::isfinite(v)) continue;
+    signal_t_[i].push_back(t);
+    signal_[i].push_back(v);
+  }
+}
+
 void InsetData::section(const SectionRecord& record) {
   norm_k_.push_back(static_cast<double>(record.k));
   norm_.push_back(record.step_norm);
+  if (controller_.acts_at_sections()) keep_signals(record.t);
 }
 
-void InsetData::law_output(const StepState& state, const StepCommand&) {
-  if (!composite_ || !std::isfinite(composite_->last().error)) return;
-  dist_t_.push_back(state.t);
-  dist_.push_back(composite_->last().error);
-}
+void InsetData::law_output(const StepState& state, const StepCommand&) { keep_signals(state.t); }
 
 std::vector<InsetData::Point> InsetData::step_norm(long sections, size_t max_points) const {
   const size_t n = std::min(norm_.size(), static_cast<size_t>(std::max(0L, sections)));
@@ -229,9 +256,10 @@ std::vector<InsetData::Point> InsetData::torques(int j, double t, double window,
   return envelope(step_t_, u, t - window, t, bins);
 }
 
-std::vector<InsetData::Point> InsetData::distance(double t, int bins) const {
+std::vector<InsetData::Point> InsetData::signal(size_t i, double t, int bins) const {
+  const std::vector<double>& v = signal_[i];
   return envelope(
-      dist_t_, [&](size_t i) { return dist_[i]; }, 0.0, t, bins);
+      signal_t_[i], [&](size_t k) { return v[k]; }, 0.0, t, bins);
 }
 
 InsetLayout inset_layout(int width, int height, double margin) {
@@ -248,8 +276,9 @@ InsetLayout inset_layout(int width, int height, double margin) {
 
 Insets::Insets(const Scenario& scenario, const Controller& controller, const std::string& plots,
                const RenderSettings& render, double torque_window)
-    : plots_(plots_for(plots, scenario, controller)),
-      data_(scenario.chain.n - 1, dynamic_cast<const CompositeStepLaw*>(controller.step_law.get())),
+    : controller_(controller),
+      plots_(plots_for(plots, scenario, controller)),
+      data_(scenario.chain.n - 1, controller),
       layout_(inset_layout(render.width, render.height, render.margin)),
       window_(torque_window),
       bins_(std::clamp(layout_.plots[0].width / 2, 8, mjMAXLINEPNT / 2)),
@@ -260,17 +289,23 @@ Insets::Insets(const Scenario& scenario, const Controller& controller, const std
     figures_.push_back(std::make_unique<mjvFigure>());
     mjvFigure& f = *figures_.back();
     // a small inset has no room for an x label: the title says what x is
-    const char* const titles[][3] = {
-        {"step norm |x(k) - x(k-1)|", "torque [N m]", "distance to target"},
-        {"step norm", "torque [N m]", "distance"}};
+    const char* const titles[][2] = {{"step norm |x(k) - x(k-1)|", "torque [N m]"},
+                                     {"step norm", "torque [N m]"}};
     const char* const xlabels[] = {"crossing k", "t - now [s]", "t [s]"};
-    const int i = static_cast<int>(p);
-    style(f, titles[compact_][i], compact_ ? "" : xlabels[i], render.height);
+    const int i = static_cast<int>(p.kind);
+    std::string title;
+    if (p.kind == Plot::Kind::signal) {
+      const SignalSpec& spec = controller.signals()[p.signal].spec;
+      title = compact_ ? spec.short_title : spec.title;
+    } else {
+      title = titles[compact_][i];
+    }
+    style(f, title.c_str(), compact_ ? "" : xlabels[i], render.height);
   }
 }
 
 void Insets::fill(Plot plot, const MotionState& state, mjvFigure& f) const {
-  if (plot == Plot::step_norm) {
+  if (plot.kind == Plot::Kind::step_norm) {
     const std::vector<InsetData::Point> points =
         log_y(data_.step_norm(state.sections, kMaxCrossings));
     set_line(f, 0, points);
@@ -278,7 +313,7 @@ void Insets::fill(Plot plot, const MotionState& state, mjvFigure& f) const {
     const double k = points.empty() ? 1 : points.back().x;
     set_axis(f, 0, nice_axis(0, std::max(k, 1.0), ticks_, 1), "%.0f");
     set_axis(f, 1, decades(points, ticks_ + 1), "1e%.0f");
-  } else if (plot == Plot::torques) {
+  } else if (plot.kind == Plot::Kind::torques) {
     double most = 0;
     for (int j = 0; j < static_cast<int>(joint_names_.size()) && j < mjMAXLINE; ++j) {
       const std::vector<InsetData::Point> points = data_.torques(j, state.t, window_, bins_);
@@ -293,12 +328,22 @@ void Insets::fill(Plot plot, const MotionState& state, mjvFigure& f) const {
     const Axis y = nice_axis(-std::max(most, 1e-3), std::max(most, 1e-3), ticks_, 1e-3);
     set_axis(f, 1, y, tick_format(y.step));
   } else {
-    const std::vector<InsetData::Point> points = log_y(data_.distance(state.t, bins_));
+    const bool log = controller_.signals()[plot.signal].spec.log_axis;
+    std::vector<InsetData::Point> points = data_.signal(plot.signal, state.t, bins_);
+    if (log) points = log_y(points);
     set_line(f, 0, points);
     std::copy(kLine[2], kLine[2] + 3, f.linergb[0]);
     const Axis x = nice_axis(0, std::max(state.t, 1.0), ticks_, 1);
     set_axis(f, 0, x, tick_format(x.step));
-    set_axis(f, 1, decades(points, ticks_ + 1), "1e%.0f");
+    if (log) {
+      set_axis(f, 1, decades(points, ticks_ + 1), "1e%.0f");
+    } else {
+      double lo = kInf, hi = -kInf;
+      for (const InsetData::Point& q : points) lo = std::min(lo, q.y), hi = std::max(hi, q.y);
+      if (points.empty()) lo = 0, hi = 1;
+      const Axis y = nice_axis(lo, hi, ticks_, 1e-3);
+      set_axis(f, 1, y, tick_format(y.step));
+    }
   }
 }
 

@@ -3,12 +3,13 @@
 //
 //   step_norm  |x(k) - x(k-1)| per section crossing, on a log axis (log10 plotted)
 //   torques    the joint torques over the last seconds, one line per actuated joint
-//   distance   composite control's distance to its target, max(|q - q*|inf, |qd|inf), on a log
-//              axis: the law's own number, sampled at the start of every step
+//   a signal   a number the controller shows (control/controller.h: a distance to its target,
+//              say) over the run, after each of the law's outputs
 //
 // The data are the run's own: InsetData watches the loop (a RunObserver) and keeps each section
 // record's step_norm (the values sections.csv gets), the torque applied over every step and the
-// composite law's distance at every step. A frame shows what happened up to its time.
+// controller's signals after each of its law's outputs (every step for a step law, every
+// crossing for a section law). A frame shows what happened up to its time.
 // The insets sit in the picture's corners, outside the circle the chain sweeps (the camera
 // frames it in the centre); the text block takes the top-left corner.
 #pragma once
@@ -21,7 +22,6 @@
 #include <string>
 #include <vector>
 
-#include "plugins/control/composite_runtime.h"
 #include "plugins/control/controller.h"
 #include "plugins/render/motion_sampler.h"
 #include "plugins/render/offscreen_renderer.h"
@@ -30,20 +30,27 @@
 
 namespace gymsim {
 
-enum class Plot { step_norm, torques, distance };
-const char* to_string(Plot plot);
+// One inset: step_norm, torques, or the controller's signal number `signal`.
+struct Plot {
+  enum class Kind { step_norm, torques, signal };
+  Kind kind = Kind::step_norm;
+  size_t signal = 0;  // index in Controller::signals() (Kind::signal)
+  bool operator==(const Plot& o) const { return kind == o.kind && signal == o.signal; }
+};
 
-// "step_norm,torques", "none" (no plot) or "auto" (nullopt: those that apply to the controller).
-// Throws FieldError (`plots`) for an unknown or repeated name.
-std::optional<std::vector<Plot>> parse_plots(const std::string& list);
-
-// The plots of `list` (parse_plots) for a run of `controller` on `scenario`: "auto" gives
-// step_norm for a run without a step law (DDFC, free motion: they cross the section once per
-// revolution), torques for a run with a law, distance for composite control. Throws FieldError
-// (`plots`) for a plot that does not apply (distance without composite control, torques on a chain
-// of one link).
+// The plots of `list` for a run of `controller` on `scenario`: "step_norm,torques,distance" (a
+// signal by its name), "none" (no plot) or "auto": step_norm for a run whose law acts at
+// crossings or has none (they cross the section once per revolution), torques for a run with
+// a law, and every signal of the controller. Throws FieldError (`plots`) for an unknown or
+// repeated name, or a plot that does not apply (a signal the controller does not show, torques
+// on a chain of one link).
 std::vector<Plot> plots_for(const std::string& list, const Scenario& scenario,
                             const Controller& controller);
+// what `list` may name, for help texts: step_norm, torques and every module's signals
+std::string plot_names();
+// Throws FieldError (`plots`) for a name in `list` that is no plot of any controller, or a
+// repeated one (whether a plot applies to the run is plots_for's to say).
+void check_plots(const std::string& list);
 
 // What the insets plot, kept from the run.
 class InsetData final : public RunObserver {
@@ -51,9 +58,8 @@ class InsetData final : public RunObserver {
   struct Point {
     double x = 0, y = 0;
   };
-  // nu actuated joints (q2..qn); `composite`: the law whose distance to keep (null: none), which
-  // must outlive this
-  explicit InsetData(int nu, const CompositeStepLaw* composite = nullptr);
+  // nu actuated joints (q2..qn); the controller's signals are kept (it must outlive this)
+  InsetData(int nu, const Controller& controller);
 
   void step(const MotionStep& step) override;
   void section(const SectionRecord& record) override;
@@ -66,17 +72,21 @@ class InsetData final : public RunObserver {
   // the largest torque held in it (the largest first), both at the bin's middle (a pulse
   // shorter than a bin stays)
   std::vector<Point> torques(int j, double t, double window, int bins) const;
-  // (time, distance) over [0, t], per bin its smallest and largest value, as torques()
-  std::vector<Point> distance(double t, int bins) const;
+  // (time, signal i of the controller) over [0, t], per bin its smallest and largest value, as
+  // torques()
+  std::vector<Point> signal(size_t i, double t, int bins) const;
 
   long crossings() const { return static_cast<long>(norm_k_.size()); }
 
  private:
+  void keep_signals(double t);
+
   int nu_;
-  const CompositeStepLaw* composite_;
+  const Controller& controller_;
   std::vector<double> norm_k_, norm_;    // per crossing: k, step_norm (NaN for the first)
   std::vector<double> step_t_, step_u_;  // per step: its start, its torques (nu each)
-  std::vector<double> dist_t_, dist_;    // per law sample: time, distance
+  // per signal, per law output with a finite value: its time and value
+  std::vector<std::vector<double>> signal_t_, signal_;
 };
 
 // The corners of a picture, in pixels from its bottom left (OpenGL's): the text block's and the
@@ -106,6 +116,7 @@ class Insets {
  private:
   void fill(Plot plot, const MotionState& state, mjvFigure& figure) const;
 
+  const Controller& controller_;
   std::vector<Plot> plots_;
   InsetData data_;
   InsetLayout layout_;

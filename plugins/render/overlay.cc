@@ -4,7 +4,7 @@
 
 namespace gymsim {
 
-Overlay overlay_text(const mjModel* m, ControllerKind controller, const MotionState& s,
+Overlay overlay_text(const mjModel* m, const Controller& controller, const MotionState& s,
                      bool torques) {
   Overlay o;
   auto line = [&](const std::string& name, const std::string& value) {
@@ -17,13 +17,13 @@ Overlay overlay_text(const mjModel* m, ControllerKind controller, const MotionSt
   };
   line("t", fmt::format("{:.2f} s", s.t));
   line("rev", fmt::format("{}", s.revolutions));
-  if (controller == ControllerKind::none) {
+  if (!controller.has_law()) {
     line("control", "none");
   } else {
-    line(to_string(controller), s.active ? "active" : "idle");
+    line(controller.name(), s.active ? "active" : "idle");
   }
-  if (!torques || !m->nu || controller == ControllerKind::none) return o;
-  if (controller == ControllerKind::ddfc) {  // a pulse lasts a few ms: the last one, and when
+  if (!torques || !m->nu || !controller.has_law()) return o;
+  if (controller.acts_at_sections()) {  // a pulse lasts a few ms: the last one, and when
     if (!s.last_pulse.size()) return o;
     std::string pulse;
     for (Eigen::Index i = 0; i < s.last_pulse.size(); ++i)

@@ -1,6 +1,6 @@
 // The overlay text of a video frame, a few short lines for a corner of the picture: time,
 // revolutions, the controller's state and (`torques`: unless an inset plots them) the torques, or
-// DDFC's last pulse.
+// for a law that acts at crossings its last pulse.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -13,7 +13,7 @@
 
 namespace gymsim {
 
-Overlay overlay_text(const mjModel* m, ControllerKind controller, const MotionState& s,
+Overlay overlay_text(const mjModel* m, const Controller& controller, const MotionState& s,
                      bool torques = true);
 
 }  // namespace gymsim

@@ -247,7 +247,7 @@ void RecordSettings::validate() const {
     throw FieldError("stick_instants", "must be in [0, 64]");
   if (!(stick_every > 0 && stick_every <= 10))
     throw FieldError("stick_every", "must be in (0, 10] s");
-  parse_plots(plots);  // the names; whether they apply to the controller: in record()
+  check_plots(plots);  // the names; whether they apply to the controller: in record()
   if (!(plot_window > 0) || !std::isfinite(plot_window))
     throw FieldError("plot_window", "must be a positive time [s]");
   if (!video.empty()) {
@@ -285,11 +285,12 @@ namespace {
 
 // a pane's overlay at `state`: the numbers (the torques among them unless an inset plots
 // them), the insets, and its label as the title when there are several panes
-Overlay pane_overlay(const Scenario& scenario, Insets& insets, const MotionState& state,
-                     const std::string& label) {
+Overlay pane_overlay(const Scenario& scenario, const Controller& controller, Insets& insets,
+                     const MotionState& state, const std::string& label) {
   const std::vector<Plot>& plots = insets.plots();
-  const bool torques = std::find(plots.begin(), plots.end(), Plot::torques) == plots.end();
-  Overlay overlay = overlay_text(scenario.model.get(), scenario.controller(), state, torques);
+  const bool torques =
+      std::find(plots.begin(), plots.end(), Plot{Plot::Kind::torques}) == plots.end();
+  Overlay overlay = overlay_text(scenario.model.get(), controller, state, torques);
   insets.add_to(state, overlay);
   overlay.title = label;
   return overlay;
@@ -321,18 +322,6 @@ nlohmann::json record_summary_json(const Scenario& scenario, const RecordResult&
     j["snapshot_time"] = std::isnan(s.snapshot_time) ? s.from : s.snapshot_time;
   }
   return j;
-}
-
-std::string run_label(const Scenario& scenario) {
-  switch (scenario.controller()) {
-    case ControllerKind::none:
-      return "free motion";
-    case ControllerKind::ddfc:
-      return "DDFC";
-    case ControllerKind::composite:
-      return "composite control";
-  }
-  return to_string(scenario.controller());
 }
 
 RecordResult record(const Scenario& scenario, Controller& controller, const RecordSettings& s,
@@ -378,7 +367,8 @@ RecordResult record_side_by_side(const std::vector<RecordedRun>& runs, const Rec
   const auto frame = [&](size_t i, const MotionState& state) {
     for (int j = 0; j < count; ++j) {
       states[j] = j ? &kept[j][i] : &state;
-      overlays[j] = pane_overlay(*runs[j].scenario, *insets[j], *states[j], runs[j].label);
+      overlays[j] = pane_overlay(*runs[j].scenario, *runs[j].controller, *insets[j], *states[j],
+                                 runs[j].label);
     }
     out.draw(plan.kinds[i], states, overlays);
   };

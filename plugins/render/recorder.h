@@ -79,12 +79,8 @@ RecordResult record(const Scenario& scenario, Controller& controller,
 nlohmann::json record_summary_json(const Scenario& scenario, const RecordResult& result,
                                    const RecordSettings& settings);
 
-// A run's title in a picture of several: what moves it ("free motion", "DDFC", "composite
-// control").
-std::string run_label(const Scenario& scenario);
-
 // A run in a picture of several: its scenario, its controller (used for this run only) and the
-// title over its pane.
+// title over its pane (the controller's title).
 struct RecordedRun {
   const Scenario* scenario;
   Controller* controller;

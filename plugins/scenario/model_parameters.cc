@@ -1,5 +1,7 @@
 #include "plugins/scenario/model_parameters.h"
 
+#include "plugins/base/field_error.h"
+
 #include <fmt/format.h>
 
 #include <map>
@@ -29,27 +31,27 @@ Eigen::Vector3d vector3(const std::vector<double>& v) { return {v[0], v[1], v[2]
 // what MuJoCo 2.2's compiler requires of a moving body's mass and principal moments
 void check(const std::string& body, const BodyInertia& v) {
   if (!(v.mass >= mjMINVAL)) {
-    throw std::invalid_argument(fmt::format(
-        "parameter {} = {:g} must be positive (MuJoCo needs a moving body's mass to be at least "
-        "mjMINVAL = {:g} kg)",
-        name_of(body, "mass"), v.mass, mjMINVAL));
+    throw FieldError(name_of(body, "mass"),
+                     fmt::format("= {:g} must be positive (MuJoCo needs a moving body's mass to be "
+                                 "at least mjMINVAL = {:g} kg)",
+                                 v.mass, mjMINVAL));
   }
   const std::string inertia = name_of(body, "inertia");
   for (int k = 0; k < 3; ++k) {
     if (v.inertia[k] >= mjMINVAL) continue;
-    throw std::invalid_argument(fmt::format(
-        "parameter {}.{} = {:g} must be positive (MuJoCo needs a moving body's principal moments "
-        "to be at least mjMINVAL = {:g} kg m^2)",
-        inertia, k, v.inertia[k], mjMINVAL));
+    throw FieldError(fmt::format("{}.{}", inertia, k),
+                     fmt::format("= {:g} must be positive (MuJoCo needs a moving body's principal "
+                                 "moments to be at least mjMINVAL = {:g} kg m^2)",
+                                 v.inertia[k], mjMINVAL));
   }
   for (int k = 0; k < 3; ++k) {
     const int i = (k + 1) % 3, j = (k + 2) % 3;
     if (v.inertia[i] + v.inertia[j] >= v.inertia[k]) continue;
-    throw std::invalid_argument(fmt::format(
-        "parameter {} = ({:g}, {:g}, {:g}) breaks the triangle inequality of principal moments: "
-        "I{} + I{} = {:g} < I{} = {:g}",
-        inertia, v.inertia[0], v.inertia[1], v.inertia[2], std::min(i, j) + 1, std::max(i, j) + 1,
-        v.inertia[i] + v.inertia[j], k + 1, v.inertia[k]));
+    throw FieldError(
+        inertia, fmt::format("= ({:g}, {:g}, {:g}) breaks the triangle inequality of principal "
+                             "moments: I{} + I{} = {:g} < I{} = {:g}",
+                             v.inertia[0], v.inertia[1], v.inertia[2], std::min(i, j) + 1,
+                             std::max(i, j) + 1, v.inertia[i] + v.inertia[j], k + 1, v.inertia[k]));
   }
 }
 

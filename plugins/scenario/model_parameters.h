@@ -7,8 +7,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "plugins/base/parameters.h"
 #include "plugins/mujoco/mujoco_handles.h"
-#include "plugins/scenario/parameters.h"
 
 namespace gymsim {
 

@@ -5,11 +5,10 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include "plugins/analysis/linearize.h"
 
 #include "plugins/base/field_error.h"
+#include "plugins/control/registry.h"
 #include "plugins/scenario/model_parameters.h"
-#include "plugins/scenario/parameter_table.h"
 
 namespace gymsim {
 namespace {
@@ -25,8 +24,6 @@ void read_keyframe(const mjModel* m, Parameters& p) {
     qpos.assign(m->key_qpos + key * m->nq, m->key_qpos + (key + 1) * m->nq);
     qvel.assign(m->key_qvel + key * m->nv, m->key_qvel + (key + 1) * m->nv);
   }
-  p.set_length("initial.qpos", m->nq);
-  p.set_length("initial.qvel", m->nv);
   p.set_vector("initial.qpos", qpos);
   p.set_vector("initial.qvel", qvel);
 }
@@ -42,8 +39,9 @@ void read_custom(const mjModel* m, Parameters& p, const std::string& path) {
       const std::string name = model_name(m, m->name_textadr, i);
       p.set(name, std::string(m->text_data + m->text_adr[i]));
     }
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(path + ": " + e.what());
+  } catch (const FieldError& e) {
+    const bool colon = e.message().rfind(':', 0) == 0;
+    throw FieldError(e.field(), "(in " + path + ")" + (colon ? "" : " ") + e.message());
   }
 }
 
@@ -79,13 +77,9 @@ Eigen::VectorXd Scenario::initial_qvel() const {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-ControllerKind Scenario::controller() const { return read_controller_kind(params); }
+const std::string& Scenario::controller() const { return params.text("controller"); }
 
-Section Scenario::section() const {
-  const Section s = read_section(params, chain.top_angle);
-  s.validate(chain.n);
-  return s;
-}
+Section Scenario::section() const { return read_section(params, chain.top_angle, chain.n); }
 
 ClosedLoopSettings Scenario::settings() const { return read_closed_loop(params); }
 
@@ -101,8 +95,8 @@ Scenario load_robot(const std::string& path) {
   s.chain = chain_of(s.model.get(), path);
   s.loaded = std::shared_ptr<const mjModel>(copy_model(s.model.get()).release(), ModelDeleter{});
   register_model_parameters(s.model.get(), s.params);
+  s.params.set_sizes(s.model->nq, s.model->nv, s.chain.n - 1);
   read_keyframe(s.model.get(), s.params);
-  s.params.set_length("ddfc.orbit_guess", s.chain.n - 1);
   return s;
 }
 
@@ -122,13 +116,9 @@ void apply_overrides(Scenario& s, const std::vector<std::string>& overrides) {
   }
   apply_model_parameters(s);  // first: the section's default comes from the chain
   s.section();                // validates the section parameters against the model
-  // a pulse length given is checked against the model's timestep now, not at the design
-  if (s.params.is_set("ddfc.tau")) {
-    try {
-      check_pulse_length(s.params.number("ddfc.tau"), s.model->opt.timestep);
-    } catch (const FieldError& e) {
-      throw e.renamed("ddfc.tau");
-    }
+  // the controllers' checks that need the model (a pulse length against its timestep)
+  for (const ControllerModule* c : controller_modules()) {
+    if (c->check) c->check(s.params, s.model.get());
   }
 }
 

@@ -1,6 +1,6 @@
 // A scenario: an MJCF file that <include>s a robot, adds the keyframe named `initial` (the
 // initial state) and <custom> parameters (<numeric>/<text> entries named as in
-// scenario/parameter_table.cc). An override "name=value" replaces any of them.
+// scenario/parameter_table.h). An override "name=value" replaces any of them.
 //
 // The model.<body>.* parameters (scenario/model_parameters.h) change the model itself: `model`
 // is the model as loaded with them set (a fresh copy whenever they change), and `chain` is
@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "plugins/control/controller.h"
+#include "plugins/base/parameters.h"
 #include "plugins/mujoco/chain.h"
 #include "plugins/mujoco/mujoco_handles.h"
-#include "plugins/scenario/parameters.h"
+#include "plugins/scenario/parameter_table.h"
 #include "plugins/sim/closed_loop.h"
 #include "plugins/sim/simulator.h"
 
@@ -27,16 +27,16 @@ struct Scenario {
   std::string name;  // the file's stem
   ModelPtr model;    // the model run: as loaded, with the model.* values of `params`
   ChainInfo chain;
-  Parameters params;                      // custom entries, then overrides; checked
+  Parameters params{parameter_table()};   // custom entries, then overrides; checked
   std::shared_ptr<const mjModel> loaded;  // the model as its file has it
   std::map<std::string, std::vector<double>> model_values;  // the model.* values `model` has
 
   Eigen::VectorXd initial_qpos() const;
   Eigen::VectorXd initial_qvel() const;
-  ControllerKind controller() const;    // `controller`
-  Section section() const;              // section.*, checked against the model
-  ClosedLoopSettings settings() const;  // run.*
-  RunSpec run_spec() const;             // the model, section, initial state and run.*
+  const std::string& controller() const;  // `controller`: none or a controller's name
+  Section section() const;                // section.*, checked against the model
+  ClosedLoopSettings settings() const;    // run.*
+  RunSpec run_spec() const;               // the model, section, initial state and run.*
   // an independent copy (its own mjModel), for a run with other overrides
   Scenario copy() const;
 };

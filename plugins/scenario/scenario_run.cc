@@ -1,9 +1,19 @@
 #include "plugins/scenario/scenario_run.h"
 
 #include "plugins/base/json_output.h"
-#include "plugins/scenario/controller_factory.h"
+#include "plugins/control/registry.h"
 
 namespace gymsim {
+
+Controller make_controller(const Scenario& scenario, const Notify& notify) {
+  const ControllerModule* module = controller_module(scenario.controller());
+  if (!module) return {};
+  const Section section = scenario.section();
+  const ControllerSetup setup{
+      scenario.model.get(),    scenario.chain, section,         scenario.initial_qpos(),
+      scenario.initial_qvel(), scenario.path,  scenario.params, notify};
+  return module->make(setup);
+}
 
 RunResult run_scenario(const Scenario& scenario, Controller& controller, const Observers& observers,
                        const Progress& progress, const Interrupt& interrupt) {
@@ -22,7 +32,7 @@ nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
   nlohmann::json j;
   j["scenario"] = scenario.name;
   j["model"] = scenario.path;
-  j["controller"] = to_string(scenario.controller());
+  j["controller"] = r.controller_name;
   j["status"] = to_string(r.status);
   if (!r.message.empty()) j["message"] = r.message;
   j["duration"] = r.t_end;

@@ -1,5 +1,6 @@
-// A scenario's run: its controller closing the loop from its initial state for run.duration,
-// and the summary.json the run reports.
+// A scenario's run: its controller, made by the module its `controller` parameter names
+// (control/registry.h), closing the loop from its initial state for run.duration, and the
+// summary.json the run reports.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -11,6 +12,11 @@
 
 namespace gymsim {
 
+// The controller the scenario names, designed from its parameters. Throws FieldError naming a
+// parameter, or another one-line error when the design is refused (an unstable closed loop,
+// say). `notify` gets the design's news (each candidate a design tries).
+Controller make_controller(const Scenario& scenario, const Notify& notify = {});
+
 // With a controller made beforehand (make_controller(scenario), used for this run only);
 // `interrupt` is polled before every step (base/progress.h).
 RunResult run_scenario(const Scenario& scenario, Controller& controller,
@@ -20,10 +26,10 @@ RunResult run_scenario(const Scenario& scenario, Controller& controller,
 RunResult run_scenario(const Scenario& scenario, const Observers& observers = {},
                        const Progress& progress = {}, const Interrupt& interrupt = {});
 
-// The summary.json object: scenario, model, controller, status, message, duration, sections,
-// revolutions, converged, fixed_point, final_state, step_norm, time_to_converge, max_abs_u,
-// energy_start, energy_end, wall_seconds, controller_summary (the law's keys) and settings
-// (every parameter's effective value).
+// The summary.json object: scenario, model, controller (the result's controller_name), status,
+// message, duration, sections, revolutions, converged, fixed_point, final_state, step_norm,
+// time_to_converge, max_abs_u, energy_start, energy_end, wall_seconds, controller_summary (the
+// law's keys) and settings (every parameter's effective value).
 nlohmann::json summary_json(const Scenario& scenario, const RunResult& result);
 
 }  // namespace gymsim

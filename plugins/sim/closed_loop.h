@@ -69,8 +69,9 @@ struct RunResult {
   std::vector<std::string> notes;  // what the user should know about the model (contacts, ...)
   double energy_start = 0, energy_end = 0;  // [J]
   double wall_seconds = 0;
-  bool singular = false;      // the law met a singular point, whether or not it stopped there
-  nlohmann::json controller;  // the law's own summary keys (set by its report)
+  bool singular = false;  // the law met a singular point, whether or not it stopped there
+  std::string controller_name = "none";  // the name of what closed the loop
+  nlohmann::json controller;             // the law's own summary keys (set by its observer)
 };
 
 // What the loop feeds; every callback is optional. Observers watch: they do not change the

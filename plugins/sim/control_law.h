@@ -1,11 +1,11 @@
 // The two kinds of control law the closed loop (sim/closed_loop.h) runs.
 //
-// A SectionLaw acts at located Poincaré-section crossings (DDFC, paper 1, eq. 23-24). At
+// A SectionLaw acts at located Poincaré-section crossings (paper 1's law, eq. 23-24). At
 // crossing k the loop hands it the located state, between steps and never inside an RK4 stage;
 // the law commits its discrete update and answers with a Pulse, which the loop holds from the
 // crossing for pulse.duration, ending the hold exactly on a fractional step, then holds zero.
 //
-// A StepLaw is sampled once per step (composite control, paper 2). The loop hands it the state
+// A StepLaw is sampled once per step (paper 2's law). The loop hands it the state
 // at the start of each step together with MuJoCo's position and velocity stages computed there
 // (Simulator::begin_step), and holds its input over that step: a zero-order hold at the
 // model's timestep.

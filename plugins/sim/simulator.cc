@@ -1,5 +1,7 @@
 #include "plugins/sim/simulator.h"
 
+#include "plugins/base/field_error.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -44,10 +46,9 @@ const char* to_string(RunStatus status) {
 
 void Section::validate(int n) const {
   if (joint < 0 || joint >= n)
-    throw std::invalid_argument("section.joint must be in [0, " + std::to_string(n - 1) + "]");
-  if (!std::isfinite(level)) throw std::invalid_argument("section.level must be finite");
-  if (direction != 1 && direction != -1)
-    throw std::invalid_argument("section.direction must be +1 or -1");
+    throw FieldError("joint", "must be in [0, " + std::to_string(n - 1) + "]");
+  if (!std::isfinite(level)) throw FieldError("level", "must be finite");
+  if (direction != 1 && direction != -1) throw FieldError("direction", "must be +1 or -1");
 }
 
 Simulator::Simulator(const mjModel* model, const Section& section)

@@ -30,7 +30,7 @@ struct Section {
   int direction = +1;    // +1: crossed while q_joint increases, -1: decreases
   bool enabled = true;
 
-  void validate(int n) const;  // throws std::invalid_argument
+  void validate(int n) const;  // throws FieldError
 };
 
 struct Crossing {

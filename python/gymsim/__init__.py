@@ -5,8 +5,8 @@ The command line's library, for Python: every function takes the arguments its
 ``gymsim run --help``) and returns numpy arrays and dicts instead of files.
 
     import gymsim
-    r = gymsim.run("models/scenarios/ddfc-grm2.xml", duration=150, set={"ddfc.u_max": 300})
-    r.summary["time_to_converge"], r.trajectory["qpos"].shape, r.sections["step_norm"][-1]
+    r = gymsim.run("models/scenarios/free-grm1-case1.xml", duration=20)
+    r.summary["energy_end"], r.trajectory["qpos"].shape, r.sections["step_norm"][-1]
 
     def pd(t, qpos, qvel):                  # a control law written in Python
         return -50 * qpos[1:] - 5 * qvel[1:]
@@ -18,8 +18,8 @@ gymsim.Stopped, gymsim.Escaped (a run that did not end ok; its result is the
 exception's .result). The GIL is released while C++ runs; Ctrl-C stops a run.
 """
 from ._gymsim import __version__  # noqa: F401
-from ._gymsim import (Diverged, Escaped, JointPD, RunError, Stopped, genmodel, linearize,
-                      lyapunov, max_threads, render, run, shoot, stick, sweep)
+from ._gymsim import (Diverged, Escaped, RunError, Stopped, genmodel, linearize, lyapunov,
+                      max_threads, render, run, shoot, stick, sweep)
 
 __all__ = ["run", "shoot", "linearize", "lyapunov", "genmodel", "sweep", "render", "stick",
-           "max_threads", "JointPD", "RunError", "Diverged", "Stopped", "Escaped"]
+           "max_threads", "RunError", "Diverged", "Stopped", "Escaped"]

@@ -251,7 +251,8 @@ def test_joint_pd_in_python_equals_joint_pd_in_cpp():
         return -40.0 * (qpos[1:] - 0.0) - 4.0 * qvel[1:]
 
     py = gymsim.run(FREE, duration=2, controller=pd)
-    cc = gymsim.run(FREE, duration=2, controller=gymsim.JointPD(40.0, 4.0))
+    cc = gymsim.run(FREE, duration=2,
+                    set={"controller": "joint_pd", "joint_pd.kp": 40.0, "joint_pd.kd": 4.0})
     assert np.allclose(py.trajectory["qpos"], cc.trajectory["qpos"], rtol=0, atol=1e-12)
 
 
@@ -263,13 +264,13 @@ def test_errors_are_python_exceptions_with_the_command_lines_lines():
         gymsim.run("no/such/scenario.xml")
     with pytest.raises(ValueError, match="run.duration"):
         gymsim.run(FREE, set={"run.duration": -1})
-    with pytest.raises(ValueError, match="unknown parameter|no parameter"):
+    with pytest.raises(ValueError, match="parameter no.such.thing is unknown"):
         gymsim.run(FREE, set={"no.such.thing": 1})
     with pytest.raises(ValueError, match="fps must be in"):
         gymsim.render(FREE, "/tmp/never.mp4", fps=0)
     with pytest.raises(ValueError, match="plots 'steps': expected"):
         gymsim.render(FREE, "/tmp/never.mp4", plots="steps")
-    with pytest.raises(ValueError, match="plots 'distance' needs composite"):
+    with pytest.raises(ValueError, match="plots 'distance' is not a plot of this run"):
         gymsim.render(FREE, "/tmp/never.mp4", duration=0.5, plots="distance")
     with pytest.raises(ValueError, match="style 'cartoon': must be video or stick"):
         gymsim.render(FREE, "/tmp/never.mp4", style="cartoon")

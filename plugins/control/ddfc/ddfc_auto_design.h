@@ -1,7 +1,7 @@
 // ddfc.design = auto: a DDFC design for robots the paper never saw, chosen on the nonlinear
 // closed loop in a few seconds, whatever the run's own duration.
 //
-// The orbit and A, B are found once (a projected design, control/ddfc_design.h); then twelve
+// The orbit and A, B are found once (a projected design, control/ddfc/ddfc_design.h); then twelve
 // candidate gains (radial to 0.8 and 0.9, LQR with R = 1e-4 I and 1e-6 I, each with epsilon
 // 0.5, 1 and 2) are tried on `auto_threads` threads. Each is run from
 // 0.01 off the orbit in every section coordinate but q1 and, if captured there, from the
@@ -39,7 +39,7 @@
 #include <Eigen/Core>
 
 #include "plugins/base/progress.h"
-#include "plugins/control/ddfc_design.h"
+#include "plugins/control/ddfc/ddfc_design.h"
 #include "plugins/mujoco/chain.h"
 #include "plugins/sim/simulator.h"
 

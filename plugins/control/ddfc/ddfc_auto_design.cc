@@ -1,4 +1,4 @@
-#include "plugins/control/ddfc_auto_design.h"
+#include "plugins/control/ddfc/ddfc_auto_design.h"
 
 #include <fmt/format.h>
 
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "plugins/base/field_error.h"
-#include "plugins/control/ddfc_runtime.h"
+#include "plugins/control/ddfc/ddfc_runtime.h"
 #include "plugins/sim/closed_loop.h"
 #include "plugins/sim/parallel.h"
 
@@ -85,8 +85,8 @@ Outcome run_trial(const RunSpec& start, const DdfcDesign& d, const DdfcTrial& ru
   }
   Outcome o;
   NormLog log(o.norms);
-  Controller controller = make_ddfc_controller(d);
-  const RunResult r = run_controller(spec, controller, {&log});
+  DdfcSectionLaw law(d);
+  const RunResult r = run_closed_loop(spec, &law, {&log});
   o.status = r.status;
   // stopped on capture, not at the horizon with a shorter run of crossings below the tol
   o.captured = r.status == RunStatus::ok && r.t_converged >= 0 && r.t_end < s.duration;
@@ -238,7 +238,7 @@ DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Sect
   try {
     check_threads(user.auto_threads);
   } catch (const FieldError& e) {
-    throw e.renamed("ddfc.auto_threads");
+    throw e.renamed("auto_threads");
   }
   // the orbit and A, B do not depend on the candidate: design once, then swap gains
   DdfcSettings base = user;

@@ -1,4 +1,4 @@
-#include "plugins/scenario/parameters.h"
+#include "plugins/base/parameters.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "controllers/field_error.h"
 #include "plugins/base/text.h"
 
 namespace gymsim {
@@ -38,43 +39,57 @@ std::string pattern_body(const ParameterSpec& pattern, const std::string& name) 
   return name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
 }
 
-const ParameterSpec& parameter_spec(const std::string& name) {
-  for (const ParameterSpec& s : parameter_specs()) {
+const ParameterSpec& ParameterTable::find(const std::string& name) const {
+  for (const ParameterSpec& s : specs) {
     if (s.name == name) return s;
   }
-  for (const ParameterSpec& s : parameter_patterns()) {
+  for (const ParameterSpec& s : patterns) {
     if (!pattern_body(s, name).empty()) return s;
   }
   std::string known;
-  for (const ParameterSpec& s : parameter_specs()) known += (known.empty() ? "" : ", ") + s.name;
-  for (const ParameterSpec& s : parameter_patterns()) known += ", " + s.name;
-  throw std::invalid_argument("unknown parameter '" + name + "' (known: " + known + ")");
+  for (const ParameterSpec& s : specs) known += (known.empty() ? "" : ", ") + s.name;
+  for (const ParameterSpec& s : patterns) known += ", " + s.name;
+  throw FieldError(name, "is unknown (known: " + known + ")");
 }
 
+Parameters::Parameters(const ParameterTable& table) : table_(&table) {}
+
 const ParameterSpec& Parameters::spec(const std::string& name) const {
-  const ParameterSpec& s = parameter_spec(name);
+  const ParameterSpec& s = table_->find(name);
   const std::string body = pattern_body(s, name);
   if (body.empty() || pattern_defaults_.count(name)) return s;
   const std::string bodies = fmt::format("bodies: {}", fmt::join(bodies_, ", "));
   if (body == world_) {
-    throw std::invalid_argument(
-        fmt::format("parameter {}: '{}' is the world body, fixed in space; name a moving body ({})",
-                    name, body, bodies));
+    throw FieldError(name, fmt::format(": '{}' is the world body, fixed in space; name a moving "
+                                       "body ({})",
+                                       body, bodies));
   }
-  throw std::invalid_argument(
-      fmt::format("parameter {}: no body named '{}' ({})", name, body, bodies));
+  throw FieldError(name, fmt::format(": no body named '{}' ({})", body, bodies));
+}
+
+int Parameters::length_of(const ParameterSpec& spec) const {
+  using Length = ParameterSpec::Length;
+  if (spec.kind == ParameterSpec::Kind::number) return 1;
+  switch (spec.sized) {
+    case Length::fixed:
+      return spec.length;
+    case Length::any:
+      return -1;
+    case Length::nq:
+      return nq_;
+    case Length::nv:
+      return nv_;
+    case Length::actuated:
+      return actuated_;
+  }
+  return -1;
 }
 
 void Parameters::check(const ParameterSpec& spec, const std::vector<double>& v,
                        const std::string& label) const {
-  const int want = spec.kind == ParameterSpec::Kind::number ? 1
-                   : spec.length > 0                        ? spec.length
-                   : lengths_.count(spec.name)              ? lengths_.at(spec.name)
-                                                            : -1;
-  if (want >= 0 && static_cast<int>(v.size()) != want) {
-    throw std::invalid_argument(
-        fmt::format("parameter {} needs {} value(s), got {}", label, want, v.size()));
-  }
+  const int want = length_of(spec);
+  if (want >= 0 && static_cast<int>(v.size()) != want)
+    throw FieldError(label, fmt::format("needs {} value(s), got {}", want, v.size()));
   // a vector's value is named by its component: initial.qvel.0
   const bool vector = spec.kind != ParameterSpec::Kind::number && v.size() > 1;
   for (size_t i = 0; i < v.size(); ++i)
@@ -82,14 +97,16 @@ void Parameters::check(const ParameterSpec& spec, const std::vector<double>& v,
 }
 
 void Parameters::check_value(const ParameterSpec& spec, double x, const std::string& label) const {
-  if (!std::isfinite(x)) throw std::invalid_argument("parameter " + label + " must be finite");
-  if (x < spec.lo || x > spec.hi) {
-    throw std::invalid_argument(
-        fmt::format("parameter {} = {:g} is outside [{:g}, {:g}]", label, x, spec.lo, spec.hi));
-  }
-  if (spec.integer && x != std::round(x)) {
-    throw std::invalid_argument(fmt::format("parameter {} = {} must be a whole number", label, x));
-  }
+  if (!std::isfinite(x)) throw FieldError(label, "must be finite");
+  if (x < spec.lo || x > spec.hi)
+    throw FieldError(label, fmt::format("= {:g} is outside [{:g}, {:g}]", x, spec.lo, spec.hi));
+  if (spec.integer && x != std::round(x))
+    throw FieldError(label, fmt::format("= {} must be a whole number", x));
+  // a whole number is read as an int: beyond one, it would wrap
+  constexpr double kIntMax = std::numeric_limits<int>::max();
+  if (spec.integer && std::abs(x) > kIntMax)
+    throw FieldError(label, fmt::format("= {:g} is outside [{:g}, {:g}]", x,
+                                        std::max(spec.lo, -kIntMax), std::min(spec.hi, kIntMax)));
 }
 
 void Parameters::set(const std::string& name, const std::string& value) {
@@ -100,7 +117,7 @@ void Parameters::set(const std::string& name, const std::string& value) {
     try {
       x = parse_number(value);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("parameter " + name + ": " + e.what());
+      throw FieldError(name, std::string(": ") + e.what());
     }
     set_component(base, index, x);
     return;
@@ -112,7 +129,7 @@ void Parameters::set(const std::string& name, const std::string& value) {
         std::find(spec.choices.begin(), spec.choices.end(), t) == spec.choices.end()) {
       std::string list;
       for (const auto& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
-      throw std::invalid_argument("parameter " + name + " = '" + t + "' is not one of: " + list);
+      throw FieldError(name, "= '" + t + "' is not one of: " + list);
     }
     texts_[name] = t;
     return;
@@ -121,7 +138,7 @@ void Parameters::set(const std::string& name, const std::string& value) {
   try {
     v = parse_numbers(value);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("parameter " + name + ": " + e.what());
+    throw FieldError(name, std::string(": ") + e.what());
   }
   set_vector(name, v);
 }
@@ -129,17 +146,16 @@ void Parameters::set(const std::string& name, const std::string& value) {
 void Parameters::set_component(const std::string& base, const std::string& index, double value) {
   const std::string name = base + "." + index;
   const ParameterSpec& spec = this->spec(base);
-  if (spec.kind != ParameterSpec::Kind::vector)
-    throw std::invalid_argument("parameter " + base + " is not a vector");
+  if (spec.kind != ParameterSpec::Kind::vector) throw FieldError(base, "is not a vector");
   const auto set = numbers_.find(base);
   const auto given = pattern_defaults_.find(base);
   if (set == numbers_.end() && given == pattern_defaults_.end())
-    throw std::invalid_argument("parameter " + base + " has no value to change a component of");
+    throw FieldError(base, "has no value to change a component of");
   std::vector<double> v = set != numbers_.end() ? set->second : given->second;
   const size_t i = index.size() > 9 ? v.size() : std::stoul(index);
   if (i >= v.size())
-    throw std::invalid_argument(
-        fmt::format("{}: component {} is out of range (size {})", base, index, v.size()));
+    throw FieldError(base,
+                     fmt::format(": component {} is out of range (size {})", index, v.size()));
   v[i] = value;
   check_value(spec, v[i], name);  // the component, named as given
   numbers_[base] = v;
@@ -152,15 +168,14 @@ void Parameters::set_vector(const std::string& name, const std::vector<double>& 
     return;
   }
   const ParameterSpec& spec = this->spec(name);
-  if (spec.kind == ParameterSpec::Kind::text)
-    throw std::invalid_argument("parameter " + name + " is text");
+  if (spec.kind == ParameterSpec::Kind::text) throw FieldError(name, "is text, not a number");
   check(spec, value, name);
   numbers_[name] = value;
 }
 
-void Parameters::set_length(const std::string& name, int length) {
-  lengths_[name] = length;
-  if (numbers_.count(name)) check(parameter_spec(name), numbers_.at(name), name);
+void Parameters::set_sizes(int nq, int nv, int actuated) {
+  nq_ = nq, nv_ = nv, actuated_ = actuated;
+  for (const auto& [name, v] : numbers_) check(spec(name), v, name);
 }
 
 void Parameters::set_bodies(const std::string& world, const std::vector<std::string>& bodies,
@@ -180,8 +195,7 @@ const std::vector<double>& Parameters::vector(const std::string& name) const {
   if (it != numbers_.end()) return it->second;
   auto given = pattern_defaults_.find(name);
   if (given != pattern_defaults_.end()) return given->second;
-  if (spec.default_value.empty())
-    throw std::invalid_argument("parameter " + name + " has no value");
+  if (spec.default_value.empty()) throw FieldError(name, "has no value");
   return spec.default_value;
 }
 
@@ -206,7 +220,7 @@ std::map<std::string, std::vector<double>> Parameters::pattern_values() const {
 
 nlohmann::json Parameters::effective() const {
   nlohmann::json j = nlohmann::json::object();
-  for (const ParameterSpec& s : parameter_specs()) {
+  for (const ParameterSpec& s : table_->specs) {
     if (s.kind == ParameterSpec::Kind::text) {
       j[s.name] = text(s.name);
     } else if (numbers_.count(s.name) || !s.default_value.empty()) {
@@ -219,7 +233,7 @@ nlohmann::json Parameters::effective() const {
     }
   }
   for (const auto& [name, v] : pattern_values()) {
-    if (parameter_spec(name).kind == ParameterSpec::Kind::number) {
+    if (table_->find(name).kind == ParameterSpec::Kind::number) {
       j[name] = v[0];
     } else {
       j[name] = v;

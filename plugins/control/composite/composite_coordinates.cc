@@ -1,4 +1,4 @@
-#include "plugins/control/composite_coordinates.h"
+#include "plugins/control/composite/composite_coordinates.h"
 
 #include <Eigen/Dense>
 #include <array>

@@ -1,4 +1,4 @@
-#include "plugins/control/ddfc_design.h"
+#include "plugins/control/ddfc/ddfc_design.h"
 
 #include <fmt/format.h>
 
@@ -59,9 +59,9 @@ void design_paper(DdfcDesign& d) {
   d.B = d.lin.B;
   d.projection = Eigen::MatrixXd::Identity(d.A.rows(), d.A.rows());
   if (s.poles.size() != d.A.rows()) {
-    throw std::invalid_argument(
-        fmt::format("ddfc.design = paper needs {} poles (ddfc.poles: {} re,im pairs), got {}",
-                    d.A.rows(), d.A.rows(), s.poles.size()));
+    throw FieldError("poles",
+                     fmt::format("needs {} poles ({} re,im pairs) for `design` = paper, got {}",
+                                 d.A.rows(), d.A.rows(), s.poles.size()));
   }
   // Khat places Theorem 1's matrix; the q1 mode (eigenvalue 0) is uncontrollable
   PolePlacementOptions o;
@@ -71,13 +71,13 @@ void design_paper(DdfcDesign& d) {
   try {
     Khat = place_poles(d.A, d.B, s.poles, o, &report);
   } catch (const std::runtime_error& e) {
-    throw std::runtime_error(fmt::format(
-        "ddfc.design=paper cannot place these poles: in the paper's {} coordinates the q1 mode "
-        "(eigenvalue 0, a zero row of A) is uncontrollable, so only {} modes can move, and "
-        "conjugate "
-        "pairs alone cannot fill an odd number; list a real pole too, or use ddfc.design=projected "
-        "({})",
-        d.A.rows(), d.A.rows() - 1, e.what()));
+    throw FieldError(
+        "poles",
+        fmt::format("cannot be placed by `design` = paper: in the paper's {} coordinates the q1 "
+                    "mode (eigenvalue 0, a zero row of A) is uncontrollable, so only {} modes can "
+                    "move, and conjugate pairs alone cannot fill an odd number; list a real pole "
+                    "too, or use `design` = projected ({})",
+                    d.A.rows(), d.A.rows() - 1, e.what()));
   }
   if (report.num_uncontrollable > 0) {
     d.notes.push_back(
@@ -126,15 +126,15 @@ void placed_gains(DdfcDesign& d) {
   const Eigen::VectorXcd& requested = d.settings.poles;
   const Eigen::Index dim = d.A.rows();
   if (requested.size() < dim) {
-    throw std::invalid_argument(
-        fmt::format("ddfc.design = projected needs {} poles, got {}", dim, requested.size()));
+    throw FieldError("poles", fmt::format("needs {} poles for `design` = projected, got {}", dim,
+                                          requested.size()));
   }
   Eigen::VectorXcd poles = requested.head(dim);
   if (requested.size() > dim) {
     // keep conjugate pairs whole: a cut through a pair moves the cut one back
     if (std::abs(poles[dim - 1].imag()) > 0 &&
         std::abs(poles[dim - 1] - std::conj(requested[dim])) < 1e-12) {
-      throw std::invalid_argument("ddfc.poles: the first design-size poles split a conjugate pair");
+      throw FieldError("poles", "split a conjugate pair at the design's size");
     }
     d.notes.push_back(
         fmt::format("using the first {} of the {} requested poles", dim, requested.size()));
@@ -172,7 +172,7 @@ void design_projected(DdfcDesign& d) {
 }
 
 // the design orbit and A, B there; an error about the shooting's or the linearization's
-// fields names the ddfc.* parameter that filled it
+// fields names the DdfcSettings field that filled it
 void orbit_and_jacobians(DdfcDesign& d, const mjModel* m, const ChainInfo& chain,
                          const Section& section) {
   ShootOptions shoot;
@@ -184,11 +184,11 @@ void orbit_and_jacobians(DdfcDesign& d, const mjModel* m, const ChainInfo& chain
     d.orbit = find_symmetric_orbit(m, chain, d.settings.orbit_qd1, shoot);
     d.lin = linearize_poincare_map(m, section, d.orbit.x0, lo);
   } catch (const FieldError& e) {
-    static const std::map<std::string, std::string> parameters = {
-        {"qd1", "ddfc.orbit_qd1"}, {"guess", "ddfc.orbit_guess"}, {"tau", "ddfc.tau"}};
-    const auto p = parameters.find(e.field());
-    if (p == parameters.end()) throw;
-    throw e.renamed(p->second);
+    static const std::map<std::string, std::string> fields = {{"qd1", "orbit_qd1"},
+                                                              {"guess", "orbit_guess"}};
+    const auto f = fields.find(e.field());
+    if (f == fields.end()) throw;
+    throw e.renamed(f->second);
   }
 }
 
@@ -230,20 +230,19 @@ void add_fast_stage(DdfcDesign& d) {
   const DdfcSettings& s = d.settings;
   d.fast.reset();
   if (s.fast_radius == 0) return;
-  if (!(s.fast_below > 0)) throw std::invalid_argument("ddfc.fast_below must be > 0");
+  if (!(s.fast_below > 0)) throw FieldError("fast_below", "must be > 0");
   if (!(s.fast_below <= s.fast_leave))
-    throw std::invalid_argument(
-        fmt::format("ddfc.fast_below = {:g} must not exceed ddfc.fast_leave = {:g}", s.fast_below,
-                    s.fast_leave));
+    throw FieldError("fast_below", fmt::format("= {:g} must not exceed `fast_leave` = {:g}",
+                                               s.fast_below, s.fast_leave));
   DdfcGainChoice fast;
   fast.radius = s.fast_radius;
   fast.epsilon = s.epsilon;
   const DdfcDesign f = with_gains(d, fast);
   if (!(f.spectral_radius < d.spectral_radius)) {
-    throw std::invalid_argument(fmt::format(
-        "ddfc.fast_radius = {:g} gives a closed loop no faster than the capture stage's "
-        "(spectral radius {:.4f} against {:.4f})",
-        s.fast_radius, f.spectral_radius, d.spectral_radius));
+    throw FieldError("fast_radius",
+                     fmt::format("= {:g} gives a closed loop no faster than the capture stage's "
+                                 "(spectral radius {:.4f} against {:.4f})",
+                                 s.fast_radius, f.spectral_radius, d.spectral_radius));
   }
   d.fast = DdfcDesign::Fast{f.K,          f.compensator,
                             f.projection, d.orbit.x0[d.orbit.x0.size() / 2],
@@ -318,17 +317,18 @@ void assess_on_plant(DdfcDesign& d, const mjModel* plant, const ChainInfo& chain
 DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,
                        const DdfcSettings& s) {
   if (s.design == DdfcDesignKind::automatic)
-    throw std::invalid_argument("design_ddfc: ddfc.design = auto is made by design_ddfc_auto");
-  if (std::abs(s.mu) != 1) throw std::invalid_argument("ddfc.mu must be 1 or -1");
+    throw std::logic_error("design_ddfc: an automatic design is made by design_ddfc_auto");
+  if (std::abs(s.mu) != 1) throw FieldError("mu", "must be 1 or -1");
   if (section.joint != 0 ||
       std::abs(std::remainder(section.level - chain.top_angle, 2 * M_PI)) > 1e-12) {
     throw std::invalid_argument(
-        "ddfc needs the section at the handstand (section.joint = 0, section.level = top)");
+        "DDFC needs the Poincare section at the handstand (q1 at its top angle, crossed "
+        "increasing): leave the section at its default");
   }
   require_smooth(m, "a DDFC design");
-  check_input_limit(chain, s.u_max, "ddfc.u_max");
+  check_input_limit(chain, s.u_max, "u_max");
   if (s.fast_radius > 0 && s.design == DdfcDesignKind::paper)
-    throw std::invalid_argument("ddfc.fast_radius needs ddfc.design = projected or auto");
+    throw FieldError("fast_radius", "needs `design` = projected or auto");
   const auto start = std::chrono::steady_clock::now();
   DdfcDesign d;
   d.settings = s;

@@ -1,4 +1,4 @@
-#include "plugins/control/composite_runtime.h"
+#include "plugins/control/composite/composite_runtime.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -21,7 +21,7 @@ CompositeStepLaw::CompositeStepLaw(const mjModel* m, const CompositeSettings& se
       design_(design_composite(m, coords_, settings)),
       lower_(coords_.chain().u_lower),
       upper_(coords_.chain().u_upper) {
-  check_input_limit(coords_.chain(), settings.law.u_max, "composite.u_max");
+  check_input_limit(coords_.chain(), settings.law.u_max, "u_max");
 }
 
 void CompositeStepLaw::at_step(const StepState& state, StepCommand& out) {
@@ -38,8 +38,8 @@ void CompositeStepLaw::at_step(const StepState& state, StepCommand& out) {
   last_ = {stage, kNaN, o.h_ratio, o.singular, o.saturated || limited};
   if (o.singular && law.on_singular == CompositeParams::OnSingular::stop) {
     out.stop = fmt::format(
-        "composite: singular point at t = {:.6g} s: |h_c|/h_scale = {:.3g} < "
-        "composite.singular_tol = {:.3g} (the centre joint cannot move sigma'''), q = ({})",
+        "composite: singular point at t = {:.6g} s: |h_c|/h_scale = {:.3g} < singular_tol = "
+        "{:.3g} (the centre joint cannot move sigma'''), q = ({})",
         state.t, o.h_ratio, law.singular_tol, fmt::join(qpos, ", "));
     return;
   }
@@ -47,14 +47,14 @@ void CompositeStepLaw::at_step(const StepState& state, StepCommand& out) {
   last_.error = std::max(in.q_err.cwiseAbs().maxCoeff(), qvel.cwiseAbs().maxCoeff());
 }
 
-CompositeReport::CompositeReport(const CompositeStepLaw& law, const ChainInfo& chain)
+CompositeSummary::CompositeSummary(const CompositeStepLaw& law, const ChainInfo& chain)
     : law_(law),
       design_(law.design()),
       chain_(chain),
       stages_(design_.stages.size(), Stage{false, 0, 0, {kConvergeTol}, {kFineTol}}),
       max_u_joint_(Eigen::VectorXd::Zero(chain.n - 1)) {}
 
-void CompositeReport::law_output(const StepState& state, const StepCommand& command) {
+void CompositeSummary::law_output(const StepState& state, const StepCommand& command) {
   const CompositeSample& sample = law_.last();
   const double t = state.t;
   last_t_ = t;
@@ -88,7 +88,7 @@ void CompositeReport::law_output(const StepState& state, const StepCommand& comm
   stage.fine.sample(t, sample.error);
 }
 
-void CompositeReport::end(RunResult& r) {
+void CompositeSummary::end(RunResult& r) {
   r.controller = summary();
   r.singular = singular_;
   // the law's own criterion at the final state, every joint modulo 2 pi
@@ -111,7 +111,7 @@ void CompositeReport::end(RunResult& r) {
   r.t_converged = r.converged && std::isfinite(since) ? since : -1;
 }
 
-nlohmann::json CompositeReport::summary() const {
+nlohmann::json CompositeSummary::summary() const {
   const CompositeParams& law = design_.settings.law;
   nlohmann::json j;
   j["law"] = "composite control, paper 2 eq. (33), Theorem 2";
@@ -158,16 +158,6 @@ nlohmann::json CompositeReport::summary() const {
   j["saturated_steps"] = saturated_steps_;
   j["max_abs_u_commanded"] = max_commanded_;
   return j;
-}
-
-Controller make_composite_controller(const mjModel* m, const ChainInfo& chain,
-                                     const CompositeSettings& settings) {
-  auto law = std::make_unique<CompositeStepLaw>(m, settings);
-  Controller c;
-  c.kind = ControllerKind::composite;
-  c.report = std::make_unique<CompositeReport>(*law, chain);
-  c.step_law = std::move(law);
-  return c;
 }
 
 }  // namespace gymsim

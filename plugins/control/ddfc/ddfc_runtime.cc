@@ -1,4 +1,4 @@
-#include "plugins/control/ddfc_runtime.h"
+#include "plugins/control/ddfc/ddfc_runtime.h"
 
 #include <fmt/format.h>
 
@@ -78,7 +78,7 @@ Pulse DdfcSectionLaw::at_section(long, const Crossing& x) {
   return p;
 }
 
-void DdfcReport::section(const SectionRecord& r) {
+void DdfcSummary::section(const SectionRecord& r) {
   if (r.active) {
     if (!(first_active_ >= 0)) first_active_ = r.t;
     ++active_;
@@ -86,7 +86,7 @@ void DdfcReport::section(const SectionRecord& r) {
   saturated_ += r.saturated ? 1 : 0;
 }
 
-void DdfcReport::end(RunResult& result) {
+void DdfcSummary::end(RunResult& result) {
   result.controller = design_;
   result.controller["first_active_time"] =
       first_active_ >= 0 ? nlohmann::json(first_active_) : nlohmann::json(nullptr);
@@ -96,21 +96,6 @@ void DdfcReport::end(RunResult& result) {
     result.controller["fast_redesigned_at_qd1"] = law_->redesigned_at();
     result.controller["fast_redesign_failures"] = law_->redesign_failures();
   }
-}
-
-Controller make_ddfc_controller(const DdfcDesign& design, FastRedesign redesign) {
-  if (!design.schur && !design.settings.force) {
-    throw std::runtime_error(
-        fmt::format("ddfc design '{}' is not stable: spectral radius of A_c = {:.6f} (set "
-                    "ddfc.force=1 to run it anyway)",
-                    to_string(design.settings.design), design.spectral_radius));
-  }
-  Controller c;
-  c.kind = ControllerKind::ddfc;
-  auto law = std::make_unique<DdfcSectionLaw>(design, std::move(redesign));
-  c.report = std::make_unique<DdfcReport>(design.to_json(), law.get());
-  c.section_law = std::move(law);
-  return c;
 }
 
 }  // namespace gymsim

@@ -1,20 +1,21 @@
-// Named scenario parameters: `group.name` entries from an MJCF scenario's <custom> block and
-// from overrides "name=value", checked against one table of specs (name, kind, length, range,
-// default, units, meaning). The table is scenario/parameter_table.cc, whose defaults are those
-// of the settings structs the parameters fill.
+// Named parameters: `group.name` values, checked against a table of specs (name, kind, length,
+// range, default, units, meaning) before anything uses them. A scenario's <custom> entries and
+// the overrides "name=value" of the command line and of Python fill them
+// (scenario/scenario.h); the table a program knows is scenario/parameter_table.h, made of the
+// specs that each part of gymsim binds to its settings struct (base/parameter_binding.h).
 //
-// An unknown name, a value of the wrong length, out of range or not finite is an error
-// (std::invalid_argument) before any simulation starts.
+// Every error is a FieldError naming the parameter (`section.direction` = 3 is outside [-1, 1]): an
+// unknown name, a value of the wrong length, out of range, not finite, or not a whole number
+// where one is needed.
 //
 // Besides the fixed names, a pattern names one parameter per body of the model:
-// `model.<body>.mass` names model.link2.mass (scenario/model_parameters.h). Its default is the
-// model's own value, and a body the model does not have is an error naming the parameter.
+// `model.<body>.mass` names model.link2.mass. Its default is the model's own value, and a body
+// the model does not have is an error naming the parameter.
 #pragma once
 
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,35 +23,48 @@ namespace gymsim {
 
 struct ParameterSpec {
   enum class Kind { number, vector, text };
+  // the length of a vector: a fixed number, any, or the model's (set by Parameters::set_sizes)
+  enum class Length { fixed, any, nq, nv, actuated };
+
   std::string name;
   Kind kind = Kind::number;
   std::string units;
   std::string doc;
-  std::vector<double> default_value;  // number/vector; empty: derived from the model when unset
+  std::vector<double> default_value;  // number/vector; empty: derived when unset (default_doc)
   std::string default_text;           // text
-  int length = 1;                     // vector length; 0: set by the model (nq, nv, ...)
+  std::string default_doc;            // the default in words, where the value is not fixed
+  Length sized = Length::fixed;
+  int length = 1;  // a fixed vector length
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   bool integer = false;
   std::vector<std::string> choices;  // text: the allowed values
 };
 
-// Every parameter gymsim knows, in one table (scenario/parameter_table.cc): the fixed names and
-// the patterns, whose name holds `<body>` where a body's name goes.
-const std::vector<ParameterSpec>& parameter_specs();
-const std::vector<ParameterSpec>& parameter_patterns();
-// the spec of a fixed name or the pattern a name has the form of; throws on an unknown name
-const ParameterSpec& parameter_spec(const std::string& name);
+// Every parameter a program knows: the fixed names, and the patterns whose name holds `<body>`
+// where a body's name goes.
+struct ParameterTable {
+  std::vector<ParameterSpec> specs;
+  std::vector<ParameterSpec> patterns;
+
+  // the spec of a fixed name or the pattern a name has the form of; FieldError for another
+  const ParameterSpec& find(const std::string& name) const;
+};
+
 // the body a name of the form of `pattern` names (model.link2.mass: link2), "" for another form
 std::string pattern_body(const ParameterSpec& pattern, const std::string& name);
 
 class Parameters {
  public:
-  // Parses and checks `value` for `name` (the `name.i` form sets one component
-  // of a vector that is already set). `lengths` gives model-dependent lengths.
+  // values of the parameters of `table`, which must outlive this
+  explicit Parameters(const ParameterTable& table);
+
+  // Parses and checks `value` for `name` (the `name.i` form sets one component of a vector that
+  // is already set).
   void set(const std::string& name, const std::string& value);
   void set_vector(const std::string& name, const std::vector<double>& value);
-  void set_length(const std::string& name, int length);  // for length-0 specs
+  // the model's sizes, for the vectors whose length is the model's
+  void set_sizes(int nq, int nv, int actuated);
   // The bodies a pattern's `<body>` may be (every body but the world, named `world`) and each
   // pattern parameter's value in the model as loaded, its default, by name.
   void set_bodies(const std::string& world, const std::vector<std::string>& bodies,
@@ -73,12 +87,16 @@ class Parameters {
   void check(const ParameterSpec& spec, const std::vector<double>& v,
              const std::string& label) const;
   void check_value(const ParameterSpec& spec, double x, const std::string& label) const;
-  // parameter_spec, and for a pattern name the check that its body is one of bodies_
+  // the vector length `spec` needs (-1: any)
+  int length_of(const ParameterSpec& spec) const;
+  // the table's spec, and for a pattern name the check that its body is one of bodies_
   const ParameterSpec& spec(const std::string& name) const;
   void set_component(const std::string& base, const std::string& index, double value);
+
+  const ParameterTable* table_;
   std::map<std::string, std::vector<double>> numbers_;
   std::map<std::string, std::string> texts_;
-  std::map<std::string, int> lengths_;
+  int nq_ = -1, nv_ = -1, actuated_ = -1;  // -1: not known yet
   std::string world_;
   std::vector<std::string> bodies_;
   std::map<std::string, std::vector<double>> pattern_defaults_;

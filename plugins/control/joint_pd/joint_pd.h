@@ -11,8 +11,8 @@
 namespace gymsim {
 
 struct JointPdGains {
-  double kp = 0;           // [N m / rad]
-  double kd = 0;           // [N m s / rad]
+  double kp = 400;         // [N m / rad]
+  double kd = 40;          // [N m s / rad]
   Eigen::VectorXd target;  // q2..qn [rad]; empty: zero
 };
 

@@ -1,17 +1,17 @@
-// Composite control in a run (paper 2, §4–5): the law of controllers/composite_law.h fed with the
-// coordinates of control/composite_coordinates.h, sampled at every step (zero-order hold at the
-// model's timestep, 1 kHz for the shipped models), and its report.
+// Composite control in a run (paper 2, §4–5): the law of controllers/composite_law.h fed with
+// the coordinates of composite_coordinates.h, sampled at every step (zero-order hold at the
+// model's timestep, 1 kHz for the shipped models), and the observer that writes its summary.
 //
-// The law answers each step with the joint torques it wants (clipped to composite.u_max; the
-// loop clips them to the actuators' ranges and logs both), flags a step where an actuator's
-// range binds, or asks the loop to stop at a singular point (composite.on_singular = stop);
-// what it saw there is its last() sample. A run that ends early (a singular point, a divergence)
-// after a limit bound says the actuators are too weak. The report,
-// fed by the loop at every sample, turns those into the summary keys: the gains, the targets (each
-// with its settle times for 1e-2 and 1e-6: the first sample after which |q − q*|∞ and |q̇|∞ stayed
-// below), predicted and linearised poles, max_abs_u (and per joint), min_h_ratio, singular (and
-// singular_time, singular_state, singular_h_ratio), singular_steps, saturated_steps. The law's own
-// criterion, which the report writes into the run's result: |q − q*|∞ < 1e-2 and |q̇|∞ < 1e-2 at the
+// The law answers each step with the joint torques it wants (clipped to its u_max; the loop
+// clips them to the actuators' ranges and logs both), flags a step where an actuator's range
+// binds, or asks the loop to stop at a singular point (on_singular = stop); what it saw there
+// is its last() sample. A run that ends early (a singular point, a divergence) after a limit
+// bound says the actuators are too weak. CompositeSummary, fed by the loop at every sample,
+// turns those into the summary keys: the gains, the targets (each with its settle times for
+// 1e-2 and 1e-6: the first sample after which |q − q*|∞ and |q̇|∞ stayed below), predicted and
+// linearised poles, max_abs_u (and per joint), min_h_ratio, singular (and singular_time,
+// singular_state, singular_h_ratio), singular_steps, saturated_steps. The law's own criterion,
+// which CompositeSummary writes into the run's result: |q − q*|∞ < 1e-2 and |q̇|∞ < 1e-2 at the
 // end (every joint modulo 2π), q* the target active then.
 #pragma once
 
@@ -22,9 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "plugins/control/composite_coordinates.h"
-#include "plugins/control/composite_design.h"
-#include "plugins/control/controller.h"
+#include "plugins/control/composite/composite_coordinates.h"
+#include "plugins/control/composite/composite_design.h"
 #include "plugins/sim/closed_loop.h"
 #include "plugins/sim/control_law.h"
 #include "plugins/sim/settle_clock.h"
@@ -56,10 +55,10 @@ class CompositeStepLaw final : public StepLaw {
   CompositeSample last_;
 };
 
-class CompositeReport final : public RunObserver {
+class CompositeSummary final : public RunObserver {
  public:
-  // reads law.last() at each of the law's outputs; the law must outlive the report
-  CompositeReport(const CompositeStepLaw& law, const ChainInfo& chain);
+  // reads law.last() at each of the law's outputs; the law must outlive this
+  CompositeSummary(const CompositeStepLaw& law, const ChainInfo& chain);
   void law_output(const StepState& state, const StepCommand& command) override;
   void end(RunResult& result) override;
 
@@ -84,9 +83,5 @@ class CompositeReport final : public RunObserver {
   long singular_steps_ = 0, saturated_steps_ = 0;
   double max_commanded_ = 0;  // [N m]
 };
-
-// The law and its report; throws std::invalid_argument on bad settings or an unstable target.
-Controller make_composite_controller(const mjModel* m, const ChainInfo& chain,
-                                     const CompositeSettings& settings);
 
 }  // namespace gymsim

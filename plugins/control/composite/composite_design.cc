@@ -1,4 +1,6 @@
-#include "plugins/control/composite_design.h"
+#include "plugins/control/composite/composite_design.h"
+
+#include "plugins/base/field_error.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -11,7 +13,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "plugins/control/composite_internal.h"
+#include "plugins/control/composite/composite_internal.h"
 
 namespace gymsim {
 namespace {
@@ -46,9 +48,9 @@ std::vector<Eigen::VectorXd> CompositeSettings::joint_targets(int n) const {
   if (n < 2) throw std::invalid_argument("composite control needs a chain of at least 2 links");
   const Eigen::Index size = targets.size(), per = n - 1;
   if (size % per != 0) {
-    throw std::invalid_argument(fmt::format(
-        "composite.targets needs q2..q{} of each target: a multiple of {} values, got {}", n, per,
-        size));
+    throw FieldError("targets", fmt::format("needs q2..q{} of each target: a multiple of {} "
+                                            "values, got {}",
+                                            n, per, size));
   }
   std::vector<Eigen::VectorXd> out;
   for (Eigen::Index i = 0; i < size; i += per) out.push_back(targets.segment(i, per));

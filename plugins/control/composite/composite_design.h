@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "controllers/composite_law.h"
-#include "plugins/control/composite_coordinates.h"
+#include "plugins/control/composite/composite_coordinates.h"
 #include "plugins/sim/simulator.h"
 
 namespace gymsim {

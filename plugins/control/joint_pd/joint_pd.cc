@@ -1,4 +1,4 @@
-#include "plugins/control/joint_pd.h"
+#include "plugins/control/joint_pd/joint_pd.h"
 
 #include <cmath>
 #include <string>

@@ -1,9 +1,10 @@
-// DDFC in a run (paper 1, eq. 23-24): the runtime law bound to the closed loop, and its report.
+// DDFC in a run (paper 1, eq. 23-24): the runtime law bound to the closed loop, and the
+// observer that writes its summary.
 //
 // At each located crossing the law takes the section state x(k), forms y = mu P (x(k) -
 // x(k-1)) in the design's coordinates and, while |x(k) - x(k-1)| < epsilon, commits the
 // compensator's update and a pulse u(k) held for tau (controllers/ddfc_law.h). Its state (x̂,
-// x(k-1)) is DdfcLawState, readable at any time. The report counts what the law did and gives
+// x(k-1)) is DdfcLawState, readable at any time. DdfcSummary counts what the law did and gives
 // the design's summary keys.
 #pragma once
 
@@ -14,8 +15,7 @@
 
 #include "controllers/ddfc_law.h"
 #include "plugins/analysis/linearize.h"
-#include "plugins/control/controller.h"
-#include "plugins/control/ddfc_design.h"
+#include "plugins/control/ddfc/ddfc_design.h"
 #include "plugins/sim/closed_loop.h"
 #include "plugins/sim/control_law.h"
 
@@ -57,11 +57,12 @@ class DdfcSectionLaw final : public SectionLaw {
   DdfcLawState state_;
 };
 
-// The summary keys: the design (DdfcDesign::to_json), first_active_time, active_sections,
-// saturated_sections.
-class DdfcReport final : public RunObserver {
+// Keeps what the law did in a run and writes the summary keys into its result: the design
+// (DdfcDesign::to_json), first_active_time, active_sections, saturated_sections (and the fast
+// stage's redesigns).
+class DdfcSummary final : public RunObserver {
  public:
-  explicit DdfcReport(nlohmann::json design, const DdfcSectionLaw* law = nullptr)
+  explicit DdfcSummary(nlohmann::json design, const DdfcSectionLaw* law = nullptr)
       : design_(std::move(design)), law_(law) {}
   void section(const SectionRecord& record) override;
   void end(RunResult& result) override;
@@ -72,9 +73,5 @@ class DdfcReport final : public RunObserver {
   double first_active_ = -1;   // [s]
   long active_ = 0, saturated_ = 0;
 };
-
-// The runtime law and its report; refuses (throws) a design whose A_c is not Schur unless
-// design.settings.force.
-Controller make_ddfc_controller(const DdfcDesign& design, FastRedesign redesign = {});
 
 }  // namespace gymsim

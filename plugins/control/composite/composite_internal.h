@@ -5,8 +5,8 @@
 #include <functional>
 
 #include "controllers/composite_law.h"
-#include "plugins/control/composite_coordinates.h"
-#include "plugins/control/composite_design.h"
+#include "plugins/control/composite/composite_coordinates.h"
+#include "plugins/control/composite/composite_design.h"
 
 namespace gymsim::internal {
 

@@ -12,7 +12,7 @@
 //              multipliers radially to `radius`, or by discrete LQR, and the corrected
 //              compensator ddfc_general, whose eig(A_c) = eig(Ar + Br K) U {0}. The run
 //              settles on a nearby member of the family.
-// A third, `automatic` (control/ddfc_auto_design.h), tries projected candidates on the
+// A third, `automatic` (control/ddfc/ddfc_auto_design.h), tries projected candidates on the
 // nonlinear closed loop. Every design computes eig(A_c) of eq. (25)-(26) directly and reports
 // it.
 #pragma once
@@ -37,33 +37,30 @@ enum class DdfcGains { poles, radial, lqr };
 const char* to_string(DdfcDesignKind kind);  // "paper", "projected", "auto"
 const char* to_string(DdfcGains gains);      // "poles", "radial", "lqr"
 
-// The design's settings (the scenario parameters ddfc.*).
+// The design's settings: each field is the parameter ddfc.<field> (its meaning, units and range
+// are in the table of ddfc_module.cc, docs/parameters.md).
 struct DdfcSettings {
-  DdfcDesignKind design = DdfcDesignKind::projected;  // design = projected
-  DdfcGains gains = DdfcGains::poles;                 // gains = poles: of the projected design
-  double mu = 1;                   // mu = 1: sign of the delayed difference, +1 or -1
-  double epsilon = 1;              // epsilon = 1: capture radius on |x(k) - x(k-1)|
-  double tau = 0.005;              // tau = 0.005: pulse length [s]
-  double u_max = 0;                // u_max = 0: input limit [N m] (0: none)
-  double lqr_q = 1, lqr_r = 1e-6;  // lqr_q = 1, lqr_r = 1e-6: LQR weights Q = q I, R = r I
-  double radius = 0.8;             // radius = 0.8: radial gains, modulus of the multipliers
-  Eigen::VectorXcd poles;          // poles = none: requested poles (none for lqr, radial)
-  double orbit_qd1 = 0;            // orbit_qd1 = 0: qd1 of the design orbit at the handstand
-  std::optional<Eigen::VectorXd> orbit_guess;  // orbit_guess = none: shooting start, qd2..qdn
-  bool force = false;                          // force = false: run a design whose A_c is not Schur
-  // design_model = "": the file of the model to design on, "" the plant (read by whoever loads
-  // models, scenario/controller_factory.cc; design_ddfc designs on the model it is given)
+  DdfcDesignKind design = DdfcDesignKind::projected;
+  DdfcGains gains = DdfcGains::poles;  // of the projected design
+  double mu = 1;
+  double epsilon = 1;  // [rad, rad/s]
+  double tau = 0.005;  // [s]
+  double u_max = 0;    // [N m]
+  double lqr_q = 1, lqr_r = 1e-6;
+  double radius = 0.8;
+  Eigen::VectorXcd poles;                      // empty: none requested (lqr, radial)
+  double orbit_qd1 = 0;                        // [rad/s]; the scenario's own initial qd1 unless set
+  std::optional<Eigen::VectorXd> orbit_guess;  // [rad/s]; none: grid search
+  bool force = false;
+  // "": the plant; read by whoever loads models (ddfc_module.cc): design_ddfc designs on the
+  // model it is given
   std::string design_model;
-  // fast_radius = 0: the gain schedule's second stage, the open-loop multipliers moved radially
-  // to this modulus on the same orbit and A, B (0: one stage); it acts once |x(k) - x(k-1)|
-  // < fast_below and until it reaches fast_leave (controllers/ddfc_law.h)
+  // the gain schedule (controllers/ddfc_law.h): 0 is one stage
   double fast_radius = 0;
-  double fast_below = 0.05, fast_leave = 0.2;  // fast_below = 0.05, fast_leave = 0.2
-  // fast_redesign = true: the fast stage's gains designed again, at run time, on the orbit of the
-  // family through the state where it takes over (DdfcDesign::Fast, fast_stage_at)
-  bool fast_redesign = true;
-  double auto_horizon = 40;  // auto_horizon = 40: longest trial of an auto candidate [s]
-  int auto_threads = 0;      // auto_threads = 0: threads for the auto trials (0: one per core)
+  double fast_below = 0.05, fast_leave = 0.2;  // [rad, rad/s]
+  bool fast_redesign = true;                   // DdfcDesign::Fast, fast_stage_at
+  double auto_horizon = 40;                    // [s]
+  int auto_threads = 0;                        // 0: one per core
 };
 
 struct DdfcDesign {
