@@ -50,32 +50,27 @@
 namespace gymsim {
 
 // Gains and options of the composite law (paper 2, eq. 33 and Theorem 2).
-//
-//   theta = 3: Θ [1], > 0; time-scale factor of the fast σ loop (Fig. 7: 2.8, 3.0, 3.2)
-//   k = (200, 6, 12, 8): K1 [N m/(s² rad)], K2 [1/s³], K3 [1/s²], K4 [1/s] (w in N m/s²,
-//            Θ dimensionless); K1 > 0 and s³ + K4 s² + K3 s + K2 Hurwitz
-//   center = 1: 0-based index of the centre joint that carries w, 1..n−1 (1: q2)
-//   k_slow = (1, 2): K_k1 [1/s²], K_k2 [1/s], both > 0, for every actuated joint but the
-//            centre; two values (shared) or 2(n − 2) (one pair per joint, in joint order)
-//   u_max = 0: per-joint torque limit [N m] (0: none); torques are clipped to ±u_max
-//   singular_tol = 1e-2: [1], |h_c| / h_scale below which the state counts as singular
-//            (never below kMinHRatio)
-//   on_singular = stop: stop (flag and command zero, the caller stops the run) or saturate
-//            (use h_c = ±singular_tol·h_scale, then the torque limit, and keep going)
 struct CompositeParams {
   enum class OnSingular { stop, saturate };
-  double theta = 3.0;
+  double theta = 3.0;  // Θ [1], > 0: time-scale factor of the fast σ loop (Fig. 7: 2.8, 3, 3.2)
+  // K1 [N m/(s² rad)], K2 [1/s³], K3 [1/s²], K4 [1/s] (w in N m/s², Θ dimensionless); K1 > 0
+  // and s³ + K4 s² + K3 s + K2 Hurwitz
   Eigen::Vector4d k{200, 6, 12, 8};
-  int center = 1;
+  int center = 1;  // 0-based index of the centre joint that carries w, 1..n−1 (1: q2)
+  // K_k1 [1/s²], K_k2 [1/s], both > 0, for every actuated joint but the centre: two values
+  // (shared) or 2(n − 2) (one pair per joint, in joint order)
   Eigen::VectorXd k_slow = Eigen::Vector2d(1, 2);
-  double u_max = 0;
+  double u_max = 0;  // per-joint torque limit [N m] (0: none); torques are clipped to ±u_max
+  // [1], |h_c| / h_scale below which the state counts as singular (never below kMinHRatio)
   double singular_tol = 1e-2;
   // Whatever singular_tol says, |h_c| / h_scale below kMinHRatio counts as singular, and no
   // torque beyond kMaxTorque is commanded: a smaller h_c would give torques MuJoCo rejects.
   static constexpr double kMinHRatio = 1e-6, kMaxTorque = 1e9;
+  // stop (flag and command zero, the caller stops the run) or saturate (use h_c =
+  // ±singular_tol·h_scale, then the torque limit, and keep going)
   OnSingular on_singular = OnSingular::stop;
 
-  // Throws std::invalid_argument (one line, naming the parameter) for a chain of n links.
+  // Throws FieldError (naming the field) for a chain of n links.
   void validate(int n) const;
   // K_k1, K_k2 of joint k (0-based, k ≠ 0, k ≠ center).
   Eigen::Vector2d slow_gains(int k, int n) const;

@@ -37,7 +37,7 @@ struct DdfcCompensator {
   Eigen::MatrixXd Bhat;  // n̂ x n
   Eigen::MatrixXd Chat;  // m x n̂
   Eigen::MatrixXd Dhat;  // m x n
-  // mu = 1: sign of the delayed difference, y(k) = mu (x(k) − x(k−1)); the paper uses ±1.
+  // the sign of the delayed difference, y(k) = mu (x(k) − x(k−1)); the paper uses ±1
   double mu = 1.0;
 
   // Throws std::invalid_argument unless the sizes fit a plant with n states and m inputs,

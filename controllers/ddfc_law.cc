@@ -1,5 +1,7 @@
 #include "controllers/ddfc_law.h"
 
+#include "controllers/field_error.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -29,10 +31,8 @@ DdfcLaw::DdfcLaw(DdfcCompensator controller, Eigen::MatrixXd projection, double 
     throw std::invalid_argument("DdfcLaw: both stages must have the same mu");
   if (projection_.rows() != d)
     throw std::invalid_argument("DdfcLaw: projection must have as many rows as y");
-  if (!(epsilon_ > 0) || !std::isfinite(epsilon_))
-    throw std::invalid_argument("DdfcLaw: epsilon must be > 0");
-  if (!(u_max_ >= 0) || !std::isfinite(u_max_))
-    throw std::invalid_argument("DdfcLaw: u_max must be >= 0");
+  if (!(epsilon_ > 0) || !std::isfinite(epsilon_)) throw FieldError("epsilon", "must be > 0");
+  if (!(u_max_ >= 0) || !std::isfinite(u_max_)) throw FieldError("u_max", "must be >= 0");
   if (std::abs(c_.mu) != 1) throw std::invalid_argument("DdfcLaw: mu must be 1 or -1");
 }
 

@@ -11,15 +11,15 @@ namespace gymsim {
 
 // Options of place_poles().
 struct PolePlacementOptions {
-  // relative_tolerance = 1e-8: every achieved eigenvalue of A + BK must lie within
+  // every achieved eigenvalue of A + BK must lie within
   // relative_tolerance * max(1, |requested|) of its (optimally matched) requested pole;
   // otherwise place_poles() throws std::runtime_error.
   double relative_tolerance = 1e-8;
-  // allow_uncontrollable = false: if true, eigenvalues that SB01BD finds uncontrollable stay
+  // if true, eigenvalues that SB01BD finds uncontrollable stay
   // where they are (listed in the report) instead of raising std::runtime_error; the requested
   // poles that could not be used are listed in the report too.
   bool allow_uncontrollable = false;
-  // controllability_tolerance = 0: SB01BD's TOL, the absolute level below which entries of
+  // SB01BD's TOL, the absolute level below which entries of
   // (the Schur-transformed) B are taken as zero; <= 0 selects SB01BD's default
   // n * eps * max(|A|_1, |B|_1).
   double controllability_tolerance = 0.0;

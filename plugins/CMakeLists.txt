@@ -27,6 +27,7 @@ endfunction()
 
 gymsim_plugin(base "Eigen3::Eigen;nlohmann_json::nlohmann_json;fmt::fmt;Threads::Threads"
   base/atomic_file.cc
+  base/command_doc.cc
   base/field_error.cc
   base/json_output.cc
   base/parameters.cc
@@ -37,10 +38,12 @@ gymsim_plugin(mujoco "gymsim_base;mujoco::mujoco"
   mujoco/body_inertia.cc
   mujoco/chain.cc
   mujoco/control_binding.cc
+  mujoco/mjcf_includes.cc
   mujoco/model_builder.cc
   mujoco/mujoco_handles.cc
 )
 # tinyxml2 (MuJoCo's own XML parser) expands includes before MuJoCo sees a model
+# (mujoco/mjcf_includes.h)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 target_link_libraries(gymsim_mujoco PRIVATE PkgConfig::TINYXML2)
 gymsim_plugin(sim gymsim_mujoco

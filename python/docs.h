@@ -1,17 +1,16 @@
-// The Python functions' help: for each argument the command line has, its own --help text
-// (taken from the subcommand's options, so the two never differ), then what is Python's own.
+// The Python functions' help: for each argument the library's own text (its CommandDoc, which
+// the command line's help shows too, so the two never differ), then what is Python's own.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
+
+#include "plugins/base/command_doc.h"
 
 namespace gymsim::python {
 
 class Docs {
  public:
-  Docs();  // the command line's subcommands, for their texts
-
   std::string run() const;
   std::string shoot() const;
   std::string linearize() const;
@@ -22,15 +21,13 @@ class Docs {
   std::string stick() const;
 
  private:
-  // an argument: its Python name, the subcommand's option for it ("" for none) and what Python
-  // adds to (or, without an option, says instead of) that option's text
+  // an argument: its Python name, the command's argument for it ("" for none) and what Python
+  // adds to (or, without one, says instead of) that argument's text
   struct Argument {
-    std::string name, option, text;
+    std::string name, argument, text;
   };
-  std::string describe(const std::string& command, const std::vector<Argument>& arguments,
-                       const std::string& returns) const;
-
-  CLI::App app_;
+  static std::string describe(const CommandDoc& command, const std::vector<Argument>& arguments,
+                              const std::string& returns);
 };
 
 }  // namespace gymsim::python

@@ -66,7 +66,8 @@ py::object run(const std::string& path, std::optional<double> duration, const py
     SignalWatch watch;
     const Progress report = progress_to_stderr("run", progress);
     const RunResult r = without_gil(watch, [&] {
-      return run_scenario(scenario, controller, {&record}, report, watch.interrupt());
+      return run_scenario(scenario, controller, {&record}, report,
+                          {std::nullopt, true, watch.interrupt()});
     });
     const nlohmann::json summary = summary_json(scenario, r);
     py::object result = py::module_::import("types").attr("SimpleNamespace")(
@@ -78,7 +79,7 @@ py::object run(const std::string& path, std::optional<double> duration, const py
   });
 }
 
-py::dict shoot(const std::string& model, double qd1, const py::object& guess, double tol) {
+py::object shoot(const std::string& model, double qd1, const py::object& guess, double tol) {
   return translated({{"return_tol", "tol"}}, [&] {
     const Scenario robot = load_robot(model);
     ShootOptions options;
@@ -87,27 +88,12 @@ py::dict shoot(const std::string& model, double qd1, const py::object& guess, do
     SignalWatch watch;
     const PeriodicOrbit orbit = without_gil(
         watch, [&] { return find_symmetric_orbit(robot.model.get(), robot.chain, qd1, options); });
-    py::dict d;
-    d["x0"] = array_of(orbit.x0);
-    d["period"] = orbit.period;
-    d["residual"] = orbit.residual;
-    d["boundary_residual"] = orbit.boundary;
-    d["iterations"] = orbit.iterations;
-    return d;
+    return python_of(orbit.to_json(), {{"x0", Numpy::real}});
   });
 }
 
-// the eigenvalues as a complex array, largest modulus first (as the command line lists them)
-py::array_t<std::complex<double>> eigenvalues_of(const Eigen::MatrixXd& A) {
-  const nlohmann::json e = eigenvalues_json(A);
-  py::array_t<std::complex<double>> out(e.size());
-  for (size_t i = 0; i < e.size(); ++i)
-    out.mutable_at(i) = {e[i][0].get<double>(), e[i][1].get<double>()};
-  return out;
-}
-
-py::dict linearize(const std::string& model, const py::object& state, double tau, int threads,
-                   bool full, double input_step, bool variational) {
+py::object linearize(const std::string& model, const py::object& state, double tau, int threads,
+                     bool full, double input_step, bool variational) {
   return translated({}, [&] {
     const Scenario robot = load_scenario(model);
     const Eigen::VectorXd x = vector_of(state, "state");
@@ -118,56 +104,33 @@ py::dict linearize(const std::string& model, const py::object& state, double tau
     options.input_step = input_step;
     const Section section = robot.section();
     SignalWatch watch;
-    const PoincareLinearization lin = without_gil(
-        watch, [&] { return linearize_poincare_map(robot.model.get(), section, x, options); });
-    py::dict d;
-    d["coordinates"] = lin.coords.names();
-    d["A"] = array_of(lin.A);
-    d["B"] = array_of(lin.B);
-    d["input_steps"] = array_of(lin.input_steps);
-    d["eigenvalues"] = eigenvalues_of(lin.A);
-    d["return_time"] = lin.return_time;
-    d["tau"] = tau;
-    if (variational) {
-      const Eigen::MatrixXd Av = without_gil(watch, [&] {
-        return variational_poincare_jacobian(robot.model.get(), section, x, options);
-      });
-      d["A_variational"] = array_of(Av);
-      d["relative_difference"] = (Av - lin.A).norm() / lin.A.norm();
-    }
-    return d;
+    const nlohmann::json j = without_gil(
+        watch, [&] { return linearize_json(robot.model.get(), section, x, options, variational); });
+    return python_of(j, {{"A", Numpy::real},
+                         {"B", Numpy::real},
+                         {"input_steps", Numpy::real},
+                         {"eigenvalues", Numpy::complex},
+                         {"A_variational", Numpy::real}});
   });
 }
 
-py::dict lyapunov(const std::string& model, const py::object& state, double duration,
-                  double transient, double history_every) {
+py::object lyapunov(const std::string& model, const py::object& state, double duration,
+                    double transient, double history_every) {
   return translated({}, [&] {
     const Scenario robot = load_robot(model);
     const Eigen::VectorXd x = vector_of(state, "state");
-    const int n = robot.chain.n;
-    if (x.size() != 2 * n) {
-      throw py::value_error("state needs " + std::to_string(2 * n) + " values (q, qd), got " +
-                            std::to_string(x.size()));
-    }
     LyapunovOptions options;
     options.duration = duration;
     options.transient = transient;
     options.history_every = history_every;
     options.validate();
     SignalWatch watch;
-    const LyapunovResult r = without_gil(watch, [&] {
-      return lyapunov_spectrum(robot.model.get(), x.head(n), x.tail(n), options, watch.interrupt());
-    });
-    Eigen::MatrixXd history(static_cast<Eigen::Index>(r.history.size()), 2 * n);
+    const LyapunovResult r = without_gil(
+        watch, [&] { return lyapunov_spectrum(robot.model.get(), x, options, watch.interrupt()); });
+    Eigen::MatrixXd history(static_cast<Eigen::Index>(r.history.size()), x.size());
     for (size_t k = 0; k < r.history.size(); ++k)
       history.row(static_cast<Eigen::Index>(k)) = r.history[k].transpose();
-    py::dict d;
-    d["spectrum"] = array_of(r.spectrum);
-    d["per"] = "second";
-    d["sum"] = r.spectrum.sum();
-    d["elapsed"] = r.elapsed;
-    d["status"] = to_string(r.status);
-    d["method"] = "QR (Benettin 1980) on per-step transition Jacobians";
+    py::object d = python_of(r.to_json(), {{"spectrum", Numpy::real}});
     d["history_t"] = py::array_t<double>(r.history_t.size(), r.history_t.data());
     d["history"] = array_of(history);
     return d;
@@ -189,17 +152,7 @@ std::string genmodel(const std::vector<std::vector<double>>& links, const std::s
     spec.gravity = gravity;
     spec.source = source;
     spec.name = name ? *name : path ? std::filesystem::path(*path).stem().string() : "chain";
-    const std::string xml = chain_mjcf(spec);
-    // MuJoCo compiles it into the chain we meant before it is written
-    ModelPtr m = load_model_from_string(xml, path ? *path : spec.name);
-    inspect_chain(m.get());
-    check_free_swing(m.get());
-    if (path) {
-      AtomicFile f(*path);
-      f.write(xml);
-      f.commit();
-    }
-    return xml;
+    return make_chain_model(spec, path.value_or(""));
   });
 }
 

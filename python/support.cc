@@ -31,8 +31,19 @@ py::array_t<double> rows_of(const std::vector<double>& flat, size_t width) {
   return a;
 }
 
-py::object python_of(const nlohmann::json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
+py::object python_of(const nlohmann::json& j, const NumpyEntries& arrays) {
+  py::object o = py::module_::import("json").attr("loads")(j.dump());
+  if (arrays.empty()) return o;
+  const py::module_ np = py::module_::import("numpy");
+  py::dict d = o.cast<py::dict>();
+  for (const auto& [key, kind] : arrays) {
+    if (!d.contains(key.c_str())) continue;
+    py::object a = np.attr("ascontiguousarray")(d[key.c_str()], "float64");
+    // [[re, im], ...] (n x 2 doubles) read as n complex numbers
+    if (kind == Numpy::complex) a = a.attr("view")("complex128").attr("reshape")(-1);
+    d[key.c_str()] = a;
+  }
+  return std::move(d);
 }
 
 Eigen::VectorXd vector_of(const py::handle& values, const char* what) {

@@ -29,8 +29,13 @@ py::array_t<double> array_of(const Eigen::VectorXd& v);
 py::array_t<double> array_of(const Eigen::MatrixXd& m);
 py::array_t<double> rows_of(const std::vector<double>& flat, size_t width);
 
-// a JSON value as the Python object json.loads would give
-py::object python_of(const nlohmann::json& j);
+// A JSON value as the Python object json.loads would give, the one conversion of the library's
+// results (which become JSON in the library, as the command line prints them); the entries of
+// an object named in `arrays` become numpy arrays: of floats, or of complex numbers from a list
+// of [re, im] pairs.
+enum class Numpy { real, complex };
+using NumpyEntries = std::map<std::string, Numpy>;
+py::object python_of(const nlohmann::json& j, const NumpyEntries& arrays = {});
 
 // the numbers of a Python sequence (or array) of floats; `what` names it in an error
 Eigen::VectorXd vector_of(const py::handle& values, const char* what);

@@ -217,7 +217,7 @@ TEST_F(Cli, BadShootAndGenmodelInputAreOneLineErrors) {
       "linearize " + grm1 + " --state=-3.141592653589793,0,0,7.483,-0.278,4.383 --tau -1", "tau");
   const std::string out = (dir_ / "robot.xml").string();
   expect_one_line_error("genmodel --links '1,0,1' -o " + out, "expected 4 numbers");
-  expect_one_line_error("genmodel --links '1,0,1,0.5' -o " + out, "at least 2 links");
+  expect_one_line_error("genmodel --links '1,0,1,0.5' -o " + out, "fewer than 2 links");
   expect_one_line_error("genmodel --links '-1,0,1,0.5;1,0,1,0.5' -o " + out, "mass");
   expect_one_line_error("genmodel --links '1,0,1,2;1,0,1,0.5' -o " + out, "[0, l]");
   expect_one_line_error("genmodel --links '1,0,1,0.5;1,0,1,0.5' --convention upside -o " + out,

@@ -195,7 +195,7 @@ TEST_F(Render, BadInputIsAOneLineErrorAndLeavesNoFile) {
   expect_one_line_error(render + out + " --duration=-1", "duration", video);
   expect_one_line_error(render + "-o " + (dir_ / "v.avi7").string(), "container", dir_ / "v.avi7");
   expect_one_line_error(render + "--snapshot " + under_file.string(), "cannot write", under_file);
-  expect_one_line_error(render, "nothing to write", video);
+  expect_one_line_error(render, "are both empty", video);
 
   const fs::path stick = dir_ / "s.png";
   const std::string stick_cmd = "stick " + model_path(kFree);

@@ -32,5 +32,5 @@ target_compile_definitions(gymsim_cli PRIVATE GYMSIM_PLOT_SCRIPT="${CMAKE_CURREN
 
 # Render speed: the shipped recorder against a naive one-thread loop (not a test).
 add_executable(bench_render bench_render.cc)
-target_link_libraries(bench_render PRIVATE gymsim_plugins gymsim_warnings)
+target_link_libraries(bench_render PRIVATE gymsim_plugins CLI11::CLI11 gymsim_warnings)
 target_compile_definitions(bench_render PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}")

@@ -1,5 +1,5 @@
-// bench_render [SCENARIO.xml] [--duration S] [--fps N] [--size WxH] [--out DIR] [--variants]
-//     [--plots LIST]
+// bench_render: the render speed of the shipped recorder against a naive loop (--help lists
+// the options).
 //
 // Renders the same motion (default: 10 s of models/scenarios/free-grm1-case1.xml
 // at 1280x720, 60 fps) twice in one process and prints the wall times as JSON:
@@ -18,6 +18,7 @@
 // numbers depend on the machine.
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -129,56 +130,28 @@ struct Options {
   std::string out = std::filesystem::temp_directory_path() / "gymsim_bench_render";
   double duration = 10;
   int fps = 60, width = 1280, height = 720;
-  bool variants = false, naive = true, stick = true, help = false;
+  bool variants = false, naive = true, stick = true;
   int samples = -1, slices = -1, x264_threads = -1, queue = -1;
   std::string preset, tune = "-", plots;
 };
 
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--duration") {
-      o.duration = std::stod(value());
-    } else if (a == "--fps") {
-      o.fps = std::stoi(value());
-    } else if (a == "--size") {
-      const std::string v = value();
-      if (std::sscanf(v.c_str(), "%dx%d", &o.width, &o.height) != 2)
-        throw std::invalid_argument("--size WxH");
-    } else if (a == "--out") {
-      o.out = value();
-    } else if (a == "--samples") {
-      o.samples = std::stoi(value());
-    } else if (a == "--slices") {
-      o.slices = std::stoi(value());
-    } else if (a == "--preset") {
-      o.preset = value();
-    } else if (a == "--tune") {
-      o.tune = value();
-    } else if (a == "--x264-threads") {
-      o.x264_threads = std::stoi(value());
-    } else if (a == "--queue") {
-      o.queue = std::stoi(value());
-    } else if (a == "--plots") {
-      o.plots = value();
-    } else if (a == "--no-naive") {
-      o.naive = false;
-    } else if (a == "--no-stick") {
-      o.stick = false;
-    } else if (a == "--variants") {
-      o.variants = true;
-    } else if (a == "--help" || a == "-h") {
-      o.help = true;
-    } else {
-      o.scenario = a;
-    }
-  }
-  return o;
+// the options into `o`; `size` is parsed after the command line is
+void add_options(CLI::App& app, Options& o, std::string& size) {
+  app.add_option("scenario", o.scenario, "the scenario rendered")->capture_default_str();
+  app.add_option("--duration", o.duration, "simulated time [s]")->capture_default_str();
+  app.add_option("--fps", o.fps, "frames per second")->capture_default_str();
+  app.add_option("--size", size, "picture size WxH [pixels]")->capture_default_str();
+  app.add_option("--out", o.out, "folder for the videos")->capture_default_str();
+  app.add_option("--samples", o.samples, "the shipped recorder's multisamples (-1: its own)");
+  app.add_option("--slices", o.slices, "its facets around capsules (-1: its own)");
+  app.add_option("--preset", o.preset, "its libx264 preset (empty: its own)");
+  app.add_option("--tune", o.tune, "its libx264 tuning (-: its own)");
+  app.add_option("--x264-threads", o.x264_threads, "its encoder threads (-1: its own)");
+  app.add_option("--queue", o.queue, "its frames between drawing and encoding (-1: its own)");
+  app.add_option("--plots", o.plots, "its insets (empty: the controller's)");
+  app.add_flag("!--no-naive", o.naive, "leave the naive loop out");
+  app.add_flag("!--no-stick", o.stick, "leave the stick style out");
+  app.add_flag("--variants", o.variants, "also the two halves: threading alone, settings alone");
 }
 
 // the shipped recorder's settings, with the knobs given
@@ -220,14 +193,14 @@ void variants(const Scenario& scenario, const Options& o, const RecordSettings& 
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"bench_render: the shipped recorder against a naive render loop, timed in one run"};
+  Options o;
+  std::string size = fmt::format("{}x{}", o.width, o.height);
+  add_options(app, o, size);
+  CLI11_PARSE(app, argc, argv);
   try {
-    const Options o = parse(argc, argv);
-    if (o.help) {
-      std::puts(
-          "bench_render [SCENARIO.xml] [--duration S] [--fps N] [--size WxH] [--out DIR] "
-          "[--variants] [--no-naive] [--no-stick] [--plots LIST]");
-      return 0;
-    }
+    if (std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2)
+      throw std::invalid_argument("--size '" + size + "': expected WxH");
     std::filesystem::create_directories(o.out);
     const Scenario scenario = load_scenario(o.scenario);
     std::fprintf(stderr, "bench_render: %s, %g s at %d fps, %dx%d, files in %s\n",

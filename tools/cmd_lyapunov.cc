@@ -1,5 +1,4 @@
-// gymsim lyapunov MODEL.xml --state x1,..,x2n [--duration S] [--transient S] [--history FILE.csv]
-// [--png FILE.png]
+// gymsim lyapunov: the Lyapunov spectrum of the free motion, and its convergence history.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -8,7 +7,6 @@
 #include "plugins/analysis/lyapunov.h"
 #include "plugins/base/atomic_file.h"
 #include "plugins/base/exit_status.h"
-#include "plugins/base/json_output.h"
 #include "plugins/scenario/scenario.h"
 #include "tools/commands.h"
 
@@ -37,26 +35,21 @@ Command add_lyapunov(CLI::App& app) {
     LyapunovOptions options;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* c = app.add_subcommand("lyapunov",
-                                   "Lyapunov spectrum of the free motion (QR method), per second");
-  c->add_option("model", args->model, "robot (or scenario) MJCF file")->required();
-  c->add_option("--state", args->state, "initial state q1..qn,qd1..qdn (use --state=-3.14,...)")
+  const CommandDoc& doc = lyapunov_doc();
+  CLI::App* c = app.add_subcommand(doc.name, doc.description);
+  c->add_option("model", args->model, doc["model"])->required();
+  c->add_option("--state", args->state, doc["state"] + ", comma-separated (use --state=-3.14,...)")
       ->required();
-  c->add_option("--duration", args->options.duration, "simulated time accumulated [s]")
-      ->capture_default_str();
-  c->add_option("--transient", args->options.transient, "time run first without accumulating [s]")
-      ->capture_default_str();
-  c->add_option("--history", args->history,
-                "write the convergence history (t, lambda_1..) to this CSV");
-  c->add_option("--png", args->png, "draw the convergence history to this PNG (needs --history)");
+  c->add_option("--duration", args->options.duration, doc["duration"])->capture_default_str();
+  c->add_option("--transient", args->options.transient, doc["transient"])->capture_default_str();
+  c->add_option("--history", args->history, doc["history"]);
+  c->add_option("--png", args->png, doc["png"]);
   auto run = [args]() -> int {
     const Scenario robot = load_robot(args->model);
     const std::vector<double> s = numbers_of("--state", args->state);
-    const int n = robot.chain.n;
-    if (static_cast<int>(s.size()) != 2 * n) {
-      throw std::invalid_argument(
-          fmt::format("--state needs {} values (q, qd), got {}", 2 * n, s.size()));
-    }
+    const Eigen::VectorXd x =
+        Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
+    check_state(robot.model.get(), x);
     args->options.validate();
     if (!args->png.empty() && args->history.empty())
       throw std::invalid_argument("--png needs --history FILE.csv");
@@ -65,18 +58,10 @@ Command add_lyapunov(CLI::App& app) {
     if (!args->history.empty()) history = std::make_unique<AtomicFile>(args->history);
     std::fprintf(stderr, "lyapunov: %s, %g s (after %g s transient), QR every 1 ms step\n",
                  robot.path.c_str(), args->options.duration, args->options.transient);
-    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(s.data(), 2 * n);
-    const LyapunovResult r =
-        lyapunov_spectrum(robot.model.get(), x.head(n), x.tail(n), args->options);
-    nlohmann::json j;
-    j["spectrum"] = vector_json(r.spectrum);
-    j["per"] = "second";
-    j["sum"] = r.spectrum.sum();
-    j["elapsed"] = r.elapsed;
-    j["status"] = to_string(r.status);
-    j["method"] = "QR (Benettin 1980) on per-step transition Jacobians";
+    const LyapunovResult r = lyapunov_spectrum(robot.model.get(), x, args->options);
+    nlohmann::json j = r.to_json();
     if (history) {
-      history->write(history_csv(r, 2 * n));
+      history->write(history_csv(r, static_cast<int>(x.size())));
       history->commit();
       j["history"] = args->history;
       if (!args->png.empty()) {

@@ -1,5 +1,5 @@
-// gymsim plot RUNDIR [--from S] [--to S] [--out DIR]: the papers' figures from
-// a run's CSVs, drawn by tools/plot.py (matplotlib, Agg backend).
+// gymsim plot: the papers' figures from a run's CSVs, drawn by tools/plot.py (matplotlib, Agg
+// backend).
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>

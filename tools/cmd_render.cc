@@ -1,8 +1,5 @@
-// gymsim render SCENARIO.xml -o FILE.mp4 [--duration S] [--from S] [--fps N] [--speed K]
-//     [--size WxH] [--scene gym|plain] [--trail S] [--snapshot FILE.png] [--snapshot-time S]
-//     [--overlay on|off] [--plots LIST] [--style video|stick] [--stick-instants N]
-//     [--stick-every S] [--compare B.xml] [--compare-set K=V]... [--set K=V]...
-// gymsim stick SCENARIO.xml -o FILE.png [--duration S] [--instants N] [--size WxH] [--set K=V]...
+// gymsim render (videos and snapshots of a scenario's motion) and gymsim stick (a stick
+// diagram of its last revolution).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -24,18 +21,12 @@ namespace {
 
 // --size WxH and --scene, their defaults the picture's own; the sizes themselves are checked by
 // RenderSettings
-void add_size(CLI::App* c, std::string& size, std::string& scene, const RenderSettings& defaults,
-              const std::string& more = "") {
+void add_size(CLI::App* c, const CommandDoc& doc, std::string& size, std::string& scene,
+              const RenderSettings& defaults) {
   scene = to_string(defaults.scene);
-  c->add_option("--scene", scene,
-                "behind the chain: gym (a backdrop, the ground, the bar's frame; a model's own "
-                "floor is kept) or plain (a white wall)")
-      ->capture_default_str();
+  c->add_option("--scene", scene, doc["scene"])->capture_default_str();
   size = fmt::format("{}x{}", defaults.width, defaults.height);
-  const std::string text =
-      "picture size WxH [pixels], at most the model's offwidth x offheight (even for a video" +
-      more + ")";
-  c->add_option("--size", size, text)->capture_default_str();
+  c->add_option("--size", size, doc["size"] + ", as WxH")->capture_default_str();
 }
 
 void parse_size(const std::string& text, RenderSettings& r) {
@@ -52,17 +43,10 @@ void parse_size(const std::string& text, RenderSettings& r) {
 }
 
 // --style and the stick figure's trail
-void add_style(CLI::App* c, RecordSettings& o) {
-  c->add_option("--style", o.style,
-                "video: MuJoCo's 3-D picture; stick: a 2-D stick figure (links as lines, joints "
-                "as dots, earlier instants fading behind)")
-      ->capture_default_str();
-  c->add_option("--stick-instants", o.stick_instants,
-                "--style stick: earlier instants drawn behind the current one (0..64)")
-      ->capture_default_str();
-  c->add_option("--stick-every", o.stick_every,
-                "--style stick: time between those instants [s], rounded to whole frames")
-      ->capture_default_str();
+void add_style(CLI::App* c, const CommandDoc& doc, RecordSettings& o) {
+  c->add_option("--style", o.style, doc["style"])->capture_default_str();
+  c->add_option("--stick-instants", o.stick_instants, doc["stick_instants"])->capture_default_str();
+  c->add_option("--stick-every", o.stick_every, doc["stick_every"])->capture_default_str();
 }
 
 }  // namespace
@@ -140,40 +124,24 @@ int render_command(const RenderArgs& args) {
 Command add_render(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   RecordSettings& o = args->settings;  // the options fill it, over its defaults
-  CLI::App* c = app.add_subcommand(
-      "render", "off-screen H.264 MP4 (yuv420p) of a scenario's motion, and PNG snapshots");
-  args->scenario.add_to(c);
-  add_size(c, args->size, args->scene, o.render,
-           "; --style stick: any size in 16..7680 x 16..4320");
-  c->add_option("-o,--out", o.video, "the video file (.mp4)");
-  c->add_option("--trail", o.trail, "seconds of the toes' path drawn behind them (0: none)")
-      ->capture_default_str();
-  c->add_option("--fps", o.fps, "frames per second of simulated time")->capture_default_str();
-  c->add_option("--speed", o.speed,
-                "simulated seconds per second of video, a whole number (every speed-th frame "
-                "of the fps clock)")
-      ->capture_default_str();
-  c->add_option("--from", o.from, "time of the first frame [s]; the motion is simulated from 0")
-      ->capture_default_str();
-  c->add_option("--crf", o.encoder.crf,
-                "libx264's constant quality, 0 (lossless) to 51 (smallest file)")
-      ->capture_default_str();
-  c->add_option("--snapshot", o.snapshot, "also (or only) write one frame as a PNG");
-  c->add_option("--snapshot-time", args->snapshot_time,
-                "time of the snapshot [s] (default --from)");
-  c->add_option("--overlay", args->overlay, "the numbers in the top-left corner: on or off")
-      ->capture_default_str();
-  c->add_option("--plots", o.plots,
-                "insets: a comma list of " + plot_names() +
-                    ", or none; auto: those that apply to the controller")
-      ->capture_default_str();
-  c->add_option("--compare", args->compare,
-                "another scenario, drawn on the right of this one: same camera, same clock, "
-                "each labelled");
+  const CommandDoc& doc = render_doc();
+  CLI::App* c = app.add_subcommand(doc.name, doc.description);
+  args->scenario.add_to(c, doc);
+  add_size(c, doc, args->size, args->scene, o.render);
+  c->add_option("-o,--out", o.video, doc["out"]);
+  c->add_option("--trail", o.trail, doc["trail"])->capture_default_str();
+  c->add_option("--fps", o.fps, doc["fps"])->capture_default_str();
+  c->add_option("--speed", o.speed, doc["speed"])->capture_default_str();
+  c->add_option("--from", o.from, doc["from"])->capture_default_str();
+  c->add_option("--crf", o.encoder.crf, doc["crf"])->capture_default_str();
+  c->add_option("--snapshot", o.snapshot, doc["snapshot"]);
+  c->add_option("--snapshot-time", args->snapshot_time, doc["snapshot_time"]);
+  c->add_option("--overlay", args->overlay, doc["overlay"])->capture_default_str();
+  c->add_option("--plots", o.plots, doc["plots"])->capture_default_str();
+  c->add_option("--compare", args->compare, doc["compare"]);
   c->add_option("--compare-set", args->compare_sets,
-                "the scenario on the right is this one with this override, name=value "
-                "(repeatable; with --compare, over that one)");
-  add_style(c, o);
+                doc["compare_set"] + ", as name=value (repeatable)");
+  add_style(c, doc, o);
   Command command{[args] { return render_command(*args); }, ScenarioArgs::flags()};
   command.flags["video"] = "-o";
   return command;
@@ -187,12 +155,12 @@ Command add_stick(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   StickSettings& o = args->settings;  // the options fill it, over its defaults
-  CLI::App* c = app.add_subcommand(
-      "stick", "PNG stick diagram: the chain at evenly spaced instants of the last revolution");
-  args->scenario.add_to(c);
-  add_size(c, args->size, args->scene, o.render);
-  c->add_option("-o,--out", o.path, "the picture (.png)")->required();
-  c->add_option("--instants", o.instants, "poses drawn over the revolution")->capture_default_str();
+  const CommandDoc& doc = stick_doc();
+  CLI::App* c = app.add_subcommand(doc.name, doc.description);
+  args->scenario.add_to(c, doc);
+  add_size(c, doc, args->size, args->scene, o.render);
+  c->add_option("-o,--out", o.path, doc["out"])->required();
+  c->add_option("--instants", o.instants, doc["instants"])->capture_default_str();
   auto run = [args] {
     StickSettings s = args->settings;
     parse_size(args->size, s.render);

@@ -1,4 +1,4 @@
-// gymsim run SCENARIO.xml [--duration S] [--set K=V]... [--out DIR]
+// gymsim run: a scenario's run headless, its files and its summary.
 #include <cstdio>
 #include <optional>
 
@@ -15,10 +15,10 @@ Command add_run(CLI::App& app) {
     std::optional<std::string> out;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* c = app.add_subcommand(
-      "run", "simulate a scenario headless: trajectory.csv, sections.csv, summary.json");
-  args->scenario.add_to(c);
-  c->add_option("--out", args->out, "output directory (default runs/<scenario>)");
+  const CommandDoc& doc = run_doc();
+  CLI::App* c = app.add_subcommand(doc.name, doc.description);
+  args->scenario.add_to(c, doc);
+  c->add_option("--out", args->out, doc["out"]);
   auto run = [args] {
     if (args->out && args->out->empty()) throw FieldError("out", "must name a directory");
     const Scenario scenario = args->scenario.load();

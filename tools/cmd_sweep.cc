@@ -1,6 +1,4 @@
-// gymsim sweep SCENARIO.xml --vary NAME=LO:HI:N [--vary ...] [--duration S] [--set K=V]...
-//              [--threads N] [--shard I/N] -o FILE.csv [--png FILE.png]
-// gymsim sweep SCENARIO.xml --samples M [--seed S] --vary NAME=LO:HI [--vary ...] ...
+// gymsim sweep: a scenario run over a grid or a random sample of parameters, one CSV row a run.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -136,29 +134,20 @@ int run_sweep_command(const Args& args) {
 Command add_sweep(CLI::App& app) {
   auto args = std::make_shared<Args>();
   SweepOptions& o = args->options;
-  CLI::App* c =
-      app.add_subcommand("sweep",
-                         "run a scenario over a grid or a random sample of parameters; one CSV "
-                         "row per run");
-  c->add_option("scenario", args->scenario, "scenario MJCF file")->required();
+  const CommandDoc& doc = sweep_doc();
+  CLI::App* c = app.add_subcommand(doc.name, doc.description);
+  c->add_option("scenario", args->scenario, doc["scenario"])->required();
   c->add_option("--vary", args->vary,
-                "NAME=LO:HI:N, N values from LO to HI; with --samples NAME=LO:HI (repeatable)")
+                doc["vary"] + ": NAME=LO:HI:N, or with --samples NAME=LO:HI (repeatable)")
       ->required();
-  c->add_option("--samples", o.samples,
-                "run M random points, each --vary uniform on [LO, HI], instead of the grid");
-  c->add_option("--seed", o.seed, "seed of the random points, 0 to 2^64 - 1")
-      ->check(seed_check())
-      ->capture_default_str();
-  c->add_option("--duration", args->duration, "simulated time of each run [s] (run.duration)");
-  c->add_option("--set", o.overrides,
-                "override a parameter for every run, name=value (repeatable)");
-  c->add_option("--threads", o.threads,
-                fmt::format("worker threads, at most {} (0: one per core)", max_threads()))
-      ->capture_default_str();
-  c->add_option("--shard", args->shard, "run only block I of N of the grid, as I/N");
-  c->add_option("-o,--output", args->out, "output CSV")->required();
-  c->add_option("--png", args->png,
-                "also draw the basin of attraction (one or two --vary) to this PNG");
+  c->add_option("--samples", o.samples, doc["samples"]);
+  c->add_option("--seed", o.seed, doc["seed"])->check(seed_check())->capture_default_str();
+  c->add_option("--duration", args->duration, doc["duration"]);
+  c->add_option("--set", o.overrides, doc["set"] + ", as name=value (repeatable)");
+  c->add_option("--threads", o.threads, doc["threads"])->capture_default_str();
+  c->add_option("--shard", args->shard, doc["shard"] + ", as I/N");
+  c->add_option("-o,--output", args->out, doc["out"])->required();
+  c->add_option("--png", args->png, doc["png"]);
   return {[args] { return run_sweep_command(*args); }, ScenarioArgs::flags()};
 }
 

@@ -12,10 +12,10 @@
 
 namespace gymsim::tools {
 
-void ScenarioArgs::add_to(CLI::App* c) {
-  c->add_option("scenario", path, "scenario (or robot) MJCF file")->required();
-  c->add_option("--duration", duration, "simulated time from t = 0 [s] (run.duration)");
-  c->add_option("--set", sets, "override a parameter, name=value (repeatable)");
+void ScenarioArgs::add_to(CLI::App* c, const CommandDoc& doc) {
+  c->add_option("scenario", path, doc["scenario"])->required();
+  c->add_option("--duration", duration, doc["duration"]);
+  c->add_option("--set", sets, doc["set"] + ", as name=value (repeatable)");
 }
 
 Scenario ScenarioArgs::load() const {

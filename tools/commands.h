@@ -42,7 +42,8 @@ struct ScenarioArgs {
   std::vector<std::string> sets;
   std::optional<double> duration;
 
-  void add_to(CLI::App* c);
+  // the arguments with the texts of `doc` (run_doc(), render_doc(), ...)
+  void add_to(CLI::App* c, const CommandDoc& doc);
   Scenario load() const;  // with --duration as run.duration
 
   // the flags of the fields a scenario's errors name: overrides (--set); its parameters

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "plugins/base/field_error.h"
+#include "plugins/base/json_output.h"
 #include "plugins/mujoco/chain.h"
 #include "plugins/sim/parallel.h"
 #include "plugins/sim/poincare_map.h"
@@ -49,16 +50,23 @@ namespace {
 
 void check_on_section(const Section& section, const Eigen::VectorXd& x, int n) {
   if (x.size() != 2 * n) {
-    throw std::invalid_argument(
-        fmt::format("the state needs {} values (q, qd), got {}", 2 * n, x.size()));
+    throw FieldError("state", fmt::format("needs {} values (q, qd), got {}", 2 * n, x.size()));
   }
-  if (!x.allFinite()) throw std::invalid_argument("the state has a non-finite entry");
+  if (!x.allFinite()) throw FieldError("state", "has a non-finite entry");
   const double off = std::remainder(x[section.joint] - section.level, 2 * M_PI);
   if (std::abs(off) > 1e-9) {
-    throw std::invalid_argument(
-        fmt::format("the state is not on the section (q{} = {}, level {} mod 2 pi)",
-                    section.joint + 1, x[section.joint], section.level));
+    throw FieldError("state", fmt::format("is not on the section (q{} = {}, level {} mod 2 pi)",
+                                          section.joint + 1, x[section.joint], section.level));
   }
+}
+
+void check_options(const LinearizeOptions& opt, double timestep) {
+  check_pulse_length(opt.tau, timestep);
+  if (!(opt.state_step > 0) || !std::isfinite(opt.state_step))
+    throw FieldError("state_step", "must be a positive, finite step");
+  if (!(opt.input_step > 0) || !std::isfinite(opt.input_step))
+    throw FieldError("input_step", "must be a positive, finite torque [N m]");
+  check_threads(opt.threads);
 }
 
 // the input difference stays inside the actuator's range: u = +-step must not saturate
@@ -111,15 +119,11 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
   require_smooth(m, "linearize");
   const Actuation actuation(m);
   const int nu = actuation.size();
-  check_pulse_length(opt.tau, m->opt.timestep);
-  if (!(opt.state_step > 0) || !std::isfinite(opt.state_step))
-    throw FieldError("state_step", "must be a positive, finite step");
-  if (!(opt.input_step > 0) || !std::isfinite(opt.input_step))
-    throw FieldError("input_step", "must be a positive, finite torque [N m]");
-  check_threads(opt.threads);
+  check_options(opt, m->opt.timestep);
   PoincareLinearization lin;
   lin.coords = SectionCoordinates{n, section, opt.full};
   lin.x = x;
+  lin.tau = opt.tau;
   const int nz = lin.coords.size();
   const Eigen::VectorXd z0 = lin.coords.to_z(x);
 
@@ -231,6 +235,47 @@ Eigen::MatrixXd variational_poincare_jacobian(const mjModel* m, const Section& s
     ++rr;
   }
   return A;
+}
+
+nlohmann::json PoincareLinearization::to_json() const {
+  nlohmann::json j;
+  j["coordinates"] = coords.names();
+  j["A"] = matrix_json(A);
+  j["B"] = matrix_json(B);
+  j["input_steps"] = vector_json(input_steps);
+  j["eigenvalues"] = eigenvalues_json(A);
+  j["return_time"] = return_time;
+  j["tau"] = tau;
+  return j;
+}
+
+nlohmann::json linearize_json(const mjModel* m, const Section& section, const Eigen::VectorXd& x,
+                              const LinearizeOptions& options, bool variational) {
+  const PoincareLinearization lin = linearize_poincare_map(m, section, x, options);
+  nlohmann::json j = lin.to_json();
+  if (variational) {
+    const Eigen::MatrixXd Av = variational_poincare_jacobian(m, section, x, options);
+    j["A_variational"] = matrix_json(Av);
+    j["relative_difference"] = (Av - lin.A).norm() / lin.A.norm();
+  }
+  return j;
+}
+
+const CommandDoc& linearize_doc() {
+  static const CommandDoc doc{
+      "linearize",
+      "finite-difference Jacobians A, B of the Poincare map at a section state",
+      {{"model", "the robot (or scenario) MJCF file"},
+       {"state", "the section state q1..qn, qd1..qdn [rad, rad/s]"},
+       {"tau", fmt::format("pulse length [s], from one model timestep to {} s and shorter than "
+                           "the return time",
+                           kMaxPulse)},
+       {"input_step", "input difference [N m] (at most half the actuator's room)"},
+       {"full", "keep q1 (the paper's 2n coordinates) instead of the 2n-1 section coordinates"},
+       {"threads", fmt::format("rollout threads, at most {} (0: one per core)", max_threads())},
+       {"variational",
+        "also the variational A (per-step transition Jacobians) and its difference from A"}}};
+  return doc;
 }
 
 }  // namespace gymsim

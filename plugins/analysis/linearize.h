@@ -29,7 +29,9 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
+#include "plugins/base/command_doc.h"
 #include "plugins/sim/simulator.h"
 
 namespace gymsim {
@@ -70,6 +72,10 @@ struct PoincareLinearization {
   Eigen::MatrixXd A, B;         // in section coordinates
   Eigen::VectorXd input_steps;  // the input difference per joint: input_step, or half the
                                 // actuator's room where that is less [N m]
+  double tau = 0;               // the pulse length B is for [s]
+
+  // coordinates, A, B, input_steps, eigenvalues (of A, largest modulus first), return_time, tau
+  nlohmann::json to_json() const;
 };
 
 // A and B by central finite differences. x must lie on the section.
@@ -88,5 +94,13 @@ Eigen::MatrixXd step_transition_jacobian(mjModel* m, mjData* d, const Eigen::Vec
 Eigen::MatrixXd variational_poincare_jacobian(const mjModel* m, const Section& section,
                                               const Eigen::VectorXd& x,
                                               const LinearizeOptions& options = {});
+
+// What `gymsim linearize` prints: the linearization's to_json(), and with `variational` also
+// A_variational and relative_difference (|A_variational - A| / |A|).
+nlohmann::json linearize_json(const mjModel* m, const Section& section, const Eigen::VectorXd& x,
+                              const LinearizeOptions& options, bool variational);
+
+// linearize: model, state, tau, input_step, full, threads, variational
+const CommandDoc& linearize_doc();
 
 }  // namespace gymsim

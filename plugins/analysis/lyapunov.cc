@@ -1,5 +1,7 @@
 #include "plugins/analysis/lyapunov.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
@@ -8,6 +10,7 @@
 
 #include "plugins/analysis/linearize.h"
 #include "plugins/base/field_error.h"
+#include "plugins/base/json_output.h"
 #include "plugins/sim/simulator.h"
 
 namespace gymsim {
@@ -43,8 +46,7 @@ void LyapunovOptions::validate() const {
     throw FieldError("duration", "must be in (0, 1e7] s");
   if (!(transient >= 0) || !(transient <= kMaxTime))
     throw FieldError("transient", "must be in [0, 1e7] s");
-  if (!(history_every > 0))
-    throw std::invalid_argument("lyapunov: the history interval must be > 0");
+  if (!(history_every > 0)) throw FieldError("history_every", "must be > 0");
 }
 
 namespace {
@@ -88,6 +90,43 @@ LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& qpos,
   r.spectrum = sorted_descending(acc.spectrum());
   r.elapsed = acc.elapsed();
   return r;
+}
+
+void check_state(const mjModel* m, const Eigen::VectorXd& x) {
+  if (x.size() != 2 * m->nq)
+    throw FieldError("state", fmt::format("needs {} values (q, qd), got {}", 2 * m->nq, x.size()));
+}
+
+LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& x,
+                                 const LyapunovOptions& options, const Interrupt& interrupt) {
+  check_state(m, x);
+  const int n = m->nq;
+  return lyapunov_spectrum(m, x.head(n), x.tail(n), options, interrupt);
+}
+
+nlohmann::json LyapunovResult::to_json() const {
+  nlohmann::json j;
+  j["spectrum"] = vector_json(spectrum);
+  j["per"] = "second";
+  j["sum"] = spectrum.sum();
+  j["elapsed"] = elapsed;
+  j["status"] = to_string(status);
+  j["method"] = "QR (Benettin 1980) on per-step transition Jacobians";
+  return j;
+}
+
+const CommandDoc& lyapunov_doc() {
+  static const CommandDoc doc{
+      "lyapunov",
+      "Lyapunov spectrum of the free motion (QR method), per second",
+      {{"model", "the robot (or scenario) MJCF file"},
+       {"state", "the initial state q1..qn, qd1..qdn [rad, rad/s]"},
+       {"duration", "simulated time accumulated [s]"},
+       {"transient", "time run first without accumulating [s]"},
+       {"history", "a CSV file for the convergence history (t, lambda_1..)"},
+       {"png", "a PNG of the convergence history (needs a history file)"},
+       {"history_every", "seconds between rows of the convergence history"}}};
+  return doc;
 }
 
 }  // namespace gymsim

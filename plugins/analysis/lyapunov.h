@@ -10,20 +10,18 @@
 // divided by the simulated time actually elapsed. Exponents are per second of
 // simulated time, not per iterate of a map.
 //
-// Options (LyapunovOptions):
-//   duration = 100: simulated time [s]
-//   transient = 0: time run first without accumulating [s]
-//   history_every = 1: seconds between convergence-history rows
-// Caveats: for a conservative system the exact spectrum sums to zero in +/-
-// pairs, with two zeros (the flow direction and the energy); the finite-time
-// estimate approaches that like ~1/T.
+// Options: LyapunovOptions (lyapunov_doc() says what each means). Caveats: for a conservative
+// system the exact spectrum sums to zero in +/- pairs, with two zeros (the flow direction and the
+// energy); the finite-time estimate approaches that like ~1/T.
 #pragma once
 
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <vector>
 
+#include "plugins/base/command_doc.h"
 #include "plugins/base/progress.h"
 #include "plugins/sim/run_status.h"
 
@@ -47,9 +45,9 @@ class LyapunovAccumulator {
 };
 
 struct LyapunovOptions {
-  double duration = 100;
-  double transient = 0;
-  double history_every = 1;
+  double duration = 100;     // [s]
+  double transient = 0;      // [s]
+  double history_every = 1;  // [s]
 
   void validate() const;  // throws std::invalid_argument
 };
@@ -60,6 +58,9 @@ struct LyapunovResult {
   std::vector<Eigen::VectorXd> history;  // spectrum estimate at history_t
   double elapsed = 0;                    // simulated time accumulated [s]
   RunStatus status = RunStatus::ok;      // ok or diverged
+
+  // what `gymsim lyapunov` prints: spectrum, per ("second"), sum, elapsed, status, method
+  nlohmann::json to_json() const;
 };
 
 // Free motion (zero input) from (qpos, qvel). A diverging integration returns
@@ -68,5 +69,14 @@ struct LyapunovResult {
 LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& qpos,
                                  const Eigen::VectorXd& qvel, const LyapunovOptions& options = {},
                                  const Interrupt& interrupt = {});
+// The same from the state x = (q, qd); FieldError (`state`) unless it has 2 nq values
+// (check_state, which a caller may call first).
+void check_state(const mjModel* m, const Eigen::VectorXd& x);
+LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& x,
+                                 const LyapunovOptions& options = {},
+                                 const Interrupt& interrupt = {});
+
+// lyapunov: model, state, duration, transient, history (a CSV), png, history_every
+const CommandDoc& lyapunov_doc();
 
 }  // namespace gymsim

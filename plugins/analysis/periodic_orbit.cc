@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "plugins/base/field_error.h"
+#include "plugins/base/json_output.h"
 #include "plugins/sim/poincare_map.h"
 
 namespace gymsim {
@@ -205,6 +206,25 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
       "no symmetric periodic orbit for qd1 = {} from a grid of qd2..qd{} in [-{}, {}] (best "
       "|q2..qn| at the bottom: {:.3g}); try `guess`",
       qd1, n, opt.search_range, opt.search_range, best));
+}
+
+nlohmann::json PeriodicOrbit::to_json() const {
+  return {{"x0", vector_json(x0)},
+          {"period", period},
+          {"residual", residual},
+          {"boundary_residual", boundary},
+          {"iterations", iterations}};
+}
+
+const CommandDoc& shoot_doc() {
+  static const CommandDoc doc{
+      "shoot",
+      "find the symmetric periodic giant swing through the handstand",
+      {{"model", "the robot (or scenario) MJCF file"},
+       {"qd1", "qd1 at the handstand [rad/s]"},
+       {"guess", "Newton's start for qd2..qdn [rad/s] (default: a grid search)"},
+       {"tol", "the largest |P(x0) - x0| after one revolution of an orbit"}}};
+  return doc;
 }
 
 }  // namespace gymsim

@@ -14,14 +14,16 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <optional>
 
+#include "plugins/base/command_doc.h"
 #include "plugins/mujoco/chain.h"
 
 namespace gymsim {
 
 struct ShootOptions {
-  // guess = (qd2..qdn) [rad/s]: Newton's start. Without it, a grid over
+  // (qd2..qdn) [rad/s]: Newton's start. Without it, a grid over
   // [-search_range, search_range]^(n-1) chooses seeds.
   std::optional<Eigen::VectorXd> guess;
   double search_range = 25;  // [rad/s]
@@ -38,6 +40,9 @@ struct PeriodicOrbit {
   double residual = 0;  // |P(x0) - x0| for one full revolution
   double boundary = 0;  // max |q2..qn| at the bottom (what Newton drove to zero) [rad]
   int iterations = 0;   // Newton iterations
+
+  // what `gymsim shoot` prints: x0, period, residual, boundary_residual, iterations
+  nlohmann::json to_json() const;
 };
 
 // Throws std::runtime_error when no seed converges (with the best |F| reached), or when the
@@ -47,5 +52,8 @@ struct PeriodicOrbit {
 // std::invalid_argument for a model with contacts or limits (chain.h: require_smooth).
 PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, double qd1,
                                    const ShootOptions& options = {});
+
+// shoot: model, qd1, guess, tol (ShootOptions::return_tol)
+const CommandDoc& shoot_doc();
 
 }  // namespace gymsim

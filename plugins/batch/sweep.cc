@@ -178,7 +178,8 @@ std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOpt
             Scenario scenario = base.copy();
             apply_overrides(scenario, sets);
             Controller controller = make_controller(scenario, serialised);
-            const RunResult r = run_scenario(scenario, controller, {}, {}, interrupted);
+            const RunResult r =
+                run_scenario(scenario, controller, {}, {}, {std::nullopt, true, interrupted});
             row.status = r.status;
             row.converged = r.converged;
             row.time_to_converge = r.t_converged;
@@ -220,6 +221,25 @@ std::string sweep_csv_row(const SweepRow& r) {
                       r.time_to_converge >= 0 ? fmt::format("{}", r.time_to_converge) : "",
                       r.max_abs_u, r.singular ? 1 : 0, message);
   return line;
+}
+
+const CommandDoc& sweep_doc() {
+  static const CommandDoc doc{
+      "sweep",
+      "run a scenario over a grid or a random sample of parameters; one row per run",
+      {{"scenario", "the scenario MJCF file"},
+       {"vary",
+        "the parameters varied, each over LO..HI: N values of a grid, or uniform on [LO, "
+        "HI] for the random points of samples"},
+       {"samples", "run M random points instead of the grid"},
+       {"seed", "seed of the random points, 0 to 2^64 - 1"},
+       {"duration", "simulated time of each run [s] (the parameter run.duration)"},
+       {"set", "parameters to override for every run, each a name and its value"},
+       {"threads", fmt::format("worker threads, at most {} (0: one per core)", max_threads())},
+       {"shard", "run only block I of N of the points"},
+       {"out", "the CSV file, one row per run"},
+       {"png", "also draw the basin of attraction (of one or two varied parameters) to this PNG"}}};
+  return doc;
 }
 
 }  // namespace gymsim

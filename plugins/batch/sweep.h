@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "plugins/base/command_doc.h"
 #include "plugins/base/progress.h"
 #include "plugins/sim/run_status.h"
 
@@ -33,6 +34,9 @@ struct SweepAxis {
 
 // Parses "NAME=LO:HI:N" or "NAME=LO:HI"; throws std::invalid_argument.
 SweepAxis parse_axis(const std::string& text);
+
+// sweep: scenario, vary, samples, seed, duration, set, threads, shard, out (the CSV), png
+const CommandDoc& sweep_doc();
 
 struct SweepOptions {
   std::vector<SweepAxis> axes;           // at least one

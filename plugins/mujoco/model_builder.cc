@@ -6,8 +6,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "plugins/base/atomic_file.h"
 #include "plugins/base/field_error.h"
 #include "plugins/base/text.h"
+#include "plugins/mujoco/chain.h"
 #include "plugins/mujoco/mujoco_handles.h"
 
 namespace gymsim {
@@ -23,8 +25,8 @@ std::string range(const char* open, double lo, double hi) {
 
 void LinkParams::validate(int index) const {
   auto fail = [&](const std::string& what) {
-    throw std::invalid_argument(
-        fmt::format("link {}: {} (m={}, I={}, l={}, a={})", index, what, m, I, l, a));
+    throw FieldError(
+        "links", fmt::format(": link {}: {} (m={}, I={}, l={}, a={})", index, what, m, I, l, a));
   };
   if (!std::isfinite(m) || !std::isfinite(I) || !std::isfinite(l) || !std::isfinite(a)) {
     fail("parameters must be finite");
@@ -42,13 +44,13 @@ void LinkParams::validate(int index) const {
 Convention parse_convention(const std::string& name) {
   if (name == "gymnast") return Convention::gymnast;
   if (name == "chain") return Convention::chain;
-  throw std::invalid_argument("unknown convention '" + name + "' (gymnast or chain)");
+  throw FieldError("convention", "'" + name + "' is not one of gymnast, chain");
 }
 
 const char* to_string(Convention c) { return c == Convention::gymnast ? "gymnast" : "chain"; }
 
 void ChainSpec::validate() const {
-  if (links.size() < 2) throw std::invalid_argument("a chain needs at least 2 links");
+  if (links.size() < 2) throw FieldError("links", "gives fewer than 2 links: a chain needs 2");
   if (links.size() > static_cast<size_t>(ChainLimits::links_max)) {
     throw FieldError("links", fmt::format("gives {} links; at most {} (MuJoCo's XML parser nests "
                                           "elements at most 100 deep, 96 links)",
@@ -59,7 +61,7 @@ void ChainSpec::validate() const {
     throw FieldError("gravity", fmt::format("= {} must be in {} m/s^2", gravity,
                                             range("(", 0, ChainLimits::gravity_max)));
   if (!(timestep > 0) || !std::isfinite(timestep)) {
-    throw std::invalid_argument("timestep must be > 0");
+    throw FieldError("timestep", "must be > 0");
   }
   for (const unsigned char c : name) {
     if (c < 0x20 || c == 0x7f) throw FieldError("name", "must not contain control characters");
@@ -70,10 +72,15 @@ std::vector<LinkParams> parse_links(const std::string& text) {
   std::vector<LinkParams> links;
   for (const std::string& item : split(text, ';')) {
     if (trim(item).empty()) continue;
-    const std::vector<double> v = parse_numbers(item);
+    std::vector<double> v;
+    try {
+      v = parse_numbers(item);
+    } catch (const std::invalid_argument& e) {
+      throw FieldError("links", ": link " + std::to_string(links.size() + 1) + ": " + e.what());
+    }
     if (v.size() != 4) {
-      throw std::invalid_argument("link " + std::to_string(links.size() + 1) +
-                                  ": expected 4 numbers m,I,l,a, got '" + trim(item) + "'");
+      throw FieldError("links", ": link " + std::to_string(links.size() + 1) +
+                                    ": expected 4 numbers m,I,l,a, got '" + trim(item) + "'");
     }
     links.push_back({v[0], v[1], v[2], v[3]});
   }
@@ -256,6 +263,39 @@ void check_free_swing(const mjModel* m) {
           (k + 1) * m->opt.timestep, m->opt.timestep));
     }
   }
+}
+
+std::string make_chain_model(const ChainSpec& spec, const std::string& path) {
+  const std::string xml = chain_mjcf(spec);
+  ModelPtr m = load_model_from_string(xml, path.empty() ? spec.name : path);
+  inspect_chain(m.get());
+  check_free_swing(m.get());
+  if (!path.empty()) {
+    AtomicFile f(path);
+    f.write(xml);
+    f.commit();
+  }
+  return xml;
+}
+
+const CommandDoc& genmodel_doc() {
+  using L = ChainLimits;
+  static const CommandDoc doc{
+      "genmodel",
+      "write a robot MJCF from link parameters",
+      {{"links",
+        fmt::format("per link its mass m [kg], moment of inertia I about its centre of "
+                    "mass [kg m^2], length l [m] and distance a from its joint to its "
+                    "centre of mass [m]: 2 to {} links, m in [{:g}, {:g}], I in [0, {:g}], "
+                    "l in [{:g}, {:g}], a in [0, l]",
+                    L::links_max, L::mass_min, L::mass_max, L::inertia_max, L::length_min,
+                    L::length_max)},
+       {"convention", "gymnast (q = 0 hangs down) or chain (q = 0 upright)"},
+       {"out", "the MJCF file to write"},
+       {"name", "the model's name (default: the file's stem)"},
+       {"gravity", fmt::format("|g| [m/s^2], in (0, {:g}]", L::gravity_max)},
+       {"source", "where the numbers come from (written into the file)"}}};
+  return doc;
 }
 
 }  // namespace gymsim

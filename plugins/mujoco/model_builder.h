@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "plugins/base/command_doc.h"
+
 namespace gymsim {
 
 // The robots genmodel writes: numbers of a physical robot, so that a mistyped exponent is an
@@ -33,14 +35,14 @@ struct LinkParams {
   double l = 1.0;  // length, joint i to joint i+1 [m], in [1e-3, 1e3]
   double a = 0.5;  // distance from joint i to the centre of mass [m], in [0, l]
 
-  // Throws std::invalid_argument naming the offending field.
+  // Throws FieldError (`links`) naming the link and the offending number.
   void validate(int index) const;
 };
 
 // gymnast: q = 0 hangs straight down (paper 1). chain: q = 0 stands upright (paper 2).
 enum class Convention { gymnast, chain };
 
-Convention parse_convention(const std::string& name);  // throws std::invalid_argument
+Convention parse_convention(const std::string& name);  // throws FieldError (`convention`)
 const char* to_string(Convention c);
 
 struct ChainSpec {
@@ -59,7 +61,7 @@ struct ChainSpec {
 // Its effect on the mass matrix is ~2e-12 relative for the point-mass Acrobot (m = l = 1).
 inline constexpr double kPointMassInertia = 1e-12;
 
-// Parses "m,I,l,a;m,I,l,a;..." (throws std::invalid_argument on a malformed list).
+// Parses "m,I,l,a;m,I,l,a;..." (throws FieldError (`links`) on a malformed list).
 std::vector<LinkParams> parse_links(const std::string& text);
 
 // The MJCF text of the robot. Validates the spec first.
@@ -69,5 +71,13 @@ std::string chain_mjcf(const ChainSpec& spec);
 // light one, say): throws std::invalid_argument when the compiled chain `m`, let go from every
 // joint 0.3 rad off q = 0, diverges within 1 s of free motion.
 void check_free_swing(const mjModel* m);
+
+// genmodel: the MJCF text of the robot (chain_mjcf), checked by compiling it with MuJoCo into
+// the chain meant (chain.h: inspect_chain) and by a free swing (check_free_swing), then written
+// to `path` whole (nothing when it is empty).
+std::string make_chain_model(const ChainSpec& spec, const std::string& path);
+
+// genmodel: links, convention, out (the MJCF file), name, gravity, source
+const CommandDoc& genmodel_doc();
 
 }  // namespace gymsim

@@ -21,18 +21,10 @@ struct DataDeleter {
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
-// Loads an MJCF file; throws std::runtime_error "cannot load PATH: reason"
-// (missing file, malformed XML, compiler error) on one line.
-//
-// MuJoCo 2.2 takes every include and asset file relative to the top file's directory;
-// here each is taken relative to the file that holds it, so that a model keeps its
-// meaning when a file elsewhere includes it:
-//   <include file>      relative to the including file; a cycle is an error
-//   mesh, hfield, skin  under <compiler meshdir>, else the holding file's directory
-//   texture             the same with texturedir
-//   meshdir/texturedir  a relative one is relative to the file holding that <compiler>
-// The expanded document goes to MuJoCo with these paths made absolute; errors name the
-// included file and line they come from. Other roots (URDF) go to MuJoCo as they are.
+// Loads an MJCF file; throws std::runtime_error "cannot load PATH: reason" (malformed XML,
+// compiler error) on one line, FileError for a file that cannot be read. Its includes and asset
+// files are taken relative to the file that holds them (mujoco/mjcf_includes.h), and errors name
+// the included file and line they come from. Other roots (URDF) go to MuJoCo as they are.
 ModelPtr load_model(const std::string& path);
 
 // Loads MJCF from a string (tests, genmodel's self-check). `label` names it in errors.

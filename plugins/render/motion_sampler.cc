@@ -20,11 +20,7 @@ void copy_step_state(const MotionStep& step, bool end, MotionState& out) {
 RunResult run_for_pictures(const Scenario& scenario, Controller& controller, double duration,
                            const Observers& observers, const Progress& progress,
                            const Interrupt& interrupt) {
-  RunSpec spec = scenario.run_spec();  // run.converge_tol as the scenario sets it
-  spec.settings.duration = duration;
-  spec.settings.log_dt = duration;  // no trajectory samples are kept
-  spec.interrupt = interrupt;
-  return run_controller(spec, controller, observers, progress);
+  return run_scenario(scenario, controller, observers, progress, {duration, false, interrupt});
 }
 
 // The states at the frame times of each step, handed to at(); those at the end of a step that

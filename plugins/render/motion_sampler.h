@@ -15,6 +15,7 @@
 #include "plugins/base/progress.h"
 #include "plugins/control/controller.h"
 #include "plugins/scenario/scenario.h"
+#include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/closed_loop.h"
 #include "plugins/sim/simulator.h"
 

@@ -292,4 +292,14 @@ void OffscreenRenderer::read(unsigned char* rgb) {
   }
 }
 
+std::vector<ArgumentDoc> picture_argument_docs() {
+  return {{"size",
+           "the picture's width x height [pixels], at most the model's offwidth x "
+           "offheight (even for a video; a stick figure: any size in 16..7680 x "
+           "16..4320)"},
+          {"scene",
+           "behind the chain: gym (a backdrop, the ground, the bar's frame; a model's own "
+           "floor is kept) or plain (a white wall)"}};
+}
+
 }  // namespace gymsim

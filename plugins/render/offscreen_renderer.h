@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "plugins/base/command_doc.h"
 #include "plugins/mujoco/chain.h"
 #include "plugins/mujoco/mujoco_handles.h"
 #include "plugins/render/scene_decor.h"
@@ -36,19 +37,21 @@ namespace gymsim {
 Eigen::Matrix3d view_frame(const Eigen::Vector3d& axis, const Eigen::Vector3d& gravity);
 
 struct RenderSettings {
-  int width =
-      1280;  // width = 1280: picture width [pixels], <= the model's offwidth (a video's even)
-  int height = 720;     // height = 720: picture height [pixels], <= offheight (a video's even)
-  int samples = 4;      // samples = 4: multisamples of the off-screen buffer (0: none)
-  int slices = 28;      // slices = 28: facets around capsules and spheres (MuJoCo's default)
-  bool overlay = true;  // overlay = true: draw the text block (time, revolutions, ...)
-  bool plain = true;    // plain = true: no shadows/reflection/skybox/fog/haze
-  SceneStyle scene = SceneStyle::gym;  // scene = gym: what is drawn behind the chain
-  double margin = 1.2;  // margin = 1.2: framed radius / reach (room for links and joints)
+  int width = 1280;                    // [pixels], at most the model's offwidth (a video's even)
+  int height = 720;                    // [pixels], at most offheight (a video's even)
+  int samples = 4;                     // multisamples of the off-screen buffer (0: none)
+  int slices = 28;                     // facets around capsules and spheres (MuJoCo's default)
+  bool overlay = true;                 // draw the text block (time, revolutions, ...)
+  bool plain = true;                   // no shadows, reflection, skybox, fog or haze
+  SceneStyle scene = SceneStyle::gym;  // what is drawn behind the chain
+  double margin = 1.2;                 // framed radius / reach (room for links and joints)
 
   // throws FieldError (`size`) for a size the model cannot render
   void validate(const mjModel* m) const;
 };
+
+// the arguments of a picture: size (width x height) and scene
+std::vector<ArgumentDoc> picture_argument_docs();
 
 // The OSMesa context, current on the constructing thread, drawing into its own
 // RGBA buffer of the picture's size (MuJoCo renders into its off-screen FBO).

@@ -231,8 +231,7 @@ void RecordSettings::validate() const {
   if (!(from >= 0) || !(from < duration)) throw FieldError("from", "must be in [0, duration)");
   if (fps <= 0 || fps > 1000) throw FieldError("fps", "must be in [1, 1000]");
   if (video.empty() && snapshot.empty())
-    throw std::invalid_argument(
-        "nothing to write: give `video` FILE.mp4 and/or `snapshot` FILE.png");
+    throw FieldError("video", "and `snapshot` are both empty: give a FILE.mp4 and/or a FILE.png");
   if (snapshot.empty() && !std::isnan(snapshot_time))
     throw FieldError("snapshot_time", "needs `snapshot` FILE.png");
   if (!snapshot.empty() && !std::isnan(snapshot_time) &&
@@ -385,6 +384,45 @@ RecordResult record_side_by_side(const std::vector<RecordedRun>& runs, const Rec
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   r.ms_per_frame = r.frames ? 1e3 * r.wall_seconds / static_cast<double>(r.frames) : 0;
   return r;
+}
+
+const CommandDoc& render_doc() {
+  static const CommandDoc doc = [] {
+    CommandDoc d{"render",
+                 "off-screen H.264 MP4 (yuv420p) of a scenario's motion, and PNG snapshots",
+                 scenario_argument_docs()};
+    for (const ArgumentDoc& a : picture_argument_docs()) d.arguments.push_back(a);
+    const std::vector<ArgumentDoc> more = {
+        {"out", "the video file (.mp4)"},
+        {"from", "time of the first frame [s]; the motion is simulated from 0"},
+        {"fps", "frames per second of simulated time"},
+        {"trail", "seconds of the toes' path drawn behind them (0: none)"},
+        {"speed",
+         "simulated seconds per second of video, a whole number (every speed-th frame "
+         "of the fps clock)"},
+        {"crf", "libx264's constant quality, 0 (lossless) to 51 (smallest file)"},
+        {"snapshot", "also (or only) write one frame as a PNG"},
+        {"snapshot_time", "time of the snapshot [s] (default: the first frame's)"},
+        {"overlay", "the numbers in the top-left corner: on or off"},
+        {"plots", "insets: a comma list of " + plot_names() +
+                      ", or none; auto: those that apply to the controller"},
+        {"compare",
+         "another scenario, drawn on the right of this one: same camera, same clock, "
+         "each labelled"},
+        {"compare_set",
+         "parameters that make the scenario on the right this one with other "
+         "values (over the compared scenario's when both are given)"},
+        {"style",
+         "video: MuJoCo's 3-D picture; stick: a 2-D stick figure (links as lines, "
+         "joints as dots, earlier instants fading behind)"},
+        {"stick_instants",
+         "a stick figure's earlier instants drawn behind the current one "
+         "(0..64)"},
+        {"stick_every", "the time between those instants [s], rounded to whole frames"}};
+    d.arguments.insert(d.arguments.end(), more.begin(), more.end());
+    return d;
+  }();
+  return doc;
 }
 
 }  // namespace gymsim

@@ -20,29 +20,26 @@
 
 namespace gymsim {
 
+// A render's settings; what each means is render_doc()'s (the command's arguments are these
+// fields), the rest below.
 struct RecordSettings {
-  // duration = the run's (10): simulated time from t = 0 [s]
-  double duration = ClosedLoopSettings{}.duration;
-  double from = 0;  // from = 0: time of the first frame [s]
-  // fps = the encoder's (60): frames per second of simulated time
-  int fps = EncoderSettings{}.fps;
-  std::string video;     // video = "": the MP4 to write ("" for none)
-  std::string snapshot;  // snapshot = "": a PNG of one frame ("" for none)
-  double trail = 1;      // trail = 1: seconds of the toes' path drawn behind them (0: none)
-  int speed = 1;  // speed = 1: simulated seconds per second of video (every speed-th k / fps)
+  double duration = ClosedLoopSettings{}.duration;  // [s], the run's
+  double from = 0;                                  // [s]
+  int fps = EncoderSettings{}.fps;                  // the encoder's
+  std::string video;                                // "": none
+  std::string snapshot;                             // "": none
+  double trail = 1;                                 // [s]
+  int speed = 1;
   double snapshot_time = std::numeric_limits<double>::quiet_NaN();  // [s]; NaN: `from`
   RenderSettings render = fast_render();
   EncoderSettings encoder = fast_encoder();
-  int queue = 4;  // queue = 4: frames between drawing and the encoder thread (0: no thread)
-  // plots = "auto": the insets (render/insets.h), a comma list of step_norm, torques and
-  // distance, or "none"; "auto": those that apply to the controller
-  std::string plots = "auto";
-  double plot_window = 10;  // plot_window = 10: time the torques inset shows [s]
-  // style = "video": MuJoCo's 3-D picture ("video") or a 2-D stick figure ("stick",
-  // render/stick_figure.h: any size in 16..7680 x 16..4320, not bound by the off-screen buffer)
-  std::string style = "video";
-  int stick_instants = StickTrail{}.instants;  // stick_instants = 8: earlier poses shown (0..64)
-  double stick_every = 0.05;  // stick_every = 0.05: time between them [s], in whole frames
+  int queue = 4;                // frames between drawing and the encoder thread (0: no thread)
+  std::string plots = "auto";   // render/insets.h
+  double plot_window = 10;      // time the torques inset shows [s]
+  std::string style = "video";  // "stick": render/stick_figure.h, not bound by the off-screen
+                                // buffer
+  int stick_instants = StickTrail{}.instants;
+  double stick_every = 0.05;  // [s], in whole frames
 
   // The shipped speed settings (measured in tools/bench_render.cc): a stick picture needs no
   // 4x multisampling or 28-facet capsules, and flat colours encode fast.
@@ -78,6 +75,11 @@ RecordResult record(const Scenario& scenario, Controller& controller,
 // frames, encoder, bytes and time per frame, the snapshot's time.
 nlohmann::json record_summary_json(const Scenario& scenario, const RecordResult& result,
                                    const RecordSettings& settings);
+
+// render: scenario, duration, set, out (the video), from, fps, size, scene, trail, speed, crf,
+// snapshot, snapshot_time, overlay, plots, compare, compare_set, style, stick_instants,
+// stick_every
+const CommandDoc& render_doc();
 
 // A run in a picture of several: its scenario, its controller (used for this run only) and the
 // title over its pane (the controller's title).

@@ -87,4 +87,17 @@ StickResult draw_stick(const Scenario& scenario, Controller& controller, const S
   return r;
 }
 
+const CommandDoc& stick_doc() {
+  static const CommandDoc doc = [] {
+    CommandDoc d{"stick",
+                 "PNG stick diagram: the chain at evenly spaced instants of the last revolution",
+                 scenario_argument_docs()};
+    for (const ArgumentDoc& a : picture_argument_docs()) d.arguments.push_back(a);
+    d.arguments.push_back({"out", "the picture (.png)"});
+    d.arguments.push_back({"instants", "poses drawn over the revolution"});
+    return d;
+  }();
+  return doc;
+}
+
 }  // namespace gymsim

@@ -12,18 +12,22 @@
 
 namespace gymsim {
 
+// A stick diagram's settings (stick_doc() says what each argument means).
 struct StickSettings {
-  // duration = the run's (10): simulated time; the last revolution before it is drawn [s]
-  double duration = ClosedLoopSettings{}.duration;
-  int instants = 16;  // instants = 16: poses evenly spaced over that revolution
-  double thin = 0.5;  // thin = 0.5: link and joint radii relative to the video's
-  std::string path;   // path = "": the PNG to write
+  double duration = ClosedLoopSettings{}.duration;  // [s], the run's
+  int instants = 16;
+  double thin = 0.5;                      // link and joint radii relative to the video's
+  std::string path;                       // the PNG
   RenderSettings render = plain_scene();  // the papers' figures: a white wall behind
 
   static RenderSettings plain_scene();
 
   void validate() const;  // throws FieldError
 };
+
+// stick: scenario, duration (the last revolution before it is drawn), set, out (the PNG),
+// instants, size, scene
+const CommandDoc& stick_doc();
 
 struct StickResult : RunResult {
   double t_from = 0, t_to = 0;  // the revolution drawn: two successive section crossings [s]

@@ -25,12 +25,12 @@ namespace gymsim {
 void validate_frame_size(int width, int height);
 
 struct EncoderSettings {
-  int width = 1280, height = 720;  // width, height = 1280, 720: [pixels], even
-  int fps = 60;                    // fps = 60: frames per second, the time base is 1/fps
-  std::string preset = "medium";   // preset = medium: libx264's speed/size trade-off
-  std::string tune;                // tune = "": libx264 tuning ("animation" suits flat colours)
-  int crf = 23;                    // crf = 23: libx264's constant quality (0 lossless .. 51)
-  int threads = 0;                 // threads = 0: encoder threads (0: the codec's choice)
+  int width = 1280, height = 720;  // [pixels], even
+  int fps = 60;                    // frames per second; the time base is 1/fps
+  std::string preset = "medium";   // libx264's speed/size trade-off
+  std::string tune;                // libx264 tuning ("animation" suits flat colours)
+  int crf = 23;                    // libx264's constant quality (0 lossless .. 51)
+  int threads = 0;                 // encoder threads (0: the codec's choice)
 
   void validate() const;  // throws std::invalid_argument
 };

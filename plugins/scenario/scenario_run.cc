@@ -16,16 +16,18 @@ Controller make_controller(const Scenario& scenario, const Notify& notify) {
 }
 
 RunResult run_scenario(const Scenario& scenario, Controller& controller, const Observers& observers,
-                       const Progress& progress, const Interrupt& interrupt) {
-  RunSpec spec = scenario.run_spec();
-  spec.interrupt = interrupt;
+                       const Progress& progress, const RunOptions& options) {
+  RunSpec spec = scenario.run_spec();  // run.converge_tol as the scenario sets it
+  if (options.duration) spec.settings.duration = *options.duration;
+  if (!options.samples) spec.settings.log_dt = spec.settings.duration;  // none are kept
+  spec.interrupt = options.interrupt;
   return run_controller(spec, controller, observers, progress);
 }
 
 RunResult run_scenario(const Scenario& scenario, const Observers& observers,
                        const Progress& progress, const Interrupt& interrupt) {
   Controller controller = make_controller(scenario);
-  return run_scenario(scenario, controller, observers, progress, interrupt);
+  return run_scenario(scenario, controller, observers, progress, {std::nullopt, true, interrupt});
 }
 
 nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
@@ -63,6 +65,24 @@ nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
   if (!r.controller.empty()) j["controller_summary"] = r.controller;
   j["settings"] = scenario.params.effective();
   return j;
+}
+
+std::vector<ArgumentDoc> scenario_argument_docs() {
+  return {{"scenario", "the scenario (or robot) MJCF file"},
+          {"duration", "simulated time from t = 0 [s] (the parameter run.duration)"},
+          {"set",
+           "parameters to override, each a name and its value (docs/parameters.md lists "
+           "them)"}};
+}
+
+const CommandDoc& run_doc() {
+  static const CommandDoc doc = [] {
+    CommandDoc d{"run", "simulate a scenario headless: trajectory.csv, sections.csv, summary.json",
+                 scenario_argument_docs()};
+    d.arguments.push_back({"out", "the run's folder (default runs/<scenario>)"});
+    return d;
+  }();
+  return doc;
 }
 
 }  // namespace gymsim

@@ -109,14 +109,16 @@ using Observers = std::vector<RunObserver*>;
 // crossings in a row (status ok), or when step_norm has stayed at or above escape_norm on
 // escape_sections crossings in a row (status escaped). The first crossing has no step_norm and
 // counts toward neither.
+// The first three are the parameters run.* (their meaning is in the table of
+// scenario/parameter_table.cc, docs/parameters.md).
 struct ClosedLoopSettings {
-  double duration = 10;        // duration = 10: simulated time [s]
-  double log_dt = 0.005;       // log_dt = 0.005: trajectory sample interval (0: every step) [s]
-  double converge_tol = 1e-6;  // converge_tol = 1e-6: step_norm below which a run converged
-  bool stop_when_converged = false;  // stop_when_converged = false: end once converged (above)
-  int converge_sections = 1;         // converge_sections = 1: crossings in a row below the tol
-  double escape_norm = std::numeric_limits<double>::infinity();  // escape_norm = inf (never)
-  int escape_sections = 1;  // escape_sections = 1: crossings in a row at or above escape_norm
+  double duration = 10;        // [s]
+  double log_dt = 0.005;       // [s]
+  double converge_tol = 1e-6;  // on step_norm
+  bool stop_when_converged = false;
+  int converge_sections = 1;  // crossings in a row below converge_tol
+  double escape_norm = std::numeric_limits<double>::infinity();  // inf: never
+  int escape_sections = 1;  // crossings in a row at or above escape_norm
 };
 
 // A closed-loop run apart from its law: the plant, its section, the start, the settings.

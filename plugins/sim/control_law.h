@@ -48,12 +48,12 @@ class SectionLaw {
 
 // What a step law sees: the state at the start of the step and MuJoCo's position and velocity
 // stages computed there, which the step then goes on from, so a law's mass matrix, bias
-// forces, ... cost no MuJoCo pass of its own. Only those stages are current in `stages` (not
+// forces, ... cost no MuJoCo pass of its own. Only those stages are current in `data` (not
 // qacc, actuator forces or ctrl).
 struct StepState {
   double t;
   Eigen::Map<const Eigen::VectorXd> qpos, qvel;
-  const mjData& stages;
+  const mjData& data;  // MuJoCo's data at the start of the step, its first stages computed
 };
 
 // What a step law answers; the law sizes u, the loop reuses it from step to step.

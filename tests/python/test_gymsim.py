@@ -421,8 +421,12 @@ def option_texts(command):
     ("stick", ["scenario", "--instants", "--size"]),
 ])
 def test_help_says_what_the_command_lines_help_says(name, options):
+    """both show the library's own text of each argument; the command line adds its syntax"""
     doc = " ".join(getattr(gymsim, name).__doc__.split())
     texts = option_texts(name)
     for o in options:
         key = next(k for k in texts if k == o or k.endswith("," + o))
-        assert " ".join(texts[key].split()) in doc, (name, o)
+        text = " ".join(texts[key].split())
+        text = re.sub(r"(, comma-separated| *; as m,I,l,a|, as (name=value|WxH|I/N)|: NAME=LO:HI).*$",
+                      "", text)
+        assert text and text in doc, (name, o, text)

@@ -1,5 +1,7 @@
 #include "plugins/control/composite/composite_coordinates.h"
 
+#include "plugins/base/field_error.h"
+
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
@@ -120,8 +122,7 @@ CompositeValues CompositeCoordinates::evaluate(const mjData& at, const Eigen::Ve
 }
 
 void CompositeCoordinates::check_center(int center) const {
-  if (center < 1 || center >= chain_.n)
-    throw std::invalid_argument("composite: the centre joint must be in [1, n-1]");
+  if (center < 1 || center >= chain_.n) throw FieldError("center", "must be in [1, n-1]");
 }
 
 void CompositeCoordinates::position_stages(const Eigen::VectorXd& q) {

@@ -208,12 +208,14 @@ CompositeDesign design_composite(const mjModel* m, CompositeCoordinates& coords,
     stage.sampled = composite_sampled_poles(m, coords, settings.law, stage.target);
     const double worst = stage.sampled.real().maxCoeff();
     if (!(worst < 0)) {
-      throw std::invalid_argument(fmt::format(
-          "composite: the closed loop linearised at the target ({}) is not stable (largest real "
-          "part {:.4g} /s, the law held over {:.4g} s steps); increase composite.theta or lower "
-          "K1 (Theorem 1 needs theta^4 K2 (K3 K4 - K2) > K4^2 K1/d11, d11 = {:.4g}), or shorten "
-          "the model's timestep",
-          fmt::join(stage.target.q, ", "), worst, m->opt.timestep, d11));
+      throw FieldError(
+          "theta",
+          fmt::format(
+              "and `k` give a closed loop that, linearised at the target ({}), is not "
+              "stable (largest real part {:.4g} /s, the law held over {:.4g} s steps); "
+              "increase `theta` or lower K1 of `k` (Theorem 1 needs theta^4 K2 (K3 K4 - K2) > K4^2 "
+              "K1/d11, d11 = {:.4g}), or shorten the model's timestep",
+              fmt::join(stage.target.q, ", "), worst, m->opt.timestep, d11));
     }
     d.stages.push_back(std::move(stage));
   }

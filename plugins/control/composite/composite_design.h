@@ -27,11 +27,12 @@
 
 namespace gymsim {
 
-// The settings of a composite-control run (the scenario parameters composite.*).
+// The settings of a composite-control run: the parameters composite.* (their meaning is in the
+// table of composite_module.cc, docs/parameters.md).
 struct CompositeSettings {
   CompositeParams law;      // the gains and options of eq. (33) and Theorem 2
-  Eigen::VectorXd targets;  // targets = none: q2..qn of each target, flattened [rad]
-  double hold = 30;         // hold = 30: seconds each target is held before the next [s]
+  Eigen::VectorXd targets;  // q2..qn of each target, flattened [rad]; empty: straight up
+  double hold = 30;         // [s]
 
   // the targets one posture each (q2..qn); throws std::invalid_argument unless the flattened
   // list holds whole postures of a chain of n links

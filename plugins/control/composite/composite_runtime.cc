@@ -29,7 +29,7 @@ void CompositeStepLaw::at_step(const StepState& state, StepCommand& out) {
   const Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
   const size_t stage = design_.stage_at(state.t);
   const CompositeInputs in = composite_inputs(coords_, law.center, design_.stages[stage].target,
-                                              qpos, qvel, nullptr, &state.stages);
+                                              qpos, qvel, nullptr, &state.data);
   const CompositeOutput o = composite_step(law, in);
   out.u.setZero(coords_.n() - 1);
   out.stop.clear();

@@ -49,12 +49,12 @@ namespace gymsim {
 // DdfcSettings::auto_horizon and auto_threads).
 struct DdfcTrial {
   Eigen::VectorXd qpos0, qvel0;  // the scenario's own start
-  double capture_tol = 1e-4;     // capture_tol = 1e-4: step_norm below which a crossing counts
-  int capture_sections = 5;      // capture_sections = 5: such crossings in a row that capture
-  int escape_sections = 3;       // escape_sections = 3: crossings in a row with step_norm >=
-                                 // epsilon that end a trial as escaped (0: never)
-  bool reuse_runs = true;        // reuse_runs = true: a trial that stands for a candidate
-                                 // differing in epsilon only is not run again (below)
+  double capture_tol = 1e-4;     // step_norm below which a crossing counts
+  int capture_sections = 5;      // such crossings in a row that capture
+  int escape_sections = 3;       // crossings in a row with step_norm >= epsilon that end a
+                                 // trial as escaped (0: never)
+  bool reuse_runs = true;        // a trial that stands for a candidate differing in epsilon
+                                 // only is not run again (below)
 };
 
 // `user` gives mu, tau, u_max, force, lqr_q, the orbit's qd1 and guess, auto_horizon and
