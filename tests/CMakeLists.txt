@@ -11,7 +11,8 @@ function(gymsim_test name)
   target_link_libraries(${name} PRIVATE gymsim_test_support GTest::gtest_main gymsim_warnings)
   target_compile_definitions(${name} PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}"
                                              GYMSIM_EXE="$<TARGET_FILE:gymsim>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED source_tree)
 endfunction()
 
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
@@ -55,3 +56,16 @@ if(TARGET _gymsim)
   set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 ENVIRONMENT
                        "PYTHONPATH=${GYMSIM_PYTHON_DIR};GYMSIM=${CMAKE_BINARY_DIR}/tools/gymsim;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# Nothing any test writes lands in the source tree: the tree's files before every other test,
+# compared with them after all of them (tests/tree_check.py)
+add_test(NAME Tree.Snapshot COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tree_check.py
+                                    snapshot ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/tree-before.txt)
+add_test(NAME Tree.NothingLeftInTheSourceTree
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tree_check.py check
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/tree-before.txt)
+set_tests_properties(Tree.Snapshot PROPERTIES FIXTURES_SETUP source_tree)
+set_tests_properties(Tree.NothingLeftInTheSourceTree PROPERTIES FIXTURES_CLEANUP source_tree)
+get_property(all_tests DIRECTORY PROPERTY TESTS)
+list(REMOVE_ITEM all_tests Tree.Snapshot Tree.NothingLeftInTheSourceTree)
+set_tests_properties(${all_tests} PROPERTIES FIXTURES_REQUIRED source_tree)

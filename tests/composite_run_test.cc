@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "plugins/scenario/scenario_run.h"
+#include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 
 namespace gymsim {
@@ -179,9 +180,8 @@ TEST(CompositeRun, SingularStartWithSaturationIsFiniteAndRecovers) {
 
 TEST(CompositeRun, SummaryAndCommandLine) {
   namespace fs = std::filesystem;
-  const fs::path dir =
-      fs::temp_directory_path() / ("gymsim_composite_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const testing::TempDir temp;
+  const fs::path dir = temp.path();
   auto gymsim = [&](const std::string& args, std::string& out) {
     const fs::path file = dir / "stdout";
     const std::string cmd = std::string(GYMSIM_EXE) + " " + args + " >" + file.string() + " 2>" +
@@ -215,7 +215,6 @@ TEST(CompositeRun, SummaryAndCommandLine) {
   EXPECT_EQ(j["status"], "stopped");
   EXPECT_TRUE(j["controller_summary"]["singular"].get<bool>());
   EXPECT_EQ(j["controller_summary"]["singular_state"].size(), 4u);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "plugins/mujoco/model_builder.h"
 #include "plugins/scenario/parameter_table.h"
 #include "plugins/scenario/scenario_run.h"
+#include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 
 namespace gymsim {
@@ -365,9 +366,7 @@ TEST(DdfcRun, AutoDesignsForARobotThePaperNeverSaw) {
   ChainSpec spec;
   spec.name = "other-gymnast";
   spec.links = {{7.0, 0.25, 0.65, 0.32}, {38.0, 2.2, 0.65, 0.27}, {24.0, 1.9, 0.95, 0.41}};
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("gymsim_auto_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const testing::TempDir dir;
   const std::string robot = (dir / "robot.xml").string();
   std::ofstream(robot) << chain_mjcf(spec);
   const Scenario bare = load_robot(robot);
@@ -379,7 +378,6 @@ TEST(DdfcRun, AutoDesignsForARobotThePaperNeverSaw) {
               fmt::format("initial.qpos={},{},{}", x[0], x[1], x[2]),
               fmt::format("initial.qvel={},{},{}", x[3], x[4], x[5])});
   const RunResult r = run_scenario(sc);
-  std::filesystem::remove_all(dir);
   std::printf("auto design: %s\n", r.controller["notes"].dump().c_str());
   EXPECT_TRUE(r.converged);
   EXPECT_EQ(r.controller["design"], "auto");

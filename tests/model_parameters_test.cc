@@ -111,8 +111,7 @@ TEST(ModelParameters, MassComAndInertiaAreTheEditedModel) {
 // a centre of mass moved off the body's origin, a geom and a site that sat at the old centre of
 // mass, and a statistic the file gave itself: as the compiler has them
 TEST(ModelParameters, FramesAndGivenStatisticsFollowAsTheCompilerHasThem) {
-  const fs::path dir = fs::temp_directory_path() / ("gymsim_model_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const testing::TempDir dir;
   const std::string robot = (dir / "two.xml").string();
   std::ofstream(robot) << R"(<mujoco><option timestep="0.001" integrator="RK4"/>
   <statistic extent="7"/>
@@ -133,7 +132,6 @@ TEST(ModelParameters, FramesAndGivenStatisticsFollowAsTheCompilerHasThem) {
   EXPECT_EQ(s.model->body_sameframe[1], 0);
   EXPECT_EQ(s.model->geom_sameframe[1], 0);
   EXPECT_EQ(s.model->stat.extent, 7);
-  fs::remove_all(dir);
 }
 
 // a later value replaces an earlier one on the model as loaded; a copy changes on its own
@@ -154,8 +152,7 @@ TEST(ModelParameters, ValuesReplaceAndNeverAccumulate) {
 }
 
 TEST(ModelParameters, ScenarioEntriesAndSettings) {
-  const fs::path dir = fs::temp_directory_path() / ("gymsim_entries_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const testing::TempDir dir;
   const std::string file = (dir / "s.xml").string();
   std::ofstream(file) << "<mujoco><include file=\"" << model_path("gymnast-grm1.xml") << "\"/>"
                       << R"(<custom><numeric name="model.link2.mass" data="40"/>
@@ -172,7 +169,6 @@ TEST(ModelParameters, ScenarioEntriesAndSettings) {
   EXPECT_EQ(settings["model.link3.inertia"], nlohmann::json({1.5, 1.6, 1.7}));
   EXPECT_FALSE(settings.contains("model.link1.mass"));                // only the values set
   EXPECT_DOUBLE_EQ(entries.params.number("model.link1.mass"), 6.06);  // the model's own
-  fs::remove_all(dir);
 }
 
 // each row of a sweep over a model parameter is the run of the scenario with that value set,

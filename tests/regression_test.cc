@@ -16,6 +16,7 @@
 
 #include "plugins/render/recorder.h"
 #include "plugins/scenario/scenario_run.h"
+#include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 
 namespace gymsim {
@@ -78,12 +79,10 @@ TEST(Regression, RenderEndsWhereItDidBefore) {
   s.from = 11.5;
   s.render.width = 320;
   s.render.height = 240;
-  s.video = (std::filesystem::temp_directory_path() /
-             ("gymsim_regression_" + std::to_string(::getpid()) + ".mp4"))
-                .string();
+  const testing::TempDir dir;
+  s.video = (dir / "grm2.mp4").string();
   Controller controller = make_controller(sc);
   const RecordResult r = record(sc, controller, s);
-  std::filesystem::remove(s.video);
   const Eigen::VectorXd final_state =
       vec({-2.936657353752981, -0.20919563253260243, 0.3690148099136683, 6.0627057614164555,
            5.32296656556281, -4.111870459211394});

@@ -336,14 +336,14 @@ TEST(FrameLoop, TheTrailIsTheToesAtPastFrames) {
   const Scenario scenario = load_scenario(model_path(kFree));
   Controller controller = make_controller(scenario);
   RecordSettings s;
-  s.video = (fs::temp_directory_path() / "gymsim-trail-test.mp4").string();
+  const testing::TempDir dir;
+  s.video = (dir / "trail.mp4").string();
   s.duration = 1;
   s.fps = 30;
   s.trail = 0.5;
   s.render.width = 320;
   s.render.height = 240;
   const RecordResult r = record(scenario, controller, s);
-  fs::remove(s.video);
   const std::vector<double> times = frame_times(0, 1, 30);
   ASSERT_EQ(r.trail.size(), 16u);  // t = 14/30 .. 29/30: within 0.5 s of the last frame
   Controller again = make_controller(scenario);
@@ -374,7 +374,8 @@ TEST(FrameLoop, SideBySideRunsAreEachTheirOwnRunAndSpeedKeepsTheClock) {
       load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=8", "controller=none"});
   Controller cl = make_controller(left), cr = make_controller(right);
   RecordSettings s;
-  s.video = (fs::temp_directory_path() / "gymsim-side-by-side-test.mp4").string();
+  const testing::TempDir dir;
+  s.video = (dir / "side-by-side.mp4").string();
   s.duration = 8;
   s.fps = 24;
   s.speed = 2;
@@ -383,7 +384,6 @@ TEST(FrameLoop, SideBySideRunsAreEachTheirOwnRunAndSpeedKeepsTheClock) {
   std::vector<RunResult> others;
   const RecordResult r =
       record_side_by_side({{&left, &cl, "DDFC"}, {&right, &cr, "free"}}, s, {}, {}, &others);
-  fs::remove(s.video);
   EXPECT_EQ(r.frames, 96);  // 8 s at 24 fps, every second frame
   ASSERT_EQ(others.size(), 1u);
   Controller al = make_controller(left), ar = make_controller(right);

@@ -226,8 +226,7 @@ std::vector<unsigned char> bottom_first(const testing::RgbImage& png) {
 void expect_stick_frames_exact_and_run_unperturbed(const std::string& file, double duration,
                                                    double from, int fps, long snapshot_frame) {
   SCOPED_TRACE(file);
-  const fs::path dir = fs::temp_directory_path() / ("gymsim_stick_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const testing::TempDir dir;
   const Scenario scenario = load_scenario(model_path(file));
   RecordSettings s;
   s.style = "stick";
@@ -272,7 +271,6 @@ void expect_stick_frames_exact_and_run_unperturbed(const std::string& file, doub
   if (snapshot_frame - 2 >= first) {
     EXPECT_LT(at, distance(snapshot_frame - 2));
   }
-  fs::remove_all(dir);
 }
 
 TEST(StickFrameLoop, FreeMotionFramesAreExactAndTheRunUnperturbed) {

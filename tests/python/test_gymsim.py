@@ -259,7 +259,7 @@ def test_joint_pd_in_python_equals_joint_pd_in_cpp():
 # --- errors ----------------------------------------------------------------------------------
 
 
-def test_errors_are_python_exceptions_with_the_command_lines_lines():
+def test_errors_are_python_exceptions_with_the_command_lines_lines(tmp_path):
     with pytest.raises(FileNotFoundError, match="no such file"):
         gymsim.run("no/such/scenario.xml")
     with pytest.raises(ValueError, match="run.duration"):
@@ -267,13 +267,13 @@ def test_errors_are_python_exceptions_with_the_command_lines_lines():
     with pytest.raises(ValueError, match="parameter no.such.thing is unknown"):
         gymsim.run(FREE, set={"no.such.thing": 1})
     with pytest.raises(ValueError, match="fps must be in"):
-        gymsim.render(FREE, "/tmp/never.mp4", fps=0)
+        gymsim.render(FREE, str(tmp_path / "never.mp4"), fps=0)
     with pytest.raises(ValueError, match="plots 'steps': expected"):
-        gymsim.render(FREE, "/tmp/never.mp4", plots="steps")
+        gymsim.render(FREE, str(tmp_path / "never.mp4"), plots="steps")
     with pytest.raises(ValueError, match="plots 'distance' is not a plot of this run"):
-        gymsim.render(FREE, "/tmp/never.mp4", duration=0.5, plots="distance")
+        gymsim.render(FREE, str(tmp_path / "never.mp4"), duration=0.5, plots="distance")
     with pytest.raises(ValueError, match="style 'cartoon': must be video or stick"):
-        gymsim.render(FREE, "/tmp/never.mp4", style="cartoon")
+        gymsim.render(FREE, str(tmp_path / "never.mp4"), style="cartoon")
     with pytest.raises(ValueError):
         gymsim.shoot(GRM1, qd1=7.483, guess=[1.0, 2.0, 3.0, 4.0])
     with pytest.raises(ValueError, match="tau"):

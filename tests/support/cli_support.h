@@ -10,8 +10,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
+
+#include "tests/support/temp_dir.h"
 
 namespace gymsim::testing {
 
@@ -32,13 +35,10 @@ inline std::string slurp(const fs::path& p) {
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("gymsim_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    temp_ = std::make_unique<TempDir>();
+    dir_ = temp_->path();
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override { temp_.reset(); }
 
   // runs `gymsim ARGS`, capturing stdout, stderr and the exit status
   Result gymsim(const std::string& args) {
@@ -78,7 +78,8 @@ class CliTest : public ::testing::Test {
     return r;
   }
 
-  fs::path dir_;
+  std::unique_ptr<TempDir> temp_;
+  fs::path dir_;  // the test's temporary folder
 };
 
 }  // namespace gymsim::testing
