@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Reproduces the DDFC results table of docs/ddfc.md: each row runs one scenario
-# with one variant of the design and prints when step_norm first fell below
-# 1e-6, the peak torque and the fixed point the run settled on.
+# with one variant of the design and prints its time to converge (the summary's time_to_converge:
+# step_norm < 1e-6 at every crossing from then on), the peak torque and the fixed point the run
+# settled on.
 # Usage: scripts/ddfc-experiments.sh   (after scripts/setup.sh; ~1 minute)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,11 +20,9 @@ row() {  # scenario | label | args...
     fi
   fi
   python3 - "$tmp" "$scenario" "$label" <<'PY'
-import csv, json, sys
+import json, sys
 tmp, scenario, label = sys.argv[1:]
 s = json.load(open(f"{tmp}/s.json"))
-first = next((r["t"] for r in csv.DictReader(open(f"{tmp}/r/sections.csv"))
-              if r["step_norm"] and float(r["step_norm"]) < 1e-6), None)
 fp = s["fixed_point"] or []
 if s["converged"] and fp:
     where = "(%.4f, %.4f, %.4f)" % tuple(fp[3:6])
@@ -31,11 +30,12 @@ elif s["status"] == "ok" and fp and abs(fp[3] - s["controller_summary"]["orbit"]
     where = "escaped (qd1 = %.2f at the end)" % fp[3]
 else:
     where = "%s, step_norm %.2g at the end" % (s["status"], s["step_norm"] or float("nan"))
-t = "%.1f s" % float(first) if first and s["converged"] else "no (%.0f s run)" % s["duration"]
+converged = s["converged"] and s["time_to_converge"] is not None
+t = "%.1f s" % s["time_to_converge"] if converged else "no (%.0f s run)" % s["duration"]
 print(f"| {scenario} | {label} | {t} | {s['max_abs_u']:.0f} | {where} |")
 PY
 }
-echo "| scenario | variant | step_norm < 1e-6 at | max abs u [N m] | settled qd (qd1, qd2, qd3) |"
+echo "| scenario | variant | time to converge | max abs u [N m] | settled qd (qd1, qd2, qd3) |"
 echo "|---|---|---|---|---|"
 row ddfc-grm2.xml "Table 4 (first four poles, eps 1.5)"
 row ddfc-grm2.xml "radial 0.8" --set ddfc.gains=radial --set ddfc.radius=0.8

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reproduces the table "Fast capture within 100 N m" of docs/ddfc.md and the README: DDFC with
+# Reproduces the table "Fast capture within 100 N m" of docs/ddfc.md: DDFC with
 # ddfc.u_max = 100 from SAMPLES random starts around each case's own start (q and qd1 as the
 # scenario has them, qd2 and qd3 uniform on the ranges below), 300 s each, for the shipped
 # design and for the faster variants; median / 90th percentile / max time to step_norm < 1e-6

@@ -43,6 +43,9 @@ add_test(NAME Layout.ControllersCannotIncludeMuJoCo
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target gymsim_controllers_mujoco_probe)
 set_tests_properties(Layout.ControllersCannotIncludeMuJoCo PROPERTIES
                      PASS_REGULAR_EXPRESSION "controllers/ is Eigen only" RUN_SERIAL TRUE)
+# every figure the README and docs state in more than one place agrees with docs/figures.md
+add_test(NAME Docs.FiguresAgree COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py
+                                        ${PROJECT_SOURCE_DIR})
 # every C++ source formatted with the repository's .clang-format
 find_program(CLANG_FORMAT clang-format REQUIRED)
 add_test(NAME Layout.ClangFormat

@@ -86,7 +86,7 @@ TEST(CompositeRun, Chain4ShippedScenariosConverge) {
 // (q3) converges from all of them. The first joint (q2) converges where the fast phase's
 // excursion is small and stops at a flagged singular point (never NaN) where it is not:
 // at fixed p the balanced posture is q2 ~ 12.8 p + 3.1 q3 + 0.75 q4 (linearised), about
-// 2.5 rad away from the curled start, and the way there crosses h_c = 0 (README).
+// 2.5 rad away from the curled start, and the way there crosses h_c = 0 (docs/composite.md).
 TEST(CompositeRun, Chain4FromPointOneOffInEveryJoint) {
   int converged_q2 = 0;
   for (int pattern = 0; pattern < 16; ++pattern) {

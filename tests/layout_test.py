@@ -6,8 +6,8 @@ lowest first, as plugins/CMakeLists.txt lists them in GYMSIM_PLUGIN_FOLDERS)
 
 Each check prints one line per violation and the script exits 1 if there is any:
   include-order   a file includes a header of a later plugins/ folder, of tools/, python/ or of
-                  tests/ (tools/ and python/, the two front ends, may not use tests/; python/
-                  may read tools/, whose option texts its help repeats)
+                  tests/ (tools/ and python/, the two front ends, may use neither tests/ nor
+                  each other: both read the library's command texts, plugins/base/command_doc.h)
                   (controllers/ may include only controllers/ and no MuJoCo header)
   include-cycle   files that include each other in a loop
   no-flags        a library file (plugins/, controllers/) names a command-line flag
@@ -78,8 +78,8 @@ def check_includes(root, order, files, problems):
                                 f'{order[rank]}/ in the order')
             elif kind == 'tools' and target in ('tests', 'python'):
                 problems.append(f'include-order: {path} includes {name} (tools/ may not use {target}/)')
-            elif kind == 'python' and target == 'tests':
-                problems.append(f'include-order: {path} includes {name} (python/ may not use tests/)')
+            elif kind == 'python' and target in ('tests', 'tools'):
+                problems.append(f'include-order: {path} includes {name} (python/ may not use {target}/)')
     return graph
 
 
