@@ -64,11 +64,17 @@ void drain(int out_fd, int err_fd, Output& o) {
   }
 }
 
-// runs argv[0] (searched on PATH) with its stdout and stderr captured
+// runs argv[0] (searched on PATH) with its stdout and stderr captured, and without Python's
+// bytecode files (a script of tools/ imports another, which would leave tools/__pycache__ in the
+// source tree)
 Output spawn(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  std::string no_bytecode = "PYTHONDONTWRITEBYTECODE=1";
+  std::vector<char*> env{no_bytecode.data()};
+  for (char** e = environ; *e; ++e) env.push_back(*e);
+  env.push_back(nullptr);
   int out[2], err[2];
   if (pipe2(out, O_CLOEXEC) != 0) throw system_error("pipe");
   if (pipe2(err, O_CLOEXEC) != 0) {
@@ -82,7 +88,7 @@ Output spawn(const std::vector<std::string>& args) {
   posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
   posix_spawn_file_actions_adddup2(&actions, err[1], STDERR_FILENO);
   pid_t pid = 0;
-  const int e = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int e = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   close(out[1]);
   close(err[1]);
