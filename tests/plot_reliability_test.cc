@@ -271,7 +271,7 @@ TEST_F(Plot, AnInterpreterThatFailsIsOneLine) {
        "with matplotlib?)"},
       {"/bin/true", "plot: /bin/true exited with status 0 without printing the figures' JSON"},
       {(dir_ / "no-such-python").string(), "cannot run " + (dir_ / "no-such-python").string()},
-      {script("no-matplotlib", std::string("exec ") + GYMSIM_PYTHON + " -S -E \"$@\""),
+      {script("no-matplotlib", std::string("exec ") + GYMSIM_PYTHON + " -B -S -E \"$@\""),
        "needs python3 with matplotlib and numpy"},
       {script("killed", "kill -9 $$"), "was killed by signal 9"},
       {script("chatty", "echo Traceback >&2; echo 'KeyError: x' >&2; exit 1"),
