@@ -1,9 +1,9 @@
 #include "controllers/ddfc_law.h"
 
-#include "controllers/field_error.h"
-
 #include <cmath>
 #include <stdexcept>
+
+#include "controllers/field_error.h"
 
 namespace gymsim {
 

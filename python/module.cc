@@ -86,9 +86,9 @@ py::object shoot(const std::string& model, double qd1, const py::object& guess, 
     options.return_tol = tol;
     if (!guess.is_none()) options.guess = vector_of(guess, "guess");
     SignalWatch watch;
-    const PeriodicOrbit orbit = without_gil(
-        watch, [&] { return find_symmetric_orbit(robot.model.get(), robot.chain, qd1, options); });
-    return python_of(orbit.to_json(), {{"x0", Numpy::real}});
+    const nlohmann::json j = without_gil(
+        watch, [&] { return shoot_json(robot.model.get(), robot.chain, qd1, options); });
+    return python_of(j, {{"x0", Numpy::real}, {"multipliers", Numpy::complex}});
   });
 }
 

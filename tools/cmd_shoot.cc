@@ -30,12 +30,13 @@ Command add_shoot(CLI::App& app) {
       options.guess =
           Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(g.size()));
     }
-    const PeriodicOrbit orbit =
-        find_symmetric_orbit(robot.model.get(), robot.chain, args->qd1, options);
-    std::fprintf(stderr, "shoot: %s, qd1 = %g rad/s, Newton from %s: %d iterations\n",
+    const nlohmann::json j = shoot_json(robot.model.get(), robot.chain, args->qd1, options);
+    std::fprintf(stderr,
+                 "shoot: %s, qd1 = %g rad/s, Newton from %s: %d iterations, %zu other "
+                 "orbit(s)\n",
                  robot.path.c_str(), args->qd1, options.guess ? "the guess" : "grid-search seeds",
-                 orbit.iterations);
-    std::cout << orbit.to_json().dump(2) << std::endl;
+                 j["iterations"].get<int>(), j["others"].size());
+    std::cout << j.dump(2) << std::endl;
     return kExitOk;
   };
   return {run, {{"return_tol", "--tol"}}};

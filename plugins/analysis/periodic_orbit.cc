@@ -6,11 +6,17 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <memory>
+#include <optional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "plugins/analysis/linearize.h"
 #include "plugins/base/field_error.h"
 #include "plugins/base/json_output.h"
+#include "plugins/sim/parallel.h"
 #include "plugins/sim/poincare_map.h"
 
 namespace gymsim {
@@ -58,25 +64,42 @@ double size_of(const Eigen::VectorXd& f) {
   return f.allFinite() ? f.cwiseAbs().maxCoeff() : INFINITY;
 }
 
-// Newton's start points: the guess, or the grid points ordered by |F|, the best max_seeds
-std::vector<Eigen::VectorXd> seeds(HalfRevolution& F, int dim, const ShootOptions& opt) {
+// The half revolution of each worker thread (one Simulator, so one mjData, each).
+struct Shooter {
+  const mjModel* m;
+  const ChainInfo& chain;
+  double qd1, max_time;
+  std::unique_ptr<HalfRevolution> operator()() const {
+    return std::make_unique<HalfRevolution>(m, chain, qd1, max_time);
+  }
+};
+
+// Newton's start points: the guess, or the grid points ordered by |F|, the best max_seeds (the
+// grid evaluated on opt.threads threads; the order is the same on any number)
+std::vector<Eigen::VectorXd> seeds(const Shooter& shooter, int dim, const ShootOptions& opt) {
   if (opt.guess) return {*opt.guess};
-  std::vector<std::pair<double, Eigen::VectorXd>> grid;
-  const int per_axis = std::max(3, static_cast<int>(std::floor(std::pow(441.0, 1.0 / dim))));
+  const int per_axis = std::max(
+      3, static_cast<int>(std::floor(std::pow(static_cast<double>(opt.grid_points), 1.0 / dim))));
   long total = 1;
   for (int i = 0; i < dim; ++i) total *= per_axis;
-  for (long idx = 0; idx < total; ++idx) {
+  std::vector<std::pair<double, Eigen::VectorXd>> all(static_cast<size_t>(total));
+  Shooter quick = shooter;
+  quick.max_time = std::min(shooter.max_time, opt.grid_max_time);
+  parallel_for(total, opt.threads, quick, [&](long idx, std::unique_ptr<HalfRevolution>& F) {
     Eigen::VectorXd z(dim);
     long r = idx;
     for (int i = 0; i < dim; ++i, r /= per_axis) {
       z[i] = -opt.search_range +
              2 * opt.search_range * static_cast<double>(r % per_axis) / (per_axis - 1);
     }
-    const double f = size_of(F(z));
-    if (std::isfinite(f)) grid.emplace_back(f, z);
+    all[static_cast<size_t>(idx)] = {size_of((*F)(z)), z};
+  });
+  std::vector<std::pair<double, Eigen::VectorXd>> grid;
+  for (auto& g : all) {
+    if (std::isfinite(g.first)) grid.push_back(std::move(g));
   }
-  std::sort(grid.begin(), grid.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(grid.begin(), grid.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   if (static_cast<int>(grid.size()) > opt.max_seeds) grid.resize(opt.max_seeds);
   std::vector<Eigen::VectorXd> out;
   for (auto& g : grid) out.push_back(std::move(g.second));
@@ -97,6 +120,10 @@ NewtonResult newton(HalfRevolution& F, Eigen::VectorXd z, const ShootOptions& op
   double fz = size_of(f);
   int it = 0;
   for (; it < opt.max_iterations && std::isfinite(fz) && fz > opt.tolerance; ++it) {
+    // Newton converges quadratically near a root: a seed still far after a dozen steps leads
+    // nowhere (measured: every orbit of the shipped robots and 12 random ones converges within
+    // 8 from its seed)
+    if (it >= 12 && fz > 1e-3) break;
     Eigen::MatrixXd J(dim, dim);
     for (Eigen::Index i = 0; i < dim; ++i) {
       const double h = 1e-6 * std::max(1.0, std::abs(z[i]));
@@ -125,9 +152,20 @@ NewtonResult newton(HalfRevolution& F, Eigen::VectorXd z, const ShootOptions& op
   return {z, fz, it};
 }
 
+// Newton from each seed, the seeds shared out over opt.threads threads, in seed order
+std::vector<NewtonResult> solve(const Shooter& shooter, const std::vector<Eigen::VectorXd>& seeds,
+                                const ShootOptions& opt) {
+  std::vector<NewtonResult> out(seeds.size());
+  parallel_for(static_cast<long>(seeds.size()), opt.threads, shooter,
+               [&](long i, std::unique_ptr<HalfRevolution>& F) {
+                 out[static_cast<size_t>(i)] = newton(*F, seeds[static_cast<size_t>(i)], opt);
+               });
+  return out;
+}
+
 // The symmetric half revolution was found but the full one does not close: say why.
 [[noreturn]] void not_periodic(const mjModel* m, Simulator& sim, const PeriodicOrbit& orbit,
-                               const Eigen::VectorXd& x1, double tol) {
+                               const Eigen::VectorXd& x1, double tol, const std::string& nearest) {
   const int n = m->nq;
   sim.set_state(0, orbit.x0.head(n), orbit.x0.tail(n));
   const double e0 = sim.energy();
@@ -157,8 +195,66 @@ NewtonResult newton(HalfRevolution& F, Eigen::VectorXd z, const ShootOptions& op
   }
   throw std::runtime_error(fmt::format(
       "no periodic orbit: the symmetric swing from x0 = ({}) does not return to itself after "
-      "a revolution (|P(x0) - x0| = {:.3g} > `return_tol` = {:.3g}){}",
-      fmt::join(orbit.x0, ", "), orbit.residual, tol, why));
+      "a revolution (|P(x0) - x0| = {:.3g} > `return_tol` = {:.3g}){}{}",
+      fmt::join(orbit.x0, ", "), orbit.residual, tol, why, nearest));
+}
+
+// One full revolution from x0 on the handstand section of `full`: the orbit's period, residual
+// and joint motion, and the state it comes back to in x1; nothing when it does not come back.
+std::optional<PeriodicOrbit> revolution(Simulator& full, int n, const Eigen::VectorXd& x0,
+                                        double max_time, Eigen::VectorXd& x1) {
+  PeriodicOrbit orbit;
+  orbit.x0 = x0;
+  PoincareMapOptions o = within(max_time);
+  double travel = 0;  // the joints' total travel [rad]: sum over j >= 2 of the integral of |qd_j|
+  double t_prev = 0;
+  o.after_step = [&](const Simulator& sim) {
+    travel += sim.qvel().tail(n - 1).cwiseAbs().sum() * (sim.time() - t_prev);
+    t_prev = sim.time();
+  };
+  auto image = poincare_map(full, x0.head(n), x0.tail(n), {}, 0, o);
+  if (!image) return std::nullopt;
+  orbit.joint_motion = travel / (2 * M_PI);
+  x1.resize(2 * n);
+  x1 << image->x.qpos, image->x.qvel;
+  orbit.period = image->time;
+  orbit.residual = (x1 - orbit.x0).norm();
+  return orbit;
+}
+
+// the orbit of `found` with the least joint motion, the others listed with it
+PeriodicOrbit least_joint_motion(std::vector<PeriodicOrbit> found) {
+  std::stable_sort(found.begin(), found.end(), [](const PeriodicOrbit& a, const PeriodicOrbit& b) {
+    return a.joint_motion < b.joint_motion;
+  });
+  PeriodicOrbit best = found.front();
+  for (size_t i = 1; i < found.size(); ++i) {
+    best.others.push_back(
+        {found[i].x0, found[i].period, found[i].residual, found[i].joint_motion, {}});
+  }
+  return best;
+}
+
+// "; the nearest qd1 with one is Q rad/s" for the nearest qd1 of the same sign, within 4 rad/s
+// in steps of 0.25, where a coarse grid (81 points, 3 seeds) finds an orbit that closes
+std::string nearest_with_orbit(const mjModel* m, const ChainInfo& chain, double qd1,
+                               const ShootOptions& opt) {
+  ShootOptions coarse = opt;
+  coarse.max_seeds = 3;
+  coarse.grid_points = 81;
+  coarse.name_nearest = false;
+  for (double d = 0.25; d <= 4 + 1e-9; d += 0.25) {
+    for (const double q : {qd1 + d, qd1 - d}) {
+      if (q * qd1 <= 0) continue;
+      try {
+        find_symmetric_orbit(m, chain, q, coarse);
+        return fmt::format("; the nearest qd1 with one is {:g} rad/s", q);
+      } catch (const std::runtime_error&) {
+        // none there either
+      }
+    }
+  }
+  return "; none within 4 rad/s of it either";
 }
 
 }  // namespace
@@ -174,28 +270,37 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
   }
   if (!(opt.return_tol > 0)) throw FieldError("return_tol", "must be > 0");
   require_smooth(m, "shooting");
-  HalfRevolution F(m, chain, qd1, opt.max_time);
+  const Shooter shooter{m, chain, qd1, opt.max_time};
+  const std::unique_ptr<HalfRevolution> F = shooter();
+  Simulator full(m, Section{0, chain.top_angle, qd1 > 0 ? 1 : -1});
   double best = INFINITY;
-  for (const Eigen::VectorXd& seed : seeds(F, dim, opt)) {
-    const NewtonResult solved = newton(F, seed, opt);
+  std::vector<PeriodicOrbit> found;
+  std::optional<std::pair<PeriodicOrbit, Eigen::VectorXd>> open;  // the first that did not close
+  for (const NewtonResult& solved : solve(shooter, seeds(shooter, dim, opt), opt)) {
     best = std::min(best, solved.size);
     if (solved.size > opt.tolerance) continue;
-    PeriodicOrbit orbit;
-    orbit.x0 = F.start(solved.z);
-    orbit.boundary = solved.size;
-    orbit.iterations = solved.iterations;
-    // one full revolution, handstand to handstand
-    Simulator full(m, Section{0, chain.top_angle, qd1 > 0 ? 1 : -1});
-    auto image =
-        poincare_map(full, orbit.x0.head(n), orbit.x0.tail(n), {}, 0, within(2 * opt.max_time));
-    if (!image) continue;
-    Eigen::VectorXd x1(2 * n);
-    x1 << image->x.qpos, image->x.qvel;
-    orbit.period = image->time;
-    orbit.residual = (x1 - orbit.x0).norm();
-    if (orbit.residual > opt.return_tol) not_periodic(m, full, orbit, x1, opt.return_tol);
-    return orbit;
+    const Eigen::VectorXd x0 = F->start(solved.z);
+    const auto same = [&](const PeriodicOrbit& o) {
+      return (o.x0 - x0).norm() <= 1e-6 * std::max(1.0, x0.norm());
+    };
+    if (std::any_of(found.begin(), found.end(), same)) continue;
+    Eigen::VectorXd x1;
+    std::optional<PeriodicOrbit> orbit = revolution(full, n, x0, 2 * opt.max_time, x1);
+    if (!orbit) continue;
+    orbit->boundary = solved.size;
+    orbit->iterations = solved.iterations;
+    if (orbit->residual > opt.return_tol) {
+      if (!open) open.emplace(*orbit, x1);
+      continue;
+    }
+    found.push_back(*orbit);
   }
+  if (!found.empty()) return least_joint_motion(std::move(found));
+  // without a guess, where the grid found nothing that closes: the nearest qd1 that has an orbit
+  const auto nearest = [&] {
+    return opt.guess || !opt.name_nearest ? std::string() : nearest_with_orbit(m, chain, qd1, opt);
+  };
+  if (open) not_periodic(m, full, open->first, open->second, opt.return_tol, nearest());
   if (opt.guess) {
     throw std::runtime_error(fmt::format(
         "no symmetric periodic orbit for qd1 = {} near `guess` = ({}) (best |q2..qn| at the "
@@ -204,16 +309,50 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
   }
   throw std::runtime_error(fmt::format(
       "no symmetric periodic orbit for qd1 = {} from a grid of qd2..qd{} in [-{}, {}] (best "
-      "|q2..qn| at the bottom: {:.3g}); try `guess`",
-      qd1, n, opt.search_range, opt.search_range, best));
+      "|q2..qn| at the bottom: {:.3g}){}",
+      qd1, n, opt.search_range, opt.search_range, best, nearest()));
+}
+
+void add_multipliers(const mjModel* m, const ChainInfo& chain, PeriodicOrbit& orbit) {
+  const Section section{0, chain.top_angle, orbit.x0[chain.n] > 0 ? 1 : -1};
+  const auto of = [&](const Eigen::VectorXd& x0) {
+    LinearizeOptions o;
+    o.tau = std::max(o.tau, m->opt.timestep);
+    const Eigen::MatrixXd A = linearize_poincare_map(m, section, x0, o).A;
+    Eigen::VectorXcd e = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
+    std::sort(e.data(), e.data() + e.size(),
+              [](const std::complex<double>& a, const std::complex<double>& b) {
+                return std::abs(a) > std::abs(b);
+              });
+    return e;
+  };
+  orbit.multipliers = of(orbit.x0);
+  for (PeriodicOrbit::Other& o : orbit.others) o.multipliers = of(o.x0);
 }
 
 nlohmann::json PeriodicOrbit::to_json() const {
-  return {{"x0", vector_json(x0)},
-          {"period", period},
-          {"residual", residual},
-          {"boundary_residual", boundary},
-          {"iterations", iterations}};
+  nlohmann::json j = {{"x0", vector_json(x0)},    {"period", period},
+                      {"residual", residual},     {"boundary_residual", boundary},
+                      {"iterations", iterations}, {"joint_motion", joint_motion}};
+  if (multipliers.size()) j["multipliers"] = spectrum_json(multipliers);
+  nlohmann::json list = nlohmann::json::array();
+  for (const Other& o : others) {
+    nlohmann::json e = {{"x0", vector_json(o.x0)},
+                        {"period", o.period},
+                        {"residual", o.residual},
+                        {"joint_motion", o.joint_motion}};
+    if (o.multipliers.size()) e["multipliers"] = spectrum_json(o.multipliers);
+    list.push_back(e);
+  }
+  j["others"] = list;
+  return j;
+}
+
+nlohmann::json shoot_json(const mjModel* m, const ChainInfo& chain, double qd1,
+                          const ShootOptions& options) {
+  PeriodicOrbit orbit = find_symmetric_orbit(m, chain, qd1, options);
+  add_multipliers(m, chain, orbit);
+  return orbit.to_json();
 }
 
 const CommandDoc& shoot_doc() {

@@ -9,6 +9,12 @@
 // in the n-1 unknown initial velocities, for the given qd1. Newton's method with
 // a central-difference Jacobian and a backtracking line search solves them;
 // without a guess, a coarse grid of seeds is tried best-first.
+//
+// At one qd1 a chain can have several such orbits: the straight-body giant swing, where the
+// joints bend little, and wilder ones (a gymnast's legs whipping round at 15 rad/s). Without a
+// guess every seed is solved, and the orbit returned is the one with the least relative joint
+// motion (the joints' travel per radian of the bar's: the giant swing users mean); the others
+// found are listed with it.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -16,6 +22,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <vector>
 
 #include "plugins/base/command_doc.h"
 #include "plugins/mujoco/chain.h"
@@ -26,12 +33,17 @@ struct ShootOptions {
   // (qd2..qdn) [rad/s]: Newton's start. Without it, a grid over
   // [-search_range, search_range]^(n-1) chooses seeds.
   std::optional<Eigen::VectorXd> guess;
-  double search_range = 25;  // [rad/s]
-  double tolerance = 1e-12;  // max |q2..qn| at the bottom [rad]
-  int max_iterations = 40;   // Newton iterations per seed
-  int max_seeds = 8;         // grid seeds tried, best first
-  double max_time = 10;      // a half revolution longer than this counts as a miss [s]
-  double return_tol = 1e-6;  // |P(x0) - x0| above this: no periodic orbit (on this model)
+  double search_range = 25;    // [rad/s]
+  double tolerance = 1e-12;    // max |q2..qn| at the bottom [rad]
+  int max_iterations = 40;     // Newton iterations per seed
+  int max_seeds = 8;           // grid seeds tried, best first
+  int grid_points = 441;       // the grid's points (per axis: their (n-1)-th root)
+  int threads = 0;             // for the grid and the seeds' Newton (0: one per core)
+  double max_time = 10;        // a half revolution longer than this counts as a miss [s]
+  double grid_max_time = 2.5;  // the same for the grid's points [s] (a giant swing's takes
+                               // ~0.35 s; a point that does not reach the bottom soon is no seed)
+  double return_tol = 1e-6;    // |P(x0) - x0| above this: no periodic orbit (on this model)
+  bool name_nearest = true;    // without a guess, an error names the nearest qd1 with an orbit
 };
 
 struct PeriodicOrbit {
@@ -40,18 +52,43 @@ struct PeriodicOrbit {
   double residual = 0;  // |P(x0) - x0| for one full revolution
   double boundary = 0;  // max |q2..qn| at the bottom (what Newton drove to zero) [rad]
   int iterations = 0;   // Newton iterations
+  // the relative joint motion: the joints' total travel over the revolution (the sum over
+  // q2..qn of the integral of |qd_j|) per radian of q1's, 2 pi
+  double joint_motion = 0;
+  Eigen::VectorXcd multipliers;  // of the Poincare map there (add_multipliers; empty: not asked)
+  // the other symmetric orbits at this qd1 that the seeds led to, the least joint motion first
+  // (empty with a guess)
+  struct Other {
+    Eigen::VectorXd x0;
+    double period = 0, residual = 0, joint_motion = 0;
+    Eigen::VectorXcd multipliers;
+  };
+  std::vector<Other> others;
 
-  // what `gymsim shoot` prints: x0, period, residual, boundary_residual, iterations
+  // what `gymsim shoot` prints: x0, period, residual, boundary_residual, iterations,
+  // joint_motion, multipliers (when computed), others (x0, period, residual, joint_motion and
+  // multipliers of each)
   nlohmann::json to_json() const;
 };
 
 // Throws std::runtime_error when no seed converges (with the best |F| reached), or when the
 // solution does not come back to itself after a full revolution within return_tol (with the
-// residual and, where the free motion gains or loses energy, by how much per revolution: joint
-// damping or Euler's integration leave no periodic orbit of the free motion). Throws
+// residual and,
+// where the free motion gains or loses energy, by how much per revolution: joint damping or
+// Euler's integration leave no periodic orbit of the free motion); without a guess either error
+// names the nearest qd1, within 4 rad/s, with an orbit (ShootOptions::name_nearest). Throws
 // std::invalid_argument for a model with contacts or limits (chain.h: require_smooth).
 PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, double qd1,
                                    const ShootOptions& options = {});
+
+// The multipliers of each orbit of `orbit` (its own and its others'): the eigenvalues of the
+// Poincare map's Jacobian in the section coordinates, largest modulus first.
+void add_multipliers(const mjModel* m, const ChainInfo& chain, PeriodicOrbit& orbit);
+
+// What `gymsim shoot` prints: the orbit (find_symmetric_orbit) with its multipliers and the
+// others', as JSON.
+nlohmann::json shoot_json(const mjModel* m, const ChainInfo& chain, double qd1,
+                          const ShootOptions& options);
 
 // shoot: model, qd1, guess, tol (ShootOptions::return_tol)
 const CommandDoc& shoot_doc();

@@ -1,11 +1,10 @@
 #include "plugins/mujoco/chain.h"
 
-#include "plugins/base/field_error.h"
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "plugins/base/field_error.h"
 #include "plugins/mujoco/actuation.h"
 #include "plugins/mujoco/mujoco_handles.h"
 

@@ -1,7 +1,5 @@
 #include "plugins/scenario/model_parameters.h"
 
-#include "plugins/base/field_error.h"
-
 #include <fmt/format.h>
 
 #include <map>
@@ -9,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "plugins/base/field_error.h"
 #include "plugins/mujoco/body_inertia.h"
 
 namespace gymsim {

@@ -1,10 +1,9 @@
 #include "plugins/sim/simulator.h"
 
-#include "plugins/base/field_error.h"
-
 #include <cmath>
 #include <stdexcept>
 
+#include "plugins/base/field_error.h"
 #include "plugins/sim/run_status.h"
 
 namespace gymsim {

@@ -1,0 +1,74 @@
+// Which orbit `shoot` returns when a qd1 has several (issue 24): the straight-body giant swing,
+// the least relative joint motion, with the others listed; and the one-line error that names the
+// nearest qd1 with an orbit where there is none.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "plugins/analysis/periodic_orbit.h"
+#include "plugins/mujoco/model_builder.h"
+#include "plugins/scenario/scenario.h"
+#include "tests/support/temp_dir.h"
+
+namespace gymsim {
+namespace {
+
+using testing::TempDir;
+
+// robot 7 of scripts/robot-classes.py's gymnast class, seed 1: three symmetric orbits at
+// qd1 = 8.3 (straight: qd2, qd3 = -0.52, -1.34; two wild ones) and none at 6.9-7.3
+Scenario random_gymnast(const TempDir& dir) {
+  ChainSpec spec;
+  spec.name = "random-gymnast";
+  spec.links = {{4.275712028454731, 0.10122133200160399, 0.5112627493904485, 0.23383296410171078},
+                {24.362174176502133, 1.1584026528860696, 0.5654643397314014, 0.2519713488526008},
+                {25.540490231819522, 2.12325524689597, 0.9232051896088779, 0.3670943901593235}};
+  const std::string path = (dir / "gymnast.xml").string();
+  make_chain_model(spec, path);
+  return load_robot(path);
+}
+
+TEST(Shoot, OfSeveralOrbitsTheStraightBodyOneIsReturnedAndTheOthersListed) {
+  const TempDir dir;
+  const Scenario robot = random_gymnast(dir);
+  PeriodicOrbit orbit = find_symmetric_orbit(robot.model.get(), robot.chain, 8.3);
+  ASSERT_GE(orbit.others.size(), 2u);
+  for (const PeriodicOrbit::Other& o : orbit.others) {
+    EXPECT_LT(orbit.joint_motion, o.joint_motion);
+    EXPECT_GT((o.x0 - orbit.x0).norm(), 1.0);  // a different orbit, not the same one twice
+    EXPECT_LE(o.residual, ShootOptions{}.return_tol);
+  }
+  // the straight one: joints that bend little (0.12 measured; the others 0.58 and 1.92)
+  EXPECT_LT(orbit.joint_motion, 0.3);
+  EXPECT_NEAR(orbit.x0[4], -0.52, 0.01);
+  EXPECT_NEAR(orbit.x0[5], -1.34, 0.01);
+  // the listing carries the others' multipliers once asked for
+  add_multipliers(robot.model.get(), robot.chain, orbit);
+  // (on the section's 2n - 1 coordinates)
+  EXPECT_EQ(orbit.multipliers.size(), 5);
+  for (const PeriodicOrbit::Other& o : orbit.others) EXPECT_EQ(o.multipliers.size(), 5);
+  const nlohmann::json j = orbit.to_json();
+  EXPECT_EQ(j["others"].size(), orbit.others.size());
+  EXPECT_TRUE(j["others"][0].contains("multipliers"));
+}
+
+TEST(Shoot, AQd1WithoutAnOrbitNamesTheNearestThatHasOne) {
+  const TempDir dir;
+  const Scenario robot = random_gymnast(dir);
+  try {
+    find_symmetric_orbit(robot.model.get(), robot.chain, 7.1);
+    FAIL() << "an orbit at qd1 = 7.1";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    const std::string said = "the nearest qd1 with one is ";
+    const size_t at = what.find(said);
+    ASSERT_NE(at, std::string::npos) << what;
+    // and it has one
+    const double nearest = std::stod(what.substr(at + said.size()));
+    EXPECT_NO_THROW(find_symmetric_orbit(robot.model.get(), robot.chain, nearest));
+  }
+}
+
+}  // namespace
+}  // namespace gymsim
