@@ -40,6 +40,13 @@ struct Binding {
     field = std::move(name);
     return std::move(*this);
   }
+  // the same binding taking `word` for `value` too (composite.center_joint=auto for 0); the
+  // default is said as the word when it is that value
+  Binding with_word(std::string word, double value) && {
+    if (spec.default_value.size() == 1 && spec.default_value[0] == value) spec.default_doc = word;
+    spec.words.emplace_back(std::move(word), value);
+    return std::move(*this);
+  }
 };
 
 template <class S>
@@ -142,8 +149,9 @@ Binding<S> text(const char* name, F field, const char* default_doc, const char* 
   });
 }
 
-// A vector in an Eigen vector field, or a std::optional of one (no default: `default_doc`
-// says what happens without it). `sized`: its length is fixed (`length`), any, or the model's.
+// A vector in an Eigen vector field, or a std::optional of one; with `default_doc` the table has
+// no number for its default, the words say what happens without it. `sized`: its length is fixed
+// (`length`), any, or the model's.
 template <class S, class F>
 Binding<S> vector(const char* name, F field, const char* units, ParameterSpec::Length sized,
                   int length, const char* default_doc, const char* doc) {
@@ -153,9 +161,12 @@ Binding<S> vector(const char* name, F field, const char* units, ParameterSpec::L
   spec.sized = sized, spec.length = length;
   if (default_doc) spec.default_doc = default_doc;
   using T = std::decay_t<decltype(detail::field_of(field, defaults))>;
+  // a default said in words (the model's, the robot's) has no number in the table
   if constexpr (!std::is_same_v<T, std::optional<Eigen::VectorXd>>) {
-    const auto& d = detail::field_of(field, defaults);
-    spec.default_value.assign(d.data(), d.data() + d.size());
+    if (!default_doc) {
+      const auto& d = detail::field_of(field, defaults);
+      spec.default_value.assign(d.data(), d.data() + d.size());
+    }
   }
   return detail::make<S>(spec, [field, name = spec.name](const Parameters& p, S& s) {
     const std::vector<double>& v = p.vector(name);

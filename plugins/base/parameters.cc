@@ -97,6 +97,9 @@ void Parameters::check(const ParameterSpec& spec, const std::vector<double>& v,
 }
 
 void Parameters::check_value(const ParameterSpec& spec, double x, const std::string& label) const {
+  for (const auto& [word, value] : spec.words) {
+    if (x == value) return;  // a word's value, given as the word or the number
+  }
   if (!std::isfinite(x)) throw FieldError(label, "must be finite");
   if (x < spec.lo || x > spec.hi)
     throw FieldError(label, fmt::format("= {:g} is outside [{:g}, {:g}]", x, spec.lo, spec.hi));
@@ -133,6 +136,9 @@ void Parameters::set(const std::string& name, const std::string& value) {
     }
     texts_[name] = t;
     return;
+  }
+  for (const auto& [word, number] : spec.words) {
+    if (trim(value) == word) return set_vector(name, {number});
   }
   std::vector<double> v;
   try {

@@ -39,6 +39,8 @@ struct ParameterSpec {
   double hi = std::numeric_limits<double>::infinity();
   bool integer = false;
   std::vector<std::string> choices;  // text: the allowed values
+  // number: words that stand for a value outside [lo, hi] ("auto" for 0)
+  std::vector<std::pair<std::string, double>> words;
 };
 
 // Every parameter a program knows: the fixed names, and the patterns whose name holds `<body>`

@@ -1,12 +1,12 @@
 #include "plugins/control/composite/composite_coordinates.h"
 
-#include "plugins/base/field_error.h"
-
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
+
+#include "plugins/base/field_error.h"
 
 namespace gymsim {
 namespace {

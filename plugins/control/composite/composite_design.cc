@@ -1,7 +1,5 @@
 #include "plugins/control/composite/composite_design.h"
 
-#include "plugins/base/field_error.h"
-
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -13,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "plugins/base/field_error.h"
 #include "plugins/control/composite/composite_internal.h"
 
 namespace gymsim {
@@ -60,6 +59,23 @@ std::vector<Eigen::VectorXd> CompositeSettings::joint_targets(int n) const {
 void CompositeSettings::validate(int n) const {
   joint_targets(n);
   law.validate(n);
+}
+
+CompositeScale composite_scale(CompositeCoordinates& coords) {
+  const int n = coords.n();
+  const Eigen::VectorXd q = coords.balanced_posture(Eigen::VectorXd::Zero(n - 1));
+  const CompositeValues v = coords.evaluate(q, Eigen::VectorXd::Zero(n));
+  // dG1/dq1 = -g M c upright (V = g M c cos q1 about the top)
+  return {-v.dG1[0] / v.M(0, 0), v.M(0, 0)};
+}
+
+void scale_composite_gains(const CompositeScale& s, bool theta, bool k, bool k_slow,
+                           CompositeParams& law) {
+  constexpr double kAcrobotOmega2 = 9.81 * 2 * 1.5 / 5, kAcrobotD11 = 5;
+  const double lambda = std::sqrt(s.omega2 / kAcrobotOmega2);
+  if (theta) law.theta = 3 * lambda;
+  if (k) law.k = Eigen::Vector4d(200 * std::pow(lambda, 4) * s.d11 / kAcrobotD11, 6, 12, 8);
+  if (k_slow) law.k_slow = Eigen::Vector2d(lambda * lambda, 2 * lambda);
 }
 
 CompositeTarget make_composite_target(CompositeCoordinates& coords, const CompositeParams& law,

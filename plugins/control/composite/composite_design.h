@@ -31,6 +31,7 @@ namespace gymsim {
 // table of composite_module.cc, docs/parameters.md).
 struct CompositeSettings {
   CompositeParams law;      // the gains and options of eq. (33) and Theorem 2
+  int center_joint = 0;     // the centre joint asked for, 1..n-1; 0: chosen (composite_module.cc)
   Eigen::VectorXd targets;  // q2..qn of each target, flattened [rad]; empty: straight up
   double hold = 30;         // [s]
 
@@ -39,6 +40,24 @@ struct CompositeSettings {
   std::vector<Eigen::VectorXd> joint_targets(int n) const;
   void validate(int n) const;  // throws std::invalid_argument naming the parameter
 };
+
+// The time scale of a chain balanced straight upright: omega2 = g M c / d11, the square of the
+// rate at which it falls (c the height of its centre of mass above the pivot, d11 its inertia
+// about the pivot; 5.886 /s^2 for the point-mass Acrobot of paper 2, d11 = 5 kg m^2).
+struct CompositeScale {
+  double omega2 = 0;  // [1/s^2]
+  double d11 = 0;     // [kg m^2]
+};
+CompositeScale composite_scale(CompositeCoordinates& coords);
+
+// Paper 2's gains for its point-mass Acrobot (m = l = 1, Fig. 7: Theta = 3, K = (200, 6, 12, 8);
+// slow gains (1, 2)) carried to a chain of scale s: with lambda = sqrt(s.omega2 / 5.886),
+// Theta = 3 lambda, K1 = 200 lambda^4 s.d11 / 5, K2..K4 as they are, slow gains (lambda^2,
+// 2 lambda). The quartic s^4 + Theta K4 s^3 + Theta^2 K3 s^2 + Theta^3 K2 s + K1/d11 then has
+// the Acrobot's roots times lambda, and so has each slow pair: the loops run at the chain's own
+// pace (a chain that falls twice as fast is caught twice as fast).
+void scale_composite_gains(const CompositeScale& s, bool theta, bool k, bool k_slow,
+                           CompositeParams& law);
 
 // q − target, each component wrapped to [−π, π] [rad]
 Eigen::VectorXd angle_error(const Eigen::VectorXd& q, const Eigen::VectorXd& target);

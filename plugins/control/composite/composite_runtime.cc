@@ -16,21 +16,55 @@ constexpr double kFineTol = 1e-6;      // the finer settle time reported beside 
 
 }  // namespace
 
-CompositeStepLaw::CompositeStepLaw(const mjModel* m, const CompositeSettings& settings)
-    : coords_(m),
-      design_(design_composite(m, coords_, settings)),
-      lower_(coords_.chain().u_lower),
-      upper_(coords_.chain().u_upper) {
+CompositeStepLaw::CompositeStepLaw(const mjModel* m, const CompositeSettings& settings,
+                                   const std::vector<int>& centers)
+    : coords_(m), lower_(coords_.chain().u_lower), upper_(coords_.chain().u_upper) {
   check_input_limit(coords_.chain(), settings.law.u_max, "u_max");
+  for (const int c : centers.empty() ? std::vector<int>{settings.law.center} : centers) {
+    CompositeSettings s = settings;
+    s.law.center = c;
+    designs_.push_back(design_composite(m, coords_, s));
+  }
+}
+
+void CompositeStepLaw::maybe_switch(const StepState& state, double h_ratio) {
+  if (designs_.size() < 2) return;
+  const CompositeDesign& now = designs_[active_];
+  if (!(h_ratio < kSwitchRatio * now.settings.law.singular_tol)) return;
+  const size_t stage = now.stage_at(state.t);
+  size_t best = active_;
+  double best_ratio = h_ratio;
+  for (size_t i = 0; i < designs_.size(); ++i) {
+    if (i == active_) continue;
+    const CompositeParams& law = designs_[i].settings.law;
+    const CompositeInputs in =
+        composite_inputs(coords_, law.center, designs_[i].stages[stage].target, state.qpos,
+                         state.qvel, nullptr, &state.data);
+    const double r = composite_step(law, in).h_ratio;
+    if (r > best_ratio) best = i, best_ratio = r;
+  }
+  if (best == active_ || !(best_ratio >= 2 * h_ratio)) return;
+  switches_.push_back(
+      {state.t, now.settings.law.center, designs_[best].settings.law.center, h_ratio, best_ratio});
+  active_ = best;
 }
 
 void CompositeStepLaw::at_step(const StepState& state, StepCommand& out) {
-  const CompositeParams& law = design_.settings.law;
   const Eigen::VectorXd qpos = state.qpos, qvel = state.qvel;
-  const size_t stage = design_.stage_at(state.t);
-  const CompositeInputs in = composite_inputs(coords_, law.center, design_.stages[stage].target,
-                                              qpos, qvel, nullptr, &state.data);
-  const CompositeOutput o = composite_step(law, in);
+  CompositeInputs in;
+  CompositeOutput o;
+  for (int pass = 0; pass < 2; ++pass) {
+    const CompositeDesign& d = designs_[active_];
+    const size_t stage = d.stage_at(state.t);
+    in = composite_inputs(coords_, d.settings.law.center, d.stages[stage].target, qpos, qvel,
+                          nullptr, &state.data);
+    o = composite_step(d.settings.law, in);
+    const size_t was = active_;
+    if (pass == 0) maybe_switch(state, o.h_ratio);
+    if (active_ == was) break;  // no change: this answer stands
+  }
+  const CompositeParams& law = designs_[active_].settings.law;
+  const size_t stage = designs_[active_].stage_at(state.t);
   out.u.setZero(coords_.n() - 1);
   out.stop.clear();
   const bool limited =
@@ -115,6 +149,15 @@ nlohmann::json CompositeSummary::summary() const {
   const CompositeParams& law = design_.settings.law;
   nlohmann::json j;
   j["law"] = "composite control, paper 2 eq. (33), Theorem 2";
+  nlohmann::json switches = nlohmann::json::array();
+  for (const CenterSwitch& c : law_.switches()) {
+    switches.push_back({{"t", c.t},
+                        {"from", c.from},
+                        {"to", c.to},
+                        {"h_ratio_from", c.h_ratio_from},
+                        {"h_ratio_to", c.h_ratio_to}});
+  }
+  if (!switches.empty()) j["center_switches"] = switches;
   j["theta"] = law.theta;
   j["k"] = vector_json(law.k);
   j["center_joint"] = law.center;
@@ -157,6 +200,7 @@ nlohmann::json CompositeSummary::summary() const {
   j["singular_steps"] = singular_steps_;
   j["saturated_steps"] = saturated_steps_;
   j["max_abs_u_commanded"] = max_commanded_;
+  for (const auto& [key, value] : added_.items()) j[key] = value;
   return j;
 }
 

@@ -39,20 +39,41 @@ struct CompositeSample {
   bool saturated = false;  // a torque was clipped to ±u_max or is beyond an actuator's range
 };
 
+// A change of the centre joint on the way (CompositeStepLaw): where |h_c| of the one in use
+// fell toward the singular tolerance and another's was larger.
+struct CenterSwitch {
+  double t = 0;  // [s]
+  int from = 0, to = 0;
+  double h_ratio_from = 0, h_ratio_to = 0;
+};
+
 class CompositeStepLaw final : public StepLaw {
  public:
-  // Copies the model; designs (design_composite) with its own coordinates.
-  CompositeStepLaw(const mjModel* m, const CompositeSettings& settings);
+  // Copies the model; designs (design_composite) with its own coordinates, one design per
+  // centre joint of `centers` (empty: settings.law.center alone), the first in use at the start.
+  // With more than one, the law changes to another centre at a step where |h_c| / h_scale of
+  // the one in use is below kSwitchRatio times the singular tolerance and another's is at least
+  // twice as large there.
+  CompositeStepLaw(const mjModel* m, const CompositeSettings& settings,
+                   const std::vector<int>& centers = {});
+  static constexpr double kSwitchRatio = 5;
 
   void at_step(const StepState& state, StepCommand& out) override;
-  const CompositeDesign& design() const { return design_; }
+  const CompositeDesign& design() const { return designs_.front(); }  // the first centre's
+  const CompositeDesign& active() const { return designs_[active_]; }
   const CompositeSample& last() const { return last_; }  // of the last at_step
+  const std::vector<CenterSwitch>& switches() const { return switches_; }
 
  private:
+  // the centre with the largest |h_c| at this state, if it is worth a change
+  void maybe_switch(const StepState& state, double h_ratio);
+
   CompositeCoordinates coords_;
-  CompositeDesign design_;
+  std::vector<CompositeDesign> designs_;
+  size_t active_ = 0;
   Eigen::VectorXd lower_, upper_;  // the actuators' joint torque ranges [N m]
   CompositeSample last_;
+  std::vector<CenterSwitch> switches_;
 };
 
 class CompositeSummary final : public RunObserver {
@@ -61,6 +82,8 @@ class CompositeSummary final : public RunObserver {
   CompositeSummary(const CompositeStepLaw& law, const ChainInfo& chain);
   void law_output(const StepState& state, const StepCommand& command) override;
   void end(RunResult& result) override;
+  // a key of the summary the design gave (the centre joint's trials, say)
+  void add(const std::string& key, nlohmann::json value) { added_[key] = std::move(value); }
 
  private:
   struct Stage {
@@ -82,6 +105,7 @@ class CompositeSummary final : public RunObserver {
   Eigen::VectorXd singular_state_;
   long singular_steps_ = 0, saturated_steps_ = 0;
   double max_commanded_ = 0;  // [N m]
+  nlohmann::json added_ = nlohmann::json::object();
 };
 
 }  // namespace gymsim
