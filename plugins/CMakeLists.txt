@@ -57,6 +57,7 @@ gymsim_plugin(analysis gymsim_sim
   analysis/linearize.cc
   analysis/lyapunov.cc
   analysis/periodic_orbit.cc
+  analysis/transverse.cc
 )
 # one folder per controller, each registered by one line in control/registry.cc: its sources
 # are whatever its folder holds

@@ -42,6 +42,7 @@ class Loop {
   RunResult run(const Progress& progress);
 
  private:
+  StepLaw* step_law_now();              // the law sampled at this step's start, if any
   bool sample_step_law(StepLaw& law);   // false: the run ends before the step
   void hold(const Eigen::VectorXd& u);  // the input from now on: commanded u, saturated
   void watch_start();
@@ -59,6 +60,7 @@ class Loop {
   RunResult r_;
   Eigen::VectorXd u_;          // the input held now [N m]
   double hold_until_ = kInf;   // the end of the section law's pulse [s]
+  bool pulse_held_ = false;    // a section law's pulse is held now
   Eigen::VectorXd previous_;   // the last section state (q, qd)
   double next_log_ = 0;        // the next trajectory sample [s]
   SettleClock converged_;      // step_norm below converge_tol since [s]
@@ -89,8 +91,8 @@ RunResult Loop::run(const Progress& progress) {
   const double duration = spec_.settings.duration;
   while (sim_.time() < duration) {
     if (spec_.interrupt) spec_.interrupt();
-    if (auto* step_law = std::get_if<StepLaw*>(&law_)) {
-      if (!sample_step_law(**step_law)) break;
+    if (StepLaw* step_law = step_law_now()) {
+      if (!sample_step_law(*step_law)) break;
     }
     watch_start();
     const StepStatus status = sim_.step(std::min(duration, hold_until_));
@@ -112,6 +114,14 @@ RunResult Loop::run(const Progress& progress) {
   }
   finish();
   return r_;
+}
+
+// a step law; a section law's law between crossings while it holds no pulse
+StepLaw* Loop::step_law_now() {
+  if (auto* step_law = std::get_if<StepLaw*>(&law_)) return *step_law;
+  auto* section_law = std::get_if<SectionLaw*>(&law_);
+  if (section_law && !pulse_held_) return (*section_law)->between_crossings();
+  return nullptr;
 }
 
 // the law is committed between steps and its input held over the step
@@ -165,6 +175,7 @@ void Loop::end_hold() {
   if (sim_.time() < hold_until_) return;
   hold(Eigen::VectorXd::Zero(u_.size()));
   hold_until_ = kInf;
+  pulse_held_ = false;
 }
 
 bool Loop::cross() {
@@ -186,8 +197,10 @@ bool Loop::cross() {
   } else {
     pulse.u = u_;
   }
-  hold(pulse.u);
-  hold_until_ = x.t + pulse.duration;
+  // a pulse of no duration holds nothing: zero, or the law between crossings from the next step
+  hold(pulse.duration > 0 ? pulse.u : Eigen::VectorXd::Zero(u_.size()));
+  pulse_held_ = section_law && pulse.duration > 0;
+  hold_until_ = pulse.duration > 0 ? x.t + pulse.duration : kInf;
   step_.active = pulse.active;
   if (largest(u_) > 0) {
     step_.last_pulse = sim_.torque();

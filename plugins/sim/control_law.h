@@ -4,6 +4,9 @@
 // crossing k the loop hands it the located state, between steps and never inside an RK4 stage;
 // the law commits its discrete update and answers with a Pulse, which the loop holds from the
 // crossing for pulse.duration, ending the hold exactly on a fractional step, then holds zero.
+// A section law may also name, at each crossing, a StepLaw that acts between the crossings
+// (between_crossings()): the loop samples it at the start of every step while no pulse is held,
+// as it samples a step law of its own.
 //
 // A StepLaw is sampled once per step (paper 2's law). The loop hands it the state
 // at the start of each step together with MuJoCo's position and velocity stages computed there
@@ -28,6 +31,8 @@
 
 namespace gymsim {
 
+class StepLaw;
+
 // What a section law commits at a crossing.
 struct Pulse {
   Eigen::VectorXd u;                                          // actuator inputs (nu) [N m]
@@ -42,8 +47,12 @@ class SectionLaw {
   virtual ~SectionLaw() = default;
   // the names of the extra sections.csv columns that Pulse::log fills
   virtual std::vector<std::string> log_names() const { return {}; }
-  // crossing k (1 for the first) at the located state x: the law's discrete update
+  // crossing k (1 for the first) at the located state x: the law's discrete update. A pulse
+  // of duration 0 holds nothing: from the crossing on the law between crossings acts (or zero).
   virtual Pulse at_section(long k, const Crossing& x) = 0;
+  // the law sampled at every step while no pulse is held, until the next crossing (nullptr:
+  // zero input there); asked before the first step and after every crossing
+  virtual StepLaw* between_crossings() { return nullptr; }
 };
 
 // What a step law sees: the state at the start of the step and MuJoCo's position and velocity

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -72,7 +73,8 @@ class NormLog final : public RunObserver {
 };
 
 // One trial: the closed loop with its stop conditions set to the rules
-Outcome run_trial(const RunSpec& start, const DdfcDesign& d, const DdfcTrial& rules) {
+Outcome run_trial(const RunSpec& start, const DdfcDesign& d, const DdfcTrial& rules,
+                  LawRedesign handover) {
   RunSpec spec = start;
   ClosedLoopSettings& s = spec.settings;
   s.log_dt = 0;
@@ -85,7 +87,7 @@ Outcome run_trial(const RunSpec& start, const DdfcDesign& d, const DdfcTrial& ru
   }
   Outcome o;
   NormLog log(o.norms);
-  DdfcSectionLaw law(d);
+  DdfcSectionLaw law(d, {}, std::move(handover));
   const RunResult r = run_closed_loop(spec, &law, {&log});
   o.status = r.status;
   // stopped on capture, not at the horizon with a shorter run of crossings below the tol
@@ -176,8 +178,10 @@ std::vector<std::vector<size_t>> same_gains(const std::vector<Tried>& tried) {
 
 // The trials of every candidate that has a design: one task per group of equal gains, on
 // `threads` threads; within a group a trial is reused where it stands for the next epsilon.
+// (`handover`: the law's redesign at a handover of the capture stage, for a candidate's design)
 void run_trials(std::vector<Tried>& tried, const std::vector<RunSpec>& starts,
-                const DdfcTrial& rules, int threads, double horizon, const Notify& notify) {
+                const DdfcTrial& rules, int threads, double horizon, const Notify& notify,
+                const std::function<LawRedesign(const DdfcDesign&)>& handover) {
   const std::vector<std::vector<size_t>> groups = same_gains(tried);
   std::mutex notify_mutex;
   parallel_for(
@@ -193,7 +197,7 @@ void run_trials(std::vector<Tried>& tried, const std::vector<RunSpec>& starts,
             t.starts.push_back(rules.reuse_runs && before &&
                                        stands_for(*before, t.candidate.epsilon)
                                    ? *before
-                                   : run_trial(starts[s], *t.design, rules));
+                                   : run_trial(starts[s], *t.design, rules, handover(*t.design)));
             last[s] = i;
           }
           if (!notify) continue;
@@ -245,6 +249,7 @@ DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Sect
   base.design = DdfcDesignKind::projected;
   base.gains = DdfcGains::radial;
   base.fast_radius = 0;  // the candidates are tried as one-stage laws; the schedule comes after
+  if (base.capture == DdfcCaptureKind::automatic) base.capture = DdfcCaptureKind::orbit;
   const DdfcDesign first = design_ddfc(m, chain, section, base);
   std::vector<Tried> tried = designs(first, base);
   const int n = m->nq;
@@ -255,7 +260,13 @@ DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Sect
   RunSpec own = off;
   own.qpos0 = trial.qpos0;
   own.qvel0 = trial.qvel0;
-  run_trials(tried, {off, own}, trial, user.auto_threads, user.auto_horizon, notify);
+  const auto handover = [&](const DdfcDesign& d) -> LawRedesign {
+    if (!d.capture) return {};
+    return [m, &chain, &section, d](const Eigen::VectorXd& x) {
+      return design_at(d, m, chain, section, x);
+    };
+  };
+  run_trials(tried, {off, own}, trial, user.auto_threads, user.auto_horizon, notify, handover);
 
   std::optional<size_t> best = best_of(tried, 2);
   const bool from_start = best.has_value();
@@ -268,9 +279,10 @@ DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Sect
   }
   const Tried& winner = tried[*best];
   DdfcDesign d = *winner.design;
-  d.settings.design = DdfcDesignKind::automatic;
+  d.settings.capture = user.capture;
   d.settings.fast_radius = user.fast_radius;
-  add_fast_stage(d);
+  add_fast_stage(d);  // on the projected design the candidate is
+  d.settings.design = DdfcDesignKind::automatic;
   d.notes.push_back(chosen(d.settings, std::get<0>(winner.score(from_start ? 2 : 1)), from_start,
                            user.auto_horizon));
   for (const std::string& line : lines) d.notes.push_back("auto tried: " + line);

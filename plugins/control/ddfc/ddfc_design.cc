@@ -39,6 +39,18 @@ const char* to_string(DdfcGains gains) {
   return "?";
 }
 
+const char* to_string(DdfcCaptureKind kind) {
+  switch (kind) {
+    case DdfcCaptureKind::none:
+      return "none";
+    case DdfcCaptureKind::orbit:
+      return "orbit";
+    case DdfcCaptureKind::automatic:
+      return "auto";
+  }
+  return "?";
+}
+
 namespace {
 
 // the compensator acting on all section coordinates z: y = mu P (z - z_prev)
@@ -171,17 +183,68 @@ void design_projected(DdfcDesign& d) {
   design_gains(d);
 }
 
+// A giant swing whose relative joint motion (periodic_orbit.h) is below this is a straight-body
+// one: GRM-I's at qd1 = 6.7 and 7.483 have 0.45 and 0.40, the random gymnasts' of
+// scripts/robot-classes.py 0.1-0.45; the wild orbits shoot also finds there 0.8-1.9. (The papers'
+// case II and GRM-II orbits, 2.4 and 1.3, are wild ones: the only ones at their qd1.)
+constexpr double kStraight = 0.6;
+
+// The design orbit of an automatic design whose orbit_qd1 came from the start: the start's own
+// orbit when it is a straight-body one, else the straight-body orbit at the nearest of qd1 +-
+// 0.4, +- 0.8 (a random gymnast's family can have only wild orbits at some qd1, and the capture
+// toward those is slow or fails), else the start's own.
+PeriodicOrbit straight_orbit_near(const mjModel* m, const ChainInfo& chain, double qd1,
+                                  const ShootOptions& shoot, std::vector<std::string>& notes) {
+  std::optional<PeriodicOrbit> own;
+  std::string own_error;
+  try {
+    own = find_symmetric_orbit(m, chain, qd1, shoot);
+    if (own->joint_motion < kStraight) return *own;
+  } catch (const std::runtime_error& e) {
+    own_error = e.what();
+  }
+  ShootOptions quiet = shoot;
+  quiet.name_nearest = false;  // a miss only moves on to the next
+  for (const double d : {0.4, -0.4, 0.8, -0.8}) {
+    const double q = qd1 + d;
+    if (q * qd1 <= 0) continue;
+    try {
+      PeriodicOrbit o = find_symmetric_orbit(m, chain, q, quiet);
+      if (o.joint_motion >= kStraight) continue;
+      notes.push_back(fmt::format(
+          "design orbit at qd1 = {:g} rad/s, the nearest straight-body one (relative joint "
+          "motion {:.3g}; the start's qd1 = {:g} has {})",
+          q, o.joint_motion, qd1,
+          own ? fmt::format("{:.3g}", own->joint_motion) : std::string("no orbit")));
+      return o;
+    } catch (const std::runtime_error&) {
+      // no orbit at this qd1: try the next
+    }
+  }
+  if (!own) throw std::runtime_error(own_error);
+  notes.push_back(fmt::format(
+      "no straight-body orbit within 0.8 rad/s of qd1 = {:g}: the design orbit there has "
+      "relative joint motion {:.3g}",
+      qd1, own->joint_motion));
+  return *own;
+}
+
 // the design orbit and A, B there; an error about the shooting's or the linearization's
 // fields names the DdfcSettings field that filled it
 void orbit_and_jacobians(DdfcDesign& d, const mjModel* m, const ChainInfo& chain,
-                         const Section& section) {
+                         const Section& section, bool along_family) {
   ShootOptions shoot;
   shoot.guess = d.settings.orbit_guess;
   LinearizeOptions lo;
   lo.tau = d.settings.tau;
   lo.full = d.settings.design == DdfcDesignKind::paper;
   try {
-    d.orbit = find_symmetric_orbit(m, chain, d.settings.orbit_qd1, shoot);
+    if (along_family && !shoot.guess) {
+      d.orbit = straight_orbit_near(m, chain, d.settings.orbit_qd1, shoot, d.notes);
+      d.settings.orbit_qd1 = d.orbit.x0[chain.n];
+    } else {
+      d.orbit = find_symmetric_orbit(m, chain, d.settings.orbit_qd1, shoot);
+    }
     d.lin = linearize_poincare_map(m, section, d.orbit.x0, lo);
   } catch (const FieldError& e) {
     static const std::map<std::string, std::string> fields = {{"qd1", "orbit_qd1"},
@@ -214,6 +277,7 @@ nlohmann::json DdfcDesign::to_json() const {
   j["schur"] = schur;
   j["notes"] = notes;
   if (!on_plant.is_null()) j["on_plant"] = on_plant;
+  if (capture) j["capture"] = capture->to_json();
   if (fast) {
     j["fast_stage"] = {{"radius", settings.fast_radius},
                        {"below", settings.fast_below},
@@ -255,19 +319,38 @@ void add_fast_stage(DdfcDesign& d) {
                       : ""));
 }
 
-DdfcDesign::Fast fast_stage_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
-                               const Section& section, const Eigen::VectorXd& x) {
-  const int n = chain.n;
+namespace {
+
+// base's settings for a design on the symmetric orbit of the family through the section state x
+// (its qd1; Newton from x's qd2..qdn), without a capture stage
+DdfcSettings settings_at(const DdfcDesign& base, int n, const Eigen::VectorXd& x) {
   DdfcSettings s = base.settings;
   s.design = DdfcDesignKind::projected;
+  s.capture = DdfcCaptureKind::none;  // what is designed acts on the captured motion
+  s.orbit_qd1 = x[n];
+  s.orbit_guess = x.tail(n - 1);
+  s.orbit_qd1_from_start = false;
+  return s;
+}
+
+}  // namespace
+
+DdfcDesign::Fast fast_stage_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
+                               const Section& section, const Eigen::VectorXd& x) {
+  DdfcSettings s = settings_at(base, chain.n, x);
   s.gains = DdfcGains::radial;
   s.radius = s.fast_radius;
   s.fast_radius = 0;
-  s.orbit_qd1 = x[n];
-  s.orbit_guess = x.tail(n - 1);
   const DdfcDesign f = design_ddfc(m, chain, section, s);
   if (!f.schur) throw std::runtime_error("the fast stage's loop there is not Schur");
   return {f.K, f.compensator, f.projection, s.orbit_qd1, f.spectrum, f.spectral_radius};
+}
+
+DdfcDesign design_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
+                     const Section& section, const Eigen::VectorXd& x) {
+  const DdfcDesign d = design_ddfc(m, chain, section, settings_at(base, chain.n, x));
+  if (!d.schur) throw std::runtime_error("the delayed-feedback loop there is not Schur");
+  return d;
 }
 
 Eigen::VectorXcd spectrum_on(const DdfcDesign& d, const Eigen::MatrixXd& A,
@@ -334,7 +417,7 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
   d.settings = s;
   d.u_lower = chain.u_lower;
   d.u_upper = chain.u_upper;
-  orbit_and_jacobians(d, m, chain, section);
+  orbit_and_jacobians(d, m, chain, section, s.orbit_qd1_from_start);
   if (s.design == DdfcDesignKind::paper) {
     design_paper(d);
   } else {
@@ -342,6 +425,9 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
   }
   finish_spectrum(d);
   add_fast_stage(d);
+  // the capture stage on the design orbit (an automatic design asks for it itself)
+  if (s.capture == DdfcCaptureKind::orbit)
+    d.capture = design_capture(m, chain, d.orbit, s.capture_q, s.capture_r);
   d.design_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return d;

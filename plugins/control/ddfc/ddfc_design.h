@@ -20,6 +20,7 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -28,14 +29,19 @@
 #include "controllers/ddfc.h"
 #include "plugins/analysis/linearize.h"
 #include "plugins/analysis/periodic_orbit.h"
+#include "plugins/control/ddfc/ddfc_capture.h"
 #include "plugins/mujoco/chain.h"
 
 namespace gymsim {
 
 enum class DdfcDesignKind { paper, projected, automatic };
 enum class DdfcGains { poles, radial, lqr };
-const char* to_string(DdfcDesignKind kind);  // "paper", "projected", "auto"
-const char* to_string(DdfcGains gains);      // "poles", "radial", "lqr"
+// the capture stage (ddfc_capture.h): none (the paper's law waits for the motion), orbit, or
+// automatic (orbit for an automatic design, none for the others)
+enum class DdfcCaptureKind { none, orbit, automatic };
+const char* to_string(DdfcDesignKind kind);   // "paper", "projected", "auto"
+const char* to_string(DdfcGains gains);       // "poles", "radial", "lqr"
+const char* to_string(DdfcCaptureKind kind);  // "none", "orbit", "auto"
 
 // The design's settings: each field is the parameter ddfc.<field> (its meaning, units and range
 // are in the table of ddfc_module.cc, docs/parameters.md).
@@ -48,8 +54,11 @@ struct DdfcSettings {
   double u_max = 0;    // [N m]
   double lqr_q = 1, lqr_r = 1e-6;
   double radius = 0.8;
-  Eigen::VectorXcd poles;                      // empty: none requested (lqr, radial)
-  double orbit_qd1 = 0;                        // [rad/s]; the scenario's own initial qd1 unless set
+  Eigen::VectorXcd poles;  // empty: none requested (lqr, radial)
+  double orbit_qd1 = 0;    // [rad/s]; the scenario's own initial qd1 unless set
+  // not a parameter: an automatic design whose orbit_qd1 came from the start, which may move
+  // along the family to the nearest straight-body orbit (ddfc_design.cc: straight_orbit_near)
+  bool orbit_qd1_from_start = false;
   std::optional<Eigen::VectorXd> orbit_guess;  // [rad/s]; none: grid search
   bool force = false;
   // "": the plant; read by whoever loads models (ddfc_module.cc): design_ddfc designs on the
@@ -61,6 +70,9 @@ struct DdfcSettings {
   bool fast_redesign = true;                   // DdfcDesign::Fast, fast_stage_at
   double auto_horizon = 40;                    // [s]
   int auto_threads = 0;                        // 0: one per core
+  DdfcCaptureKind capture = DdfcCaptureKind::automatic;
+  double capture_q = 1, capture_r = 1e-4;           // its LQR weights per second
+  double capture_below = 0.05, capture_near = 0.5;  // its handover [rad, rad/s]
 };
 
 struct DdfcDesign {
@@ -86,6 +98,8 @@ struct DdfcDesign {
     double spectral_radius = 0;
   };
   std::optional<Fast> fast;
+  // the capture stage (settings.capture = orbit), on the design orbit of the model designed on
+  std::shared_ptr<const DdfcCaptureDesign> capture;
   std::vector<std::string> notes;    // what was chosen and why
   Eigen::VectorXd u_lower, u_upper;  // the actuators' joint torque ranges [N m] (ChainInfo)
   std::string model;                 // the file of the model designed on ("": the plant)
@@ -112,6 +126,12 @@ void add_fast_stage(DdfcDesign& d);
 // to base.settings.fast_radius. Throws when there is no such orbit or the loop is not Schur.
 DdfcDesign::Fast fast_stage_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
                                const Section& section, const Eigen::VectorXd& x);
+
+// `base` (projected, its gains, epsilon and fast stage) designed again on the symmetric orbit of
+// the family through the section state x, without a capture stage: what the capture stage hands
+// over to (ddfc_runtime.h). Throws when there is no such orbit or the loop is not Schur.
+DdfcDesign design_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
+                     const Section& section, const Eigen::VectorXd& x);
 
 // eig(A_c) of the law of `d` closing the loop on the Poincare map A, B of a model in the same
 // section coordinates (d.lin.A, d.lin.B: spectrum_section).

@@ -52,6 +52,11 @@ const Bindings<DdfcSettings>& ddfc_bindings() {
       text<S>("ddfc.design_model", &S::design_model, "the plant", "file of the model the orbit, A, B and gains are designed on, relative to the scenario file as includes are, loaded as its file has it (without model.* values): a chain of as many links in the same convention as the plant"),
       number<S>("ddfc.auto_horizon", &S::auto_horizon, "s", 0, 1e7, "ddfc.design = auto: longest closed-loop trial of a candidate, independent of run.duration; a trial stops earlier when captured or escaped"),
       whole<S>("ddfc.auto_threads", &S::auto_threads, 0, max_threads(), "ddfc.design = auto: threads running the candidates' trials (0: one per core); the choice is the same on any number"),
+      choice<S>("ddfc.capture", &S::capture, std::vector<DdfcCaptureKind>{DdfcCaptureKind::none, DdfcCaptureKind::orbit, DdfcCaptureKind::automatic}, "the capture stage: `orbit` steers the motion toward the design orbit at every step (a periodic LQR across it) until the delayed-feedback law holds it; `none` waits for the motion to come within reach (the paper); `auto`: orbit for ddfc.design = auto, none otherwise"),
+      number<S>("ddfc.capture_q", &S::capture_q, "1/s", 1e-12, 1e12, "capture stage: LQR weight of the offset from the orbit (Q = q I per second; rad, rad/s)"),
+      number<S>("ddfc.capture_r", &S::capture_r, "1/((N m)^2 s)", 1e-12, 1e12, "capture stage: LQR weight of the torques (R = r I per second)"),
+      number<S>("ddfc.capture_below", &S::capture_below, "rad, rad/s", 0, kInf, "capture stage: hands over to the delayed-feedback law at a crossing where |x(k) - x(k-1)| < capture_below ..."),
+      number<S>("ddfc.capture_near", &S::capture_near, "rad, rad/s", 0, kInf, "... and the offset from the design orbit is below capture_near"),
   };
   return b;
 }
@@ -135,7 +140,13 @@ Controller make_ddfc(const ControllerSetup& setup) {
       return fast_stage_at(base, m, chain, section, x);
     };
   }
-  auto law = std::make_unique<DdfcSectionLaw>(d, std::move(redesign));
+  LawRedesign handover;
+  if (d.capture) {
+    handover = [other, m, chain, section = setup.section, base = d](const Eigen::VectorXd& x) {
+      return design_at(base, m, chain, section, x);
+    };
+  }
+  auto law = std::make_unique<DdfcSectionLaw>(d, std::move(redesign), std::move(handover));
   auto summary = std::make_unique<DdfcSummary>(d.to_json(), law.get());
   return Controller("ddfc", "DDFC", std::move(law), std::move(summary));
 }
@@ -145,7 +156,9 @@ Controller make_ddfc(const ControllerSetup& setup) {
 DdfcSettings read_ddfc_settings(const Parameters& p, double initial_qd1) {
   DdfcSettings s;
   s.orbit_qd1 = initial_qd1;
-  return read_all(ddfc_bindings(), p, s);
+  s = read_all(ddfc_bindings(), p, s);
+  s.orbit_qd1_from_start = !p.is_set("ddfc.orbit_qd1") && s.design == DdfcDesignKind::automatic;
+  return s;
 }
 
 const ControllerModule& ddfc_module() {
