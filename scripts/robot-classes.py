@@ -3,14 +3,14 @@
 classes a user makes (not the papers' four).
 
 usage: scripts/robot-classes.py [--class NAME]... [--robots N] [--seed S] [--jobs J]
-                                [--build DIR] [--json FILE]
+                                [--build DIR] [--json FILE] [--keep DIR] [--check]
 
 Classes (what --class takes; all by default):
   gymnast       gymnasts near GRM-I: per link, mass x U(0.7, 1.3), length x U(0.85, 1.15),
                 joint-to-centre-of-mass fraction x U(0.85, 1.15), inertia scaled with m l^2.
                 The start is placed relative to the robot's own straight-body orbit at
-                qd1 = 7.5 (gymsim shoot) as paper 1's Table 2 case I start is placed relative
-                to its orbit: q2, q3 + (0.1, 0.2) rad, qd - (0.8, -0.5, 1.2) rad/s. The run:
+                qd1 = 7.5 (gymsim shoot; where there is none, at the nearest qd1 its error
+                names) as paper 1's Table 2 case I start is placed relative to its orbit: q2, q3 + (0.1, 0.2) rad, qd - (0.8, -0.5, 1.2) rad/s. The run:
                 controller=ddfc, ddfc.design=auto, ddfc.u_max=100, 300 s.
   gymnast-near  the same robots from 0.02 times that offset.
   chain         chains of 2-6 rods: m U(0.5, 2) kg, l U(0.3, 0.8) m, centre of mass at
@@ -30,6 +30,7 @@ import json
 import math
 import os
 import random
+import re
 import statistics
 import sys
 import tempfile
@@ -46,6 +47,14 @@ CLASSES = {
     "gymnast-near": dict(duration=300, offset=0.02),
     "chain": dict(duration=60, spread=0.1),
     "chain-wide": dict(duration=60, spread=0.3),
+}
+# issue 24's targets per class (what --check holds the table to): the least fraction converged
+# and the largest median time to converge [s] (None: no bound)
+TARGETS = {
+    "gymnast": (0.95, 60.0),
+    "gymnast-near": (1.0, None),
+    "chain": (0.95, 20.0),
+    "chain-wide": (0.80, None),
 }
 
 
@@ -77,10 +86,15 @@ def robots(name, count, seed):
 def run_gymnast(gymsim, path, links, start_seed, spec):
     try:
         orbit = gymsim.shoot(path, ORBIT_QD1)
-    except ValueError as e:
-        return {"cause": "no orbit: " + str(e).split(";")[0]}
-    except RuntimeError as e:
-        return {"cause": "no orbit: " + str(e).split(";")[0]}
+    except (ValueError, RuntimeError) as e:
+        # as a user would: shoot again at the nearest qd1 the one-line error names
+        nearest = re.search(r"the nearest qd1 with one is ([-0-9.e+]+) rad/s", str(e))
+        if not nearest:
+            return {"cause": "no orbit: " + str(e)}
+        try:
+            orbit = gymsim.shoot(path, float(nearest.group(1)))
+        except (ValueError, RuntimeError) as e2:
+            return {"cause": "no orbit: " + str(e2)}
     x0 = list(orbit["x0"])
     off = [spec["offset"] * d for d in CASE1_OFFSET]
     qpos = [x0[0], x0[1] + off[0], x0[2] + off[1]]
@@ -106,7 +120,7 @@ def run(gymsim, path, sets, duration):
     except (ValueError, RuntimeError) as e:
         return {"cause": "refused: " + str(e)[:160]}
     out = {"converged": bool(s["converged"]), "time": s["time_to_converge"],
-           "max_abs_u": s["max_abs_u"], "status": s["status"]}
+           "max_abs_u": s["max_abs_u"], "status": s["status"], "summary": s, "sets": sets}
     if not out["converged"]:
         c = s.get("controller_summary", {})
         if s["status"] != "ok":
@@ -132,6 +146,9 @@ def one(job):
     runner = run_gymnast if base == "gymnast" else run_chain
     result = runner(gymsim, path, links, start_seed, spec)
     result.update(robot=index, links=len(links))
+    if "summary" in result:
+        with open(os.path.join(work, f"{name}-{index}.json"), "w") as f:
+            json.dump(result.pop("summary"), f, indent=1)
     return name, result
 
 
@@ -165,6 +182,18 @@ def table(results):
     return "\n".join(lines)
 
 
+def missed_target(name, results):
+    """why the class misses its target, or None"""
+    rows = [r for c, r in results if c == name]
+    times = [r["time"] for r in rows if r.get("converged")]
+    least, longest = TARGETS[name]
+    if len(times) < least * len(rows):
+        return f"{name}: {len(times)}/{len(rows)} converged, the target is {least:.0%}"
+    if longest is not None and times and statistics.median(times) > longest:
+        return f"{name}: median {statistics.median(times):.1f} s, the target is {longest:g} s"
+    return None
+
+
 def main():
     # the module is built for Debian's python3 (with numpy): rerun with it when this one lacks it
     try:
@@ -180,9 +209,15 @@ def main():
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs at once")
     p.add_argument("--build", default=os.path.join(ROOT, "build"))
     p.add_argument("--json", help="also write every run's result to this file")
+    p.add_argument("--keep", help="write the robots (and each run's summary) into this folder")
+    p.add_argument("--check", action="store_true",
+                   help="exit 1 when a class misses its target (TARGETS)")
     a = p.parse_args()
     classes = a.classes or list(CLASSES)
-    with tempfile.TemporaryDirectory(prefix="gymsim_classes_") as work:
+    if a.keep:
+        os.makedirs(a.keep, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="gymsim_classes_") as temporary:
+        work = a.keep or temporary
         jobs = [(a.build, name, i, links, s, work) for name in classes
                 for i, links, s in robots(name, a.robots, a.seed)]
         results = []
@@ -196,7 +231,10 @@ def main():
     if a.json:
         with open(a.json, "w") as f:
             json.dump([{"class": c, **r} for c, r in results], f, indent=1)
-    return 0
+    missed = [m for m in (missed_target(name, results) for name in classes) if m]
+    for m in missed:
+        print("robot-classes: " + m, file=sys.stderr)
+    return 1 if a.check and missed else 0
 
 
 if __name__ == "__main__":

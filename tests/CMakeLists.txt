@@ -60,6 +60,19 @@ if(TARGET _gymsim)
                        "PYTHONPATH=${GYMSIM_PYTHON_DIR};GYMSIM=${CMAKE_BINARY_DIR}/tools/gymsim;PYTHONDONTWRITEBYTECODE=1")
 endif()
 
+# Issue 24's targets on a few random robots per class, the defaults only (the full study:
+# scripts/robot-classes.py, docs/robot-classes.md)
+if(TARGET _gymsim)
+  add_test(NAME RobotClasses.ChainsMeetTheirTargets
+           COMMAND ${GYMSIM_PYTHON_EXE} ${PROJECT_SOURCE_DIR}/scripts/robot-classes.py --build
+                   ${CMAKE_BINARY_DIR} --robots 4 --seed 5 --class chain --class chain-wide --check)
+  add_test(NAME RobotClasses.GymnastsNearTheirOrbitConverge
+           COMMAND ${GYMSIM_PYTHON_EXE} ${PROJECT_SOURCE_DIR}/scripts/robot-classes.py --build
+                   ${CMAKE_BINARY_DIR} --robots 2 --seed 5 --class gymnast-near --check)
+  set_tests_properties(RobotClasses.ChainsMeetTheirTargets RobotClasses.GymnastsNearTheirOrbitConverge
+                       PROPERTIES TIMEOUT 900 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endif()
+
 # Nothing any test writes lands in the source tree: the tree's files before every other test,
 # compared with them after all of them (tests/tree_check.py)
 add_test(NAME Tree.Snapshot COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tree_check.py

@@ -83,20 +83,25 @@ std::vector<Eigen::VectorXd> seeds(const Shooter& shooter, int dim, const ShootO
   long total = 1;
   for (int i = 0; i < dim; ++i) total *= per_axis;
   std::vector<std::pair<double, Eigen::VectorXd>> all(static_cast<size_t>(total));
-  Shooter quick = shooter;
-  quick.max_time = std::min(shooter.max_time, opt.grid_max_time);
-  parallel_for(total, opt.threads, quick, [&](long idx, std::unique_ptr<HalfRevolution>& F) {
-    Eigen::VectorXd z(dim);
-    long r = idx;
-    for (int i = 0; i < dim; ++i, r /= per_axis) {
-      z[i] = -opt.search_range +
-             2 * opt.search_range * static_cast<double>(r % per_axis) / (per_axis - 1);
-    }
-    all[static_cast<size_t>(idx)] = {size_of((*F)(z)), z};
-  });
   std::vector<std::pair<double, Eigen::VectorXd>> grid;
-  for (auto& g : all) {
-    if (std::isfinite(g.first)) grid.push_back(std::move(g));
+  // the grid's half revolutions within grid_max_time, or, where none reaches the bottom that
+  // soon (a slow swing), within max_time
+  for (const double limit : {std::min(shooter.max_time, opt.grid_max_time), shooter.max_time}) {
+    Shooter quick = shooter;
+    quick.max_time = limit;
+    parallel_for(total, opt.threads, quick, [&](long idx, std::unique_ptr<HalfRevolution>& F) {
+      Eigen::VectorXd z(dim);
+      long r = idx;
+      for (int i = 0; i < dim; ++i, r /= per_axis) {
+        z[i] = -opt.search_range +
+               2 * opt.search_range * static_cast<double>(r % per_axis) / (per_axis - 1);
+      }
+      all[static_cast<size_t>(idx)] = {size_of((*F)(z)), z};
+    });
+    for (auto& g : all) {
+      if (std::isfinite(g.first)) grid.push_back(std::move(g));
+    }
+    if (!grid.empty() || limit >= shooter.max_time) break;
   }
   std::stable_sort(grid.begin(), grid.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });

@@ -33,17 +33,18 @@ struct ShootOptions {
   // (qd2..qdn) [rad/s]: Newton's start. Without it, a grid over
   // [-search_range, search_range]^(n-1) chooses seeds.
   std::optional<Eigen::VectorXd> guess;
-  double search_range = 25;    // [rad/s]
-  double tolerance = 1e-12;    // max |q2..qn| at the bottom [rad]
-  int max_iterations = 40;     // Newton iterations per seed
-  int max_seeds = 8;           // grid seeds tried, best first
-  int grid_points = 441;       // the grid's points (per axis: their (n-1)-th root)
-  int threads = 0;             // for the grid and the seeds' Newton (0: one per core)
-  double max_time = 10;        // a half revolution longer than this counts as a miss [s]
-  double grid_max_time = 2.5;  // the same for the grid's points [s] (a giant swing's takes
-                               // ~0.35 s; a point that does not reach the bottom soon is no seed)
-  double return_tol = 1e-6;    // |P(x0) - x0| above this: no periodic orbit (on this model)
-  bool name_nearest = true;    // without a guess, an error names the nearest qd1 with an orbit
+  double search_range = 25;  // [rad/s]
+  double tolerance = 1e-12;  // max |q2..qn| at the bottom [rad]
+  int max_iterations = 40;   // Newton iterations per seed
+  int max_seeds = 8;         // grid seeds tried, best first
+  int grid_points = 441;     // the grid's points (per axis: their (n-1)-th root)
+  int threads = 0;           // for the grid and the seeds' Newton (0: one per core)
+  double max_time = 10;      // a half revolution longer than this counts as a miss [s]
+  // the same for the grid's points [s]: a giant swing's takes ~0.35 s, and a point that does
+  // not reach the bottom soon is no seed (where none does, the grid is tried with max_time)
+  double grid_max_time = 1.0;
+  double return_tol = 1e-6;  // |P(x0) - x0| above this: no periodic orbit (on this model)
+  bool name_nearest = true;  // without a guess, an error names the nearest qd1 with an orbit
 };
 
 struct PeriodicOrbit {
