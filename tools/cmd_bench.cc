@@ -120,7 +120,7 @@ void bench_loops(const std::string& models, double duration, nlohmann::json& j) 
   j["ratio_run_ddfc_to_bare"] = ddfc_rate / bare_gymnast;
   j["ratio_run_composite_to_bare"] = composite_rate / bare_acrobot;
   j["target_free_and_ddfc_to_bare"] = ">= 0.95";
-  j["target_composite_to_bare"] = ">= 0.9";  // issue 24
+  j["target_composite_to_bare"] = ">= 0.9";
 }
 
 // linearize on 1 and 2 threads

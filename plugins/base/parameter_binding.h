@@ -40,7 +40,7 @@ struct Binding {
     field = std::move(name);
     return std::move(*this);
   }
-  // the same binding taking `word` for `value` too (composite.center_joint=auto for 0); the
+  // the same binding taking `word` for `value` too (`auto` for 0, say); the
   // default is said as the word when it is that value
   Binding with_word(std::string word, double value) && {
     if (spec.default_value.size() == 1 && spec.default_value[0] == value) spec.default_doc = word;

@@ -262,8 +262,8 @@ DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Sect
   own.qvel0 = trial.qvel0;
   const auto handover = [&](const DdfcDesign& d) -> LawRedesign {
     if (!d.capture) return {};
-    return [m, &chain, &section, d](const Eigen::VectorXd& x) {
-      return design_at(d, m, chain, section, x);
+    return [m, &chain, &section, d](const Eigen::VectorXd& state) {
+      return design_at(d, m, chain, section, state);
     };
   };
   run_trials(tried, {off, own}, trial, user.auto_threads, user.auto_horizon, notify, handover);
