@@ -8,16 +8,20 @@
 
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <string>
 #include <vector>
 
+#include "controllers/field_error.h"
 #include "plugins/analysis/linearize.h"
 #include "plugins/analysis/periodic_orbit.h"
 #include "plugins/mujoco/chain.h"
+#include "plugins/mujoco/mujoco_handles.h"
 #include "plugins/scenario/scenario.h"
 #include "plugins/scenario/scenario_run.h"
 #include "plugins/sim/simulator.h"
 #include "tests/support/cli_support.h"
+#include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 
 namespace gymsim {
@@ -164,6 +168,143 @@ TEST(UserModel, TheAppliedTorqueIsMujocosActuatorForce) {
     two.step();
     EXPECT_EQ(two.data()->qfrc_actuator[1], two.torque()[0]) << tau;
   }
+}
+
+// A law commanding a torque that never leaves +-29.34 N m.
+class SwayLaw final : public StepLaw {
+ public:
+  void at_step(const StepState& state, StepCommand& out) override {
+    out.u = vec({29.34 * std::sin(3 * state.t)});
+    out.stop.clear();
+  }
+};
+
+// issue 25: a motor of gear 50 and ctrlrange +-3 (+-150 N m) commanded within its range is not
+// saturated, though tau / 50 * 50 need not give tau back to the last bit
+TEST(UserModel, SaturationIsCountedOnlyWhereTheRangeBinds) {
+  std::string xml = slurp(model_path("acrobot.xml"));
+  xml = edit(xml, R"(<motor name="u2" joint="q2"/>)",
+             R"(<motor name="u2" joint="q2" gear="50" ctrllimited="true" ctrlrange="-3 3"/>)");
+  const ModelPtr m = load_model_from_string(xml, "gear 50");
+  Section none;
+  none.enabled = false;
+  Simulator sim(m.get(), none);
+  for (double tau : {29.34, -149.9, 0.1234567, 150.0, -150.0}) {
+    sim.set_torque(vec({tau}));
+    EXPECT_FALSE(sim.saturates()) << tau;
+  }
+  for (double tau : {150.0001, -200.0}) {
+    sim.set_torque(vec({tau}));
+    EXPECT_TRUE(sim.saturates()) << tau;
+    EXPECT_EQ(sim.torque()[0], std::clamp(tau, -150.0, 150.0));
+  }
+  RunSpec spec{m.get(), none, vec({0.05, 0.1}), vec({0, 0}), {}, {}};
+  spec.settings.duration = 5;
+  SwayLaw law;
+  const RunResult r = run_closed_loop(spec, &law);
+  EXPECT_EQ(r.saturated_steps, 0);
+  EXPECT_EQ(r.steps, 5000);
+}
+
+// issue 25: a range that excludes zero (gear 100, ctrlrange [0.5, 3]: 50..300 N m) applies 50 N m
+// from the first step of a free run, as MuJoCo's clamp of ctrl = 0 does, and every step of it
+// counts as saturated
+TEST(UserModel, ARangeThatExcludesZeroAppliesItsNearestFromTheFirstStep) {
+  std::string xml = slurp(model_path("acrobot.xml"));
+  xml = edit(xml, R"(<motor name="u2" joint="q2"/>)",
+             R"(<motor name="u2" joint="q2" gear="100" ctrllimited="true" ctrlrange="0.5 3"/>)");
+  const ModelPtr m = load_model_from_string(xml, "range without zero");
+  Section none;
+  none.enabled = false;
+  {
+    Simulator sim(m.get(), none);
+    EXPECT_EQ(sim.torque()[0], 50.0);
+    EXPECT_TRUE(sim.saturates());
+  }
+  // the free run against a plain mj_step loop (ctrl = 0, clamped by MuJoCo), bit for bit
+  RunSpec spec{m.get(), none, vec({0.05, 0.1}), vec({0, 0}), {}, {}};
+  spec.settings.duration = 1;
+  const RunResult r = run_closed_loop(spec, std::monostate{});
+  EXPECT_EQ(r.saturated_steps, r.steps);
+  EXPECT_EQ(r.max_abs_u, 50.0);
+  const DataPtr data = make_data(m.get());
+  mjData* d = data.get();
+  d->qpos[0] = 0.05, d->qpos[1] = 0.1;
+  for (long i = 0; i < r.steps; ++i) mj_step(m.get(), d);
+  // (the loop's last step ends on the duration exactly, a step shorter by rounding: measured
+  // 6e-14 apart after the chain's 7 revolutions; the tolerance, 1e-11 relative, is 10^4 above)
+  EXPECT_NEAR(r.final_state[0], d->qpos[0], 1e-11 * std::abs(d->qpos[0]));
+  EXPECT_NEAR(r.final_state[1], d->qpos[1], 1e-11 * std::abs(d->qpos[1]));
+  EXPECT_NEAR(r.final_state[3], d->qvel[1], 1e-11 * std::abs(d->qvel[1]));
+  std::printf("range without zero: |dq1| = %.3g, |dq2| = %.3g, |dqd2| = %.3g\n",
+              std::abs(r.final_state[0] - d->qpos[0]), std::abs(r.final_state[1] - d->qpos[1]),
+              std::abs(r.final_state[3] - d->qvel[1]));
+}
+
+// the shipped acrobot with `extra` before </mujoco>, written as `name` in `dir`
+std::string acrobot_with(const testing::TempDir& dir, const std::string& name,
+                         const std::string& extra) {
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << edit(slurp(model_path("acrobot.xml")), "</mujoco>", extra + "</mujoco>");
+  return path;
+}
+
+bool has_note(const Scenario& s, const std::string& part) {
+  for (const std::string& n : s.notes) {
+    if (n.find(part) != std::string::npos) return true;
+  }
+  return false;
+}
+
+// issue 25: the only keyframe is the start whatever its name (and says so); several without
+// one named `initial` are refused in one line
+TEST(UserModel, TheOnlyKeyframeIsTheStartAndSeveralNeedOneNamedInitial) {
+  const testing::TempDir dir;
+  for (const std::string& key :
+       {std::string(R"(<key qpos="0.3 -0.2" qvel="0.1 0"/>)"),
+        std::string(R"(<key name="start" qpos="0.3 -0.2" qvel="0.1 0"/>)")}) {
+    const Scenario s =
+        load_scenario(acrobot_with(dir, "one.xml", "<keyframe>" + key + "</keyframe>"));
+    EXPECT_EQ(s.initial_qpos(), vec({0.3, -0.2}));
+    EXPECT_EQ(s.initial_qvel(), vec({0.1, 0}));
+    EXPECT_TRUE(has_note(s, "the start is the model's only keyframe")) << key;
+  }
+  const std::string two = acrobot_with(dir, "two.xml", R"(<keyframe><key name="a" qpos="0.3 0"/>
+      <key name="b" qpos="0.1 0"/></keyframe>)");
+  try {
+    load_scenario(two);
+    FAIL() << "two keyframes, none named initial";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("2 keyframes and none named `initial`"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos);
+  }
+  const Scenario named = load_scenario(acrobot_with(
+      dir, "named.xml",
+      R"(<keyframe><key name="a" qpos="0.3 0"/><key name="initial" qpos="0.1 0.05"/></keyframe>)"));
+  EXPECT_EQ(named.initial_qpos(), vec({0.1, 0.05}));
+  EXPECT_TRUE(named.notes.empty());
+}
+
+// issue 25: another program's <custom> entries (Gymnasium's frame_skip) are ignored with a note;
+// a misspelt gymsim name is still refused
+TEST(UserModel, OtherProgramsCustomEntriesAreIgnoredAndMisspeltOnesRefused) {
+  const testing::TempDir dir;
+  const Scenario s = load_scenario(acrobot_with(
+      dir, "gym.xml",
+      R"(<custom><numeric name="frame_skip" data="5"/><text name="render_mode" data="rgb"/>
+         <text name="controller" data="composite"/></custom>)"));
+  EXPECT_EQ(s.controller(), "composite");
+  EXPECT_TRUE(has_note(s, "frame_skip, render_mode"));
+  for (const std::string& wrong : {std::string(R"(<numeric name="ddfc.epslion" data="1"/>)"),
+                                   std::string(R"(<text name="controler" data="ddfc"/>)"),
+                                   std::string(R"(<numeric name="run.duraton" data="3"/>)")}) {
+    EXPECT_THROW(load_scenario(acrobot_with(dir, "typo.xml", "<custom>" + wrong + "</custom>")),
+                 FieldError)
+        << wrong;
+  }
+  // an override names gymsim's parameters only
+  EXPECT_THROW(load_scenario(model_path("acrobot.xml"), {"frame_skip=5"}), FieldError);
 }
 
 // the issue's 10 ms figure: the law held over 10 ms decays at the sampled loop's slow pole

@@ -52,6 +52,41 @@ const ParameterSpec& ParameterTable::find(const std::string& name) const {
   throw FieldError(name, "is unknown (known: " + known + ")");
 }
 
+namespace {
+
+// the Levenshtein distance of a and b
+size_t edits(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string namespace_of(const std::string& name) { return name.substr(0, name.find('.')); }
+
+}  // namespace
+
+bool ParameterTable::is_own(const std::string& name) const {
+  const bool dotted = name.find('.') != std::string::npos;
+  for (const auto* list : {&specs, &patterns}) {
+    for (const ParameterSpec& s : *list) {
+      const bool spec_dotted = s.name.find('.') != std::string::npos;
+      if (s.name == name) return true;
+      if (dotted && spec_dotted && namespace_of(s.name) == namespace_of(name)) return true;
+      if (!dotted && !spec_dotted && edits(s.name, name) <= 2) return true;
+    }
+  }
+  return false;
+}
+
 Parameters::Parameters(const ParameterTable& table) : table_(&table) {}
 
 const ParameterSpec& Parameters::spec(const std::string& name) const {

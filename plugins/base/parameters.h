@@ -51,6 +51,11 @@ struct ParameterTable {
 
   // the spec of a fixed name or the pattern a name has the form of; FieldError for another
   const ParameterSpec& find(const std::string& name) const;
+  // whether a name is this table's to judge: one of its names or patterns, a name in one of its
+  // namespaces (what comes before the first dot: `run.duraton` is a misspelt one of ours), or
+  // a dotless name within two edits of a dotless one of its names (`controler`). Other names
+  // are other programs' settings (Gymnasium's `frame_skip`).
+  bool is_own(const std::string& name) const;
 };
 
 // the body a name of the form of `pattern` names (model.link2.mass: link2), "" for another form

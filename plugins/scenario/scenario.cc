@@ -17,9 +17,23 @@ std::string model_name(const mjModel* m, const int* adr, int i) {
   return std::string(m->names + adr[i]);
 }
 
-void read_keyframe(const mjModel* m, Parameters& p) {
+// the start: the keyframe `initial`, else the only keyframe there is (with a note), else the
+// reference pose at rest
+void read_keyframe(const mjModel* m, Parameters& p, std::vector<std::string>& notes,
+                   const std::string& path) {
   std::vector<double> qpos(m->qpos0, m->qpos0 + m->nq), qvel(m->nv, 0.0);
-  const int key = mj_name2id(m, mjOBJ_KEY, "initial");
+  int key = mj_name2id(m, mjOBJ_KEY, "initial");
+  if (key < 0 && m->nkey > 1) {
+    throw std::invalid_argument(fmt::format(
+        "{} has {} keyframes and none named `initial`: name the one to start from `initial`", path,
+        m->nkey));
+  }
+  if (key < 0 && m->nkey == 1) {
+    key = 0;
+    const std::string name = model_name(m, m->name_keyadr, 0);
+    notes.push_back(fmt::format("the start is the model's only keyframe{}",
+                                name.empty() ? " (unnamed)" : " '" + name + "'"));
+  }
   if (key >= 0) {
     qpos.assign(m->key_qpos + key * m->nq, m->key_qpos + (key + 1) * m->nq);
     qvel.assign(m->key_qvel + key * m->nv, m->key_qvel + (key + 1) * m->nv);
@@ -28,16 +42,31 @@ void read_keyframe(const mjModel* m, Parameters& p) {
   p.set_vector("initial.qvel", qvel);
 }
 
-void read_custom(const mjModel* m, Parameters& p, const std::string& path) {
+void read_custom(const mjModel* m, Parameters& p, const std::string& path,
+                 std::vector<std::string>& notes) {
+  std::vector<std::string> foreign;
+  const auto ours = [&](const std::string& name) {
+    if (parameter_table().is_own(name)) return true;
+    foreign.push_back(name);
+    return false;
+  };
   try {
     for (int i = 0; i < m->nnumeric; ++i) {
       const std::string name = model_name(m, m->name_numericadr, i);
+      if (!ours(name)) continue;
       const mjtNum* data = m->numeric_data + m->numeric_adr[i];
       p.set_vector(name, std::vector<double>(data, data + m->numeric_size[i]));
     }
     for (int i = 0; i < m->ntext; ++i) {
       const std::string name = model_name(m, m->name_textadr, i);
+      if (!ours(name)) continue;
       p.set(name, std::string(m->text_data + m->text_adr[i]));
+    }
+    if (!foreign.empty()) {
+      notes.push_back(
+          fmt::format("ignored <custom> entries that are not gymsim parameters "
+                      "(another program's settings): {}",
+                      fmt::join(foreign, ", ")));
     }
   } catch (const FieldError& e) {
     const bool colon = e.message().rfind(':', 0) == 0;
@@ -96,13 +125,13 @@ Scenario load_robot(const std::string& path) {
   s.loaded = std::shared_ptr<const mjModel>(copy_model(s.model.get()).release(), ModelDeleter{});
   register_model_parameters(s.model.get(), s.params);
   s.params.set_sizes(s.model->nq, s.model->nv, s.chain.n - 1);
-  read_keyframe(s.model.get(), s.params);
+  read_keyframe(s.model.get(), s.params, s.notes, path);
   return s;
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   Scenario s = load_robot(path);
-  read_custom(s.model.get(), s.params, path);
+  read_custom(s.model.get(), s.params, path, s.notes);
   apply_overrides(s, overrides);
   return s;
 }
@@ -131,6 +160,7 @@ Scenario Scenario::copy() const {
   s.params = params;
   s.loaded = loaded;
   s.model_values = model_values;
+  s.notes = notes;
   return s;
 }
 

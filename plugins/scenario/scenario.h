@@ -30,6 +30,9 @@ struct Scenario {
   Parameters params{parameter_table()};   // custom entries, then overrides; checked
   std::shared_ptr<const mjModel> loaded;  // the model as its file has it
   std::map<std::string, std::vector<double>> model_values;  // the model.* values `model` has
+  // what loading chose that a user should know (the keyframe taken as the start, other
+  // programs' <custom> entries ignored): each run's notes begin with them
+  std::vector<std::string> notes;
 
   Eigen::VectorXd initial_qpos() const;
   Eigen::VectorXd initial_qvel() const;
@@ -41,8 +44,10 @@ struct Scenario {
   Scenario copy() const;
 };
 
-// Loads, checks the robot, reads the keyframe `initial` (the model's reference
-// pose and zero velocity if there is none) and the custom parameters, then
+// Loads, checks the robot, reads the start from the keyframe `initial` (or the model's only
+// keyframe, whatever its name; with several and none named `initial`, a one-line error; without
+// any, the reference pose at rest) and the custom parameters (entries that are not gymsim's,
+// ParameterTable::is_own, are ignored with a note), then
 // applies `overrides` ("name=value" each). Throws std::runtime_error or
 // std::invalid_argument with a one-line message.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});

@@ -21,7 +21,9 @@ RunResult run_scenario(const Scenario& scenario, Controller& controller, const O
   if (options.duration) spec.settings.duration = *options.duration;
   if (!options.samples) spec.settings.log_dt = spec.settings.duration;  // none are kept
   spec.interrupt = options.interrupt;
-  return run_controller(spec, controller, observers, progress);
+  RunResult r = run_controller(spec, controller, observers, progress);
+  r.notes.insert(r.notes.begin(), scenario.notes.begin(), scenario.notes.end());
+  return r;
 }
 
 RunResult run_scenario(const Scenario& scenario, const Observers& observers,

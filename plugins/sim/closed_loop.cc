@@ -85,7 +85,7 @@ RunResult Loop::run(const Progress& progress) {
   for (const std::string& c : nonsmooth_constraints(spec_.model))
     r_.notes.push_back("MuJoCo simulates it, but no law or prediction here models it: " + c);
   r_.energy_start = sim_.energy();
-  u_ = Eigen::VectorXd::Zero(sim_.actuation().size());
+  hold(Eigen::VectorXd::Zero(sim_.actuation().size()));  // applied: zero, or a range's nearest
   log_sample(true);
 
   const double duration = spec_.settings.duration;
@@ -102,7 +102,7 @@ RunResult Loop::run(const Progress& progress) {
       break;
     }
     ++r_.steps;
-    if (sim_.torque() != u_) ++r_.saturated_steps;
+    if (sim_.saturates()) ++r_.saturated_steps;
     watch_end(status);
     end_hold();
     if (status == StepStatus::crossed) {
@@ -208,7 +208,7 @@ bool Loop::cross() {
   }
   rec.u = sim_.torque();
   rec.active = pulse.active;
-  rec.saturated = pulse.saturated || rec.u != u_;
+  rec.saturated = pulse.saturated || sim_.saturates();
   rec.log = std::move(pulse.log);
   r_.step_norm = rec.step_norm;
   converged_.sample(rec.t, rec.step_norm);

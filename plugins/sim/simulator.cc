@@ -59,6 +59,9 @@ Simulator::Simulator(const mjModel* model, const Section& section)
       ctrl_hold_(Eigen::VectorXd::Zero(model->nu)),
       applied_(Eigen::VectorXd::Zero(actuation_.size())) {
   install_mujoco_handlers();
+  // no input yet: zero torque, or where a range excludes zero its nearest (what MuJoCo's clamp
+  // of ctrl = 0 applies)
+  set_torque(Eigen::VectorXd::Zero(actuation_.size()));
   if (section_.enabled) section_.validate(m_->nq);
   if (m_->nq != m_->nv)
     throw std::invalid_argument("Simulator: the model must have nq == nv (hinges only)");
@@ -96,6 +99,7 @@ void Simulator::set_torque(const Eigen::VectorXd& tau) {
                                 std::to_string(actuation_.size()) + " joints");
   if (!tau.allFinite()) throw std::invalid_argument("the input has a non-finite entry");
   saturated_ = tau.cwiseMax(actuation_.lower()).cwiseMin(actuation_.upper());
+  saturates_ = saturated_ != tau;
   actuation_.to_ctrl(saturated_, ctrl_hold_.data());
   actuation_.applied(m_.get(), ctrl_hold_.data(), applied_);
 }

@@ -62,6 +62,10 @@ class Simulator {
   // The torques the actuators apply for the held input, computed as MuJoCo does (gain, ctrl and
   // force clamps, gear): equal to qfrc_actuator of those joints after a step [N m].
   const Eigen::VectorXd& torque() const { return applied_; }
+  // whether the held input lies outside the actuators' ranges (what torque() gives is then the
+  // range's nearest): a comparison of the input with its saturation, not with torque(), whose
+  // round trip through ctrl (τ / gear · gear) need not give τ back to the last bit
+  bool saturates() const { return saturates_; }
   const Actuation& actuation() const { return actuation_; }
 
   // One step of min(timestep, t_limit - t); if the trajectory crosses the
@@ -124,6 +128,7 @@ class Simulator {
   double dt_;
   Actuation actuation_;
   Eigen::VectorXd ctrl_hold_, applied_, saturated_;
+  bool saturates_ = false;
   std::unique_ptr<ControlBinding> binding_;
   Saved pre_, trial_;
   Crossing crossing_;
