@@ -92,8 +92,8 @@ py::object shoot(const std::string& model, double qd1, const py::object& guess, 
   });
 }
 
-py::object linearize(const std::string& model, const py::object& state, double tau, int threads,
-                     bool full, double input_step, bool variational) {
+py::object linearize(const std::string& model, const py::object& state, std::optional<double> tau,
+                     int threads, bool full, double input_step, bool variational) {
   return translated({}, [&] {
     const Scenario robot = load_scenario(model);
     const Eigen::VectorXd x = vector_of(state, "state");
@@ -339,7 +339,7 @@ PYBIND11_MODULE(_gymsim, m) {
         py::arg("guess") = py::none(), py::arg("tol") = 1e-6);
   const LinearizeOptions lin;
   m.def("linearize", &linearize, docs.linearize().c_str(), py::arg("model"), py::arg("state"),
-        py::arg("tau") = lin.tau, py::arg("threads") = lin.threads, py::arg("full") = lin.full,
+        py::arg("tau") = py::none(), py::arg("threads") = lin.threads, py::arg("full") = lin.full,
         py::arg("input_step") = lin.input_step, py::arg("variational") = false);
   const LyapunovOptions lya;
   m.def("lyapunov", &lyapunov, docs.lyapunov().c_str(), py::arg("model"), py::arg("state"),

@@ -60,8 +60,9 @@ class InputLog final : public RunObserver {
 TEST(DdfcRun, EveryShippedScenarioIsSchur) {
   for (const char* file : kScenarios) {
     const Scenario sc = load_scenario(model_path(file));
-    const DdfcDesign d = design_ddfc(sc.model.get(), sc.chain, sc.section(),
-                                     read_ddfc_settings(sc.params, sc.initial_qvel()[0]));
+    const DdfcDesign d =
+        design_ddfc(sc.model.get(), sc.chain, sc.section(),
+                    read_ddfc_settings(sc.params, sc.initial_qvel()[0], sc.model->opt.timestep));
     std::printf("%s: spectral radius of A_c %.6f\n", file, d.spectral_radius);
     EXPECT_TRUE(d.schur) << file;
     EXPECT_LT(d.spectral_radius, 1.0) << file;
@@ -225,7 +226,7 @@ TEST(DdfcRun, ARunStopsOnceCapturedOrEscaped) {
 TEST(DdfcRun, AutoDesignIsTheSameOnAnyNumberOfThreads) {
   const Scenario sc =
       load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"), {"ddfc.design=auto"});
-  DdfcSettings s = read_ddfc_settings(sc.params, sc.initial_qvel()[0]);
+  DdfcSettings s = read_ddfc_settings(sc.params, sc.initial_qvel()[0], sc.model->opt.timestep);
   const DdfcTrial trial{sc.initial_qpos(), sc.initial_qvel()};
   std::vector<DdfcDesign> designs;
   for (int threads : {1, 2, 4}) {
@@ -311,8 +312,9 @@ TEST(DdfcRun, TheFastStageIsDesignedAgainWhereItTakesOver) {
   EXPECT_NEAR(at[0], r.fixed_point[3], 0.02);  // taken over close to where it settles
   EXPECT_TRUE(r.controller["fast_redesign_failures"].empty());
 
-  const DdfcDesign base = design_ddfc(sc.model.get(), sc.chain, sc.section(),
-                                      read_ddfc_settings(sc.params, sc.initial_qvel()[0]));
+  const DdfcDesign base =
+      design_ddfc(sc.model.get(), sc.chain, sc.section(),
+                  read_ddfc_settings(sc.params, sc.initial_qvel()[0], sc.model->opt.timestep));
   Eigen::VectorXd x(6);
   x << r.fixed_point[0], r.fixed_point[1], r.fixed_point[2], r.fixed_point[3], r.fixed_point[4],
       r.fixed_point[5];

@@ -51,7 +51,7 @@ TEST(Transverse, TheRevolutionsProductIsThePoincareMap) {
         linearize_poincare_map(robot.model.get(), section, orbit.x0, o);
     EXPECT_LT((M - lin.A).norm() / lin.A.norm(), 1e-6);
     // a pulse of 10 ms: the first ten steps' inputs, each carried to the section
-    const size_t pulse = static_cast<size_t>(std::lround(o.tau / robot.model->opt.timestep));
+    const size_t pulse = static_cast<size_t>(std::lround(*o.tau / robot.model->opt.timestep));
     Eigen::MatrixXd B = Eigen::MatrixXd::Zero(dim, robot.chain.n - 1);
     for (size_t i = 0; i < pulse; ++i) {
       Eigen::MatrixXd carried = t.B[i];

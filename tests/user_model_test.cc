@@ -307,6 +307,20 @@ TEST(UserModel, OtherProgramsCustomEntriesAreIgnoredAndMisspeltOnesRefused) {
   EXPECT_THROW(load_scenario(model_path("acrobot.xml"), {"frame_skip=5"}), FieldError);
 }
 
+// issue 25: a default that is a time follows the model's step: the pulse of `linearize` is five
+// of dm_control-like acrobot's 10 ms steps, not the 5 ms the paper's 1 ms step gives
+TEST(UserModel, TheDefaultPulseIsFiveModelSteps) {
+  const Scenario sc = load_scenario(tests_model("user-acrobot/acrobot.xml"));
+  ASSERT_EQ(sc.model->opt.timestep, 0.01);
+  const PoincareLinearization lin =
+      linearize_poincare_map(sc.model.get(), sc.section(), vec({0, 0.5, 3, 0}));
+  EXPECT_EQ(lin.tau, 0.05);
+  EXPECT_TRUE(lin.B.allFinite());
+  EXPECT_GT(lin.B.norm(), 0);
+  const Scenario grm1 = load_robot(model_path("gymnast-grm1.xml"));
+  EXPECT_EQ(pulse_length({}, grm1.model->opt.timestep), 0.005);
+}
+
 // the issue's 10 ms figure: the law held over 10 ms decays at the sampled loop's slow pole
 // (-0.824 /s), not at the continuous one (-0.866 /s)
 TEST(UserModel, CompositeDecaysAtTheSampledLoopsPoleAtTenMilliseconds) {

@@ -167,7 +167,8 @@ void bench_auto_design(const std::string& models, nlohmann::json& j) {
   std::fprintf(stderr, "bench: ddfc auto design (GRM-I case I), now and sequential full-horizon\n");
   const Scenario sc =
       load_scenario(models + "/scenarios/ddfc-grm1-case1.xml", {"ddfc.design=auto"});
-  const DdfcSettings now = read_ddfc_settings(sc.params, sc.initial_qvel()[0]);
+  const DdfcSettings now =
+      read_ddfc_settings(sc.params, sc.initial_qvel()[0], sc.model->opt.timestep);
   const DdfcTrial trial{sc.initial_qpos(), sc.initial_qvel()};
   DdfcSettings before = now;
   before.auto_horizon = sc.settings().duration;

@@ -22,7 +22,7 @@ Command add_linearize(CLI::App& app) {
   c->add_option("model", args->model, doc["model"])->required();
   c->add_option("--state", args->state, doc["state"] + ", comma-separated (use --state=-3.14,...)")
       ->required();
-  c->add_option("--tau", args->options.tau, doc["tau"])->capture_default_str();
+  c->add_option("--tau", args->options.tau, doc["tau"]);
   c->add_option("--input-step", args->options.input_step, doc["input_step"])->capture_default_str();
   c->add_flag("--full", args->options.full, doc["full"]);
   c->add_option("--threads", args->options.threads, doc["threads"])->capture_default_str();
@@ -37,7 +37,7 @@ Command add_linearize(CLI::App& app) {
         linearize_json(robot.model.get(), section, x, args->options, args->variational);
     std::fprintf(stderr,
                  "linearize: %s at section q%d = %g, tau = %g s, %s coordinates, T = %.6f s\n",
-                 robot.path.c_str(), section.joint + 1, section.level, args->options.tau,
+                 robot.path.c_str(), section.joint + 1, section.level, j["tau"].get<double>(),
                  args->options.full ? "full" : "section", j["return_time"].get<double>());
     std::cout << j.dump(2) << std::endl;
     return kExitOk;

@@ -61,7 +61,7 @@ void check_on_section(const Section& section, const Eigen::VectorXd& x, int n) {
 }
 
 void check_options(const LinearizeOptions& opt, double timestep) {
-  check_pulse_length(opt.tau, timestep);
+  check_pulse_length(pulse_length(opt, timestep), timestep);
   if (!(opt.state_step > 0) || !std::isfinite(opt.state_step))
     throw FieldError("state_step", "must be a positive, finite step");
   if (!(opt.input_step > 0) || !std::isfinite(opt.input_step))
@@ -113,7 +113,9 @@ Eigen::MatrixXd step_transition_jacobian(mjModel* m, mjData* d, const Eigen::Vec
 
 PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& section,
                                              const Eigen::VectorXd& x,
-                                             const LinearizeOptions& opt) {
+                                             const LinearizeOptions& options) {
+  LinearizeOptions opt = options;
+  opt.tau = pulse_length(options, m->opt.timestep);
   const int n = m->nq;
   check_on_section(section, x, n);
   require_smooth(m, "linearize");
@@ -123,7 +125,7 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
   PoincareLinearization lin;
   lin.coords = SectionCoordinates{n, section, opt.full};
   lin.x = x;
-  lin.tau = opt.tau;
+  lin.tau = *opt.tau;
   const int nz = lin.coords.size();
   const Eigen::VectorXd z0 = lin.coords.to_z(x);
 
@@ -157,7 +159,7 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
         Eigen::VectorXd start = opt.full ? z : lin.coords.to_x(z);
         PoincareMapOptions o = map_options;
         o.min_time = 0.01;  // the first crossing is at least this far away for any real swing
-        auto image = poincare_map(*sim, start.head(n), start.tail(n), u, opt.tau, o);
+        auto image = poincare_map(*sim, start.head(n), start.tail(n), u, *opt.tau, o);
         if (!image)
           throw std::runtime_error(
               fmt::format("linearize: rollout {} did not return to the section", r));
@@ -169,10 +171,10 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
 
   lin.image = images[0];
   lin.return_time = times[0];
-  if (opt.tau >= lin.return_time) {
+  if (*opt.tau >= lin.return_time) {
     throw FieldError("tau", fmt::format("= {} s must be shorter than the return time to the "
                                         "section, T = {:.6f} s",
-                                        opt.tau, lin.return_time));
+                                        *opt.tau, lin.return_time));
   }
   lin.A.resize(nz, nz);
   lin.B.resize(nz, nu);
@@ -190,7 +192,9 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
 
 Eigen::MatrixXd variational_poincare_jacobian(const mjModel* m, const Section& section,
                                               const Eigen::VectorXd& x,
-                                              const LinearizeOptions& opt) {
+                                              const LinearizeOptions& options) {
+  LinearizeOptions opt = options;
+  opt.tau = pulse_length(options, m->opt.timestep);
   const int n = m->nq;
   check_on_section(section, x, n);
   // the per-step Jacobians need a model whose timestep can be set to each step's length
@@ -208,7 +212,7 @@ Eigen::MatrixXd variational_poincare_jacobian(const mjModel* m, const Section& s
           phi;
   };
   const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(sim.actuation().size());
-  auto image = poincare_map(sim, x.head(n), x.tail(n), u0, opt.tau, o);
+  auto image = poincare_map(sim, x.head(n), x.tail(n), u0, *opt.tau, o);
   if (!image)
     throw std::runtime_error("variational Jacobian: the orbit did not return to the section");
 
@@ -268,8 +272,8 @@ const CommandDoc& linearize_doc() {
       {{"model", "the robot (or scenario) MJCF file"},
        {"state", "the section state q1..qn, qd1..qdn [rad, rad/s]"},
        {"tau", fmt::format("pulse length [s], from one model timestep to {} s and shorter than "
-                           "the return time",
-                           kMaxPulse)},
+                           "the return time (default: {} model timesteps, 5 ms at 1 ms)",
+                           kMaxPulse, kPulseSteps)},
        {"input_step", "input difference [N m] (at most half the actuator's room)"},
        {"full", "keep q1 (the paper's 2n coordinates) instead of the 2n-1 section coordinates"},
        {"threads", fmt::format("rollout threads, at most {} (0: one per core)", max_threads())},

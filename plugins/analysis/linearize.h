@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "plugins/base/command_doc.h"
 #include "plugins/sim/simulator.h"
@@ -37,8 +38,9 @@
 namespace gymsim {
 
 struct LinearizeOptions {
-  double tau = 0.005;        // pulse length [s] (paper 1, sec. 5: 5 ms); shorter than the return
-                             // time, see also check_pulse_length
+  // pulse length [s], shorter than the return time (check_pulse_length); unset: kPulseSteps of
+  // the model's steps (paper 1, sec. 5: 5 ms at its 1 ms)
+  std::optional<double> tau;
   double state_step = 1e-5;  // finite-difference step for states (relative for |x| > 1)
   double input_step = 0.1;   // finite-difference step for inputs [N m]
   bool full = false;         // keep the section joint's angle (the paper's 2n coordinates)
@@ -48,6 +50,14 @@ struct LinearizeOptions {
 
 // The longest pulse [s]: a revolution of the paper's robots takes about 0.7 s.
 inline constexpr double kMaxPulse = 1.0;
+// The default pulse in model steps: paper 1's 5 ms at its 1 ms step, and as many steps of a
+// model with a longer one (dm_control's 10 ms acrobot: 50 ms).
+inline constexpr int kPulseSteps = 5;
+
+// options.tau, or kPulseSteps of `timestep` where it is unset [s]
+inline double pulse_length(const LinearizeOptions& options, double timestep) {
+  return options.tau ? *options.tau : kPulseSteps * timestep;
+}
 
 // throws FieldError (`tau`) unless the pulse length tau is from one timestep of the model
 // (a shorter pulse acts on a fraction of one step, and its B is ~0) to kMaxPulse

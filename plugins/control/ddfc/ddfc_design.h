@@ -50,7 +50,7 @@ struct DdfcSettings {
   DdfcGains gains = DdfcGains::poles;  // of the projected design
   double mu = 1;
   double epsilon = 1;  // [rad, rad/s]
-  double tau = 0.005;  // [s]
+  double tau = 0.005;  // [s]; read_ddfc_settings: five of the model's timesteps unless set
   double u_max = 0;    // [N m]
   double lqr_q = 1, lqr_r = 1e-6;
   double radius = 0.8;

@@ -36,7 +36,7 @@ const Bindings<DdfcSettings>& ddfc_bindings() {
       choice<S>("ddfc.gains", &S::gains, std::vector<DdfcGains>{DdfcGains::poles, DdfcGains::radial, DdfcGains::lqr}, "projected design: `poles` (ddfc.poles), `radial` (ddfc.radius) or `lqr`"),
       whole<S>("ddfc.mu", &S::mu, -1, 1, "sign of the delayed difference y = mu (x(k) - x(k-1)) (eq. 24), +1 or -1"),
       number<S>("ddfc.epsilon", &S::epsilon, "rad, rad/s", 0, kInf, "capture radius: the law acts only while |x(k) - x(k-1)| < epsilon"),
-      number<S>("ddfc.tau", &S::tau, "s", -kInf, kInf, "control period: each pulse lasts tau after its crossing (eq. 23), from one model timestep to 1 s"),
+      derived<S>("ddfc.tau", &S::tau, "s", -kInf, kInf, "5 model timesteps (5 ms at 1 ms)", "control period: each pulse lasts tau after its crossing (eq. 23), from one model timestep to 1 s"),
       vector_read<S>("ddfc.poles", "", "none", "closed-loop poles as re,im pairs", read_poles),
       number<S>("ddfc.radius", &S::radius, "", 0, 1, "`radial` gains: the modulus the open-loop multipliers are moved to"),
       number<S>("ddfc.fast_radius", &S::fast_radius, "", 0, 1, "gain schedule: once captured, the multipliers moved radially to this modulus, below the capture stage's (0: one stage)"),
@@ -111,7 +111,8 @@ DdfcDesign design(const ControllerSetup& setup, const mjModel* m, const ChainInf
 }
 
 Controller make_ddfc(const ControllerSetup& setup) {
-  const DdfcSettings s = read_ddfc_settings(setup.params, setup.qvel0[0]);
+  const DdfcSettings s =
+      read_ddfc_settings(setup.params, setup.qvel0[0], setup.model->opt.timestep);
   std::shared_ptr<const mjModel> other;
   ChainInfo other_chain;
   std::string other_path;
@@ -153,9 +154,10 @@ Controller make_ddfc(const ControllerSetup& setup) {
 
 }  // namespace
 
-DdfcSettings read_ddfc_settings(const Parameters& p, double initial_qd1) {
+DdfcSettings read_ddfc_settings(const Parameters& p, double initial_qd1, double timestep) {
   DdfcSettings s;
   s.orbit_qd1 = initial_qd1;
+  s.tau = pulse_length({}, timestep);
   s = read_all(ddfc_bindings(), p, s);
   s.orbit_qd1_from_start = !p.is_set("ddfc.orbit_qd1") && s.design == DdfcDesignKind::automatic;
   return s;

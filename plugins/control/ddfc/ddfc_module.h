@@ -13,7 +13,8 @@ namespace gymsim {
 const ControllerModule& ddfc_module();
 
 // The ddfc.* parameters that are set, over DdfcSettings' defaults; orbit_qd1 is initial_qd1
-// unless ddfc.orbit_qd1 is set.
-DdfcSettings read_ddfc_settings(const Parameters& p, double initial_qd1);
+// unless ddfc.orbit_qd1 is set, tau five model timesteps (linearize.h: pulse_length) unless
+// ddfc.tau is.
+DdfcSettings read_ddfc_settings(const Parameters& p, double initial_qd1, double timestep);
 
 }  // namespace gymsim
