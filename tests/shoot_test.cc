@@ -3,12 +3,15 @@
 // nearest qd1 with an orbit where there is none.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include "plugins/analysis/periodic_orbit.h"
 #include "plugins/mujoco/model_builder.h"
 #include "plugins/scenario/scenario.h"
+#include "tests/support/cli_support.h"
 #include "tests/support/temp_dir.h"
+#include "tests/support/test_support.h"
 
 namespace gymsim {
 namespace {
@@ -67,6 +70,28 @@ TEST(Shoot, AQd1WithoutAnOrbitNamesTheNearestThatHasOne) {
     // and it has one
     const double nearest = std::stod(what.substr(at + said.size()));
     EXPECT_NO_THROW(find_symmetric_orbit(robot.model.get(), robot.chain, nearest));
+  }
+}
+
+// issue 25: on an implicit 5 ms gymnast the free motion loses energy every revolution, and the
+// error says that (not that the step breaks the time symmetry)
+TEST(Shoot, AnImplicitModelSaysItsIntegratorLosesEnergy) {
+  const TempDir dir;
+  std::string xml = testing::slurp(testing::model_path("gymnast-grm1.xml"));
+  const std::string rk4 = R"(timestep="0.001" integrator="RK4")";
+  ASSERT_NE(xml.find(rk4), std::string::npos);
+  xml.replace(xml.find(rk4), rk4.size(), R"(timestep="0.005" integrator="implicit")");
+  const std::string path = (dir / "implicit.xml").string();
+  std::ofstream(path) << xml;
+  const Scenario robot = load_robot(path);
+  try {
+    find_symmetric_orbit(robot.model.get(), robot.chain, 7.483);
+    FAIL() << "a periodic orbit of an implicit model";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("the implicit integration changes the energy by"), std::string::npos)
+        << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos);
   }
 }
 

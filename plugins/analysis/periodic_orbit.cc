@@ -168,6 +168,13 @@ std::vector<NewtonResult> solve(const Shooter& shooter, const std::vector<Eigen:
   return out;
 }
 
+bool has_damping(const mjModel* m) {
+  bool damped = false;
+  for (int i = 0; i < m->nv && !(m->opt.disableflags & mjDSBL_PASSIVE); ++i)
+    damped = damped || m->dof_damping[i] > 0;
+  return damped;
+}
+
 // The symmetric half revolution was found but the full one does not close: say why.
 [[noreturn]] void not_periodic(const mjModel* m, Simulator& sim, const PeriodicOrbit& orbit,
                                const Eigen::VectorXd& x1, double tol, const std::string& nearest) {
@@ -176,20 +183,18 @@ std::vector<NewtonResult> solve(const Shooter& shooter, const std::vector<Eigen:
   const double e0 = sim.energy();
   sim.set_state(0, x1.head(n), x1.tail(n));
   const double change = sim.energy() - e0;
-  bool damped = false;
-  for (int i = 0; i < m->nv && !(m->opt.disableflags & mjDSBL_PASSIVE); ++i)
-    damped = damped || m->dof_damping[i] > 0;
+  const bool damped = has_damping(m);
   std::string why;
   if (damped) {
     why = fmt::format(
         "; the joint damping changes the energy by {:.3g} J per revolution, so the free motion "
         "has no periodic orbit",
         change);
-  } else if (m->opt.integrator == mjINT_EULER) {
+  } else if (m->opt.integrator == mjINT_EULER || m->opt.integrator == mjINT_IMPLICIT) {
     why = fmt::format(
-        "; Euler's integration changes the energy by {:.3g} J per revolution, so the simulated "
+        "; {} integration changes the energy by {:.3g} J per revolution, so the simulated "
         "free motion has no periodic orbit (RK4 keeps it)",
-        change);
+        m->opt.integrator == mjINT_EULER ? "Euler's" : "the implicit", change);
   } else {
     // a conservative chain: the symmetric half revolution closes only as far as the integrator
     // keeps the time symmetry (q, qd, t) -> (-q, qd, -t)
@@ -302,8 +307,11 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
   }
   if (!found.empty()) return least_joint_motion(std::move(found));
   // without a guess, where the grid found nothing that closes: the nearest qd1 that has an orbit
+  // (a damped chain, or one integrated by Euler or implicitly, has no orbit at any qd1)
   const auto nearest = [&] {
-    return opt.guess || !opt.name_nearest ? std::string() : nearest_with_orbit(m, chain, qd1, opt);
+    const bool conservative = !has_damping(m) && m->opt.integrator == mjINT_RK4;
+    return opt.guess || !opt.name_nearest || !conservative ? std::string()
+                                                           : nearest_with_orbit(m, chain, qd1, opt);
   };
   if (open) not_periodic(m, full, open->first, open->second, opt.return_tol, nearest());
   if (opt.guess) {
@@ -321,8 +329,7 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
 void add_multipliers(const mjModel* m, const ChainInfo& chain, PeriodicOrbit& orbit) {
   const Section section{0, chain.top_angle, orbit.x0[chain.n] > 0 ? 1 : -1};
   const auto of = [&](const Eigen::VectorXd& x0) {
-    LinearizeOptions o;
-    o.tau = std::max(o.tau, m->opt.timestep);
+    const LinearizeOptions o;  // A does not depend on the pulse
     const Eigen::MatrixXd A = linearize_poincare_map(m, section, x0, o).A;
     Eigen::VectorXcd e = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
     std::sort(e.data(), e.data() + e.size(),
