@@ -300,6 +300,28 @@ TEST(FrameLoop, FrameStatesAgreeWithSteppingOntoTheFrameTimes) {
   }
 }
 
+// issue 25: a model without a light is lit about as the shipped ones with their key light
+// (measured at 1280x720: mean 0.652 against 0.656; MuJoCo's headlight alone gave 0.382)
+TEST_F(Render, AModelWithoutALightIsLitAsTheShippedOnes) {
+  std::string xml = slurp(model_path("acrobot.xml"));
+  const std::string light = R"(<light name="key" pos="0 -4 4" dir="0 1 -1" directional="true"/>)";
+  ASSERT_NE(xml.find(light), std::string::npos);
+  xml.erase(xml.find(light), light.size());
+  const fs::path dark = dir_ / "nolight.xml";
+  std::ofstream(dark) << xml;
+  const fs::path with = dir_ / "with.png", without = dir_ / "without.png";
+  const std::string size = " --duration 0.05 --size 320x180 --snapshot ";
+  ASSERT_EQ(gymsim("render " + model_path("acrobot.xml") + size + with.string()).code, 0);
+  ASSERT_EQ(gymsim("render " + dark.string() + size + without.string()).code, 0);
+  const auto mean = [](const RgbImage& png) {
+    double sum = 0;
+    for (unsigned char c : png.rgb) sum += c;
+    return sum / static_cast<double>(png.rgb.size()) / 255;
+  };
+  const double lit = mean(read_png(with.string())), unlit = mean(read_png(without.string()));
+  EXPECT_NEAR(unlit, lit, 0.05) << "with its light " << lit << ", without " << unlit;
+}
+
 // The gym scene: a backdrop above and the ground below the swing, where the plain scene is
 // white; the comparison puts two runs side by side, each as it runs alone
 TEST_F(Render, TheGymSceneHasGroundAndBackdropAndTheComparisonTwoPanes) {

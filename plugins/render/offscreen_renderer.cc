@@ -28,6 +28,16 @@ ModelPtr picture_model(const mjModel* model, const RenderSettings& s) {
   m->vis.quality.numslices = s.slices;
   m->vis.quality.numstacks = std::max(4, s.slices * 16 / 28);
   if (s.plain) m->vis.quality.shadowsize = 0;
+  // a model without a light (a URDF, a hand-written file) would be lit by MuJoCo's dim
+  // headlight alone: light it about as the shipped models' key light does
+  if (m->nlight == 0) {
+    m->vis.headlight.active = 1;
+    for (int i = 0; i < 3; ++i) {
+      m->vis.headlight.ambient[i] = 0.35f;
+      m->vis.headlight.diffuse[i] = 0.7f;
+      m->vis.headlight.specular[i] = 0.3f;
+    }
+  }
   return m;
 }
 
