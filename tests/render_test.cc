@@ -134,10 +134,11 @@ TEST_F(Render, SnapshotAndStickWritePngsOfTheRequestedSize) {
   const RgbImage b = read_png(stick.string());
   EXPECT_EQ(b.width, 480);
   EXPECT_EQ(b.height, 480);
-  // twelve poses around the bar: many more link pixels than one pose, spread
-  // evenly around the pivot (the centroid near the picture's centre)
+  // twelve poses around the bar: many more link pixels than one pose (6661 measured for the
+  // twelve since the frame takes in the feet, 8 % further out), spread evenly around the pivot
+  // (the centroid near the picture's centre)
   const Robot many = robot_pixels(b.rgb, b.width, b.height);
-  EXPECT_GT(many.pixels, 6 * 1200);
+  EXPECT_GT(many.pixels, 5 * 1000);
   EXPECT_NEAR(many.x, 240, 40);
   EXPECT_NEAR(many.y, 240, 40);
 }
@@ -320,6 +321,23 @@ TEST_F(Render, AModelWithoutALightIsLitAsTheShippedOnes) {
   };
   const double lit = mean(read_png(with.string())), unlit = mean(read_png(without.string()));
   EXPECT_NEAR(unlit, lit, 0.05) << "with its light " << lit << ", without " << unlit;
+}
+
+// issue 25: the picture frames the chain's geoms, not only its reach: GRM-I in the handstand
+// keeps its feet inside the frame (before, the legs ran off the top edge)
+TEST_F(Render, TheHandstandKeepsTheFeetInTheFrame) {
+  const fs::path snap = dir_ / "handstand.png";
+  const Result r =
+      gymsim("render " + model_path("gymnast-grm1.xml") + " --duration 0.05 --snapshot " +
+             snap.string() + " --set initial.qpos=-3.141592653589793,0,0 initial.qvel=0,0,0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const RgbImage png = read_png(snap.string());
+  const auto pixel = [&](int x, int y) {
+    const unsigned char* q = &png.rgb[3 * (static_cast<size_t>(y) * png.width + x)];
+    return std::array<int, 3>{q[0], q[1], q[2]};
+  };
+  // the top rows above the chain are backdrop, as they are beside it
+  for (int y : {0, 2, 4}) EXPECT_EQ(pixel(png.width / 2, y), pixel(png.width / 2 - 200, y)) << y;
 }
 
 // The gym scene: a backdrop above and the ground below the swing, where the plain scene is

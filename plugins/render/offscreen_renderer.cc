@@ -143,6 +143,15 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, const ChainInfo& chai
   view_ = view_frame(chain.axis, Eigen::Vector3d(g[0], g[1], g[2]));
   mj_kinematics(m_.get(), d_.get());
   const Eigen::Vector3d pivot(d_->xanchor[0], d_->xanchor[1], d_->xanchor[2]);
+  // what the picture frames: the chain's geoms, each to its bounding sphere, at the reference
+  // pose (straight for the shipped chains), not only the reach to the last centre of mass's
+  // mirror (a gymnast's feet are beyond it)
+  for (int g = 0; g < m_->ngeom; ++g) {
+    if (m_->geom_bodyid[g] == 0) continue;  // the bar, the floor: not the chain
+    const Eigen::Vector3d at(d_->geom_xpos[3 * g], d_->geom_xpos[3 * g + 1],
+                             d_->geom_xpos[3 * g + 2]);
+    reach_ = std::max(reach_, (at - pivot).norm() + m_->geom_rbound[g]);
+  }
   set_camera(pivot);
   frame_.view = view_;
   frame_.pivot = pivot;

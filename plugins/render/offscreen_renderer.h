@@ -150,7 +150,7 @@ class OffscreenRenderer {
   Eigen::Matrix3d view_;  // view_frame() of the chain
   mjvCamera cam_;         // free, or user when up is not +z (scn_'s GL cameras set once)
   mjrRect viewport_;
-  double reach_;
+  double reach_;  // the chain's extent from the pivot: its reach, or its geoms' where further [m]
   SceneFrame frame_;              // where the decor goes
   Eigen::Vector3d toes_in_body_;  // toes_in_last_body
 };
