@@ -48,6 +48,7 @@ pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 target_link_libraries(gymsim_mujoco PRIVATE PkgConfig::TINYXML2)
 gymsim_plugin(sim gymsim_mujoco
   sim/closed_loop.cc
+  sim/constraint_ledger.cc
   sim/poincare_map.cc
   sim/run_files.cc
   sim/run_record.cc

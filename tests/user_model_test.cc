@@ -286,6 +286,61 @@ TEST(UserModel, TheOnlyKeyframeIsTheStartAndSeveralNeedOneNamedInitial) {
   EXPECT_TRUE(named.notes.empty());
 }
 
+// issue 25: a joint limit that the motion hits is counted (steps per joint) and its work
+// measured. GRM-I's free case-I motion swings q2 to +-0.125 rad; a range of +-0.1 rad is hit on
+// every swing. Free and undamped, the whole energy change is the limit's work, which the ledger
+// sums over the limit's steps only: the two agree to the RK4 drift of the other steps (the
+// unlimited run drifts 2.4e-7 J in 20 s; measured 2.2e-6 J apart of 145 J). Observing does not
+// change the motion: the run ends where a plain mj_step loop does.
+TEST(UserModel, AJointLimitThatActsIsCountedWithItsWork) {
+  const std::string grm1 = slurp(model_path("gymnast-grm1.xml"));
+  for (const double range : {0.1, 0.2}) {
+    const ModelPtr m = load_model_from_string(
+        edit(grm1, R"(<joint name="q2"/>)",
+             fmt::format(R"(<joint name="q2" limited="true" range="{} {}"/>)", -range, range)),
+        "limited q2");
+    Section none;
+    none.enabled = false;
+    RunSpec spec{m.get(), none, vec({-M_PI, 0, 0}), vec({7.483, -0.278, 4.383}), {}, {}};
+    spec.settings.duration = 20;
+    const RunResult r = run_closed_loop(spec, std::monostate{});
+    ASSERT_EQ(r.status, RunStatus::ok) << r.message;
+    const std::vector<long> steps = r.constraints.at("limit_steps").get<std::vector<long>>();
+    const double work = r.constraints.at("work").get<double>();
+    const double change = r.energy_end - r.energy_start;
+    std::printf("q2 within +-%.1f: limit steps %ld of %ld, work %.9g J, energy change %.9g J\n",
+                range, steps[1], r.steps, work, change);
+    EXPECT_EQ(steps[0], 0);
+    EXPECT_EQ(steps[2], 0);
+    bool noted = false;
+    for (const std::string& n : r.notes)
+      noted = noted || n.find("joint 2's range limit on") != std::string::npos;
+    if (range < 0.125) {
+      EXPECT_GT(steps[1], 0);
+      EXPECT_LT(change, -1.0);  // the soft limit takes energy out
+      EXPECT_NEAR(work, change, 1e-7 * std::abs(change));
+      EXPECT_TRUE(noted);
+    } else {
+      EXPECT_EQ(steps[1], 0);
+      EXPECT_EQ(work, 0.0);
+      EXPECT_FALSE(noted);
+    }
+    const DataPtr data = make_data(m.get());
+    mjData* d = data.get();
+    d->qpos[0] = -M_PI;
+    const double qvel0[] = {7.483, -0.278, 4.383};
+    for (int i = 0; i < 3; ++i) d->qvel[i] = qvel0[i];
+    // the loop's last step ends on the duration exactly: 20 - t, 1.5e-12 s short of a step
+    for (long i = 0; i + 1 < r.steps; ++i) mj_step(m.get(), d);
+    m->opt.timestep = spec.settings.duration - d->time;
+    mj_step(m.get(), d);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(r.final_state[i], d->qpos[i]);
+      EXPECT_EQ(r.final_state[3 + i], d->qvel[i]);
+    }
+  }
+}
+
 // issue 25: another program's <custom> entries (Gymnasium's frame_skip) are ignored with a note;
 // a misspelt gymsim name is still refused
 TEST(UserModel, OtherProgramsCustomEntriesAreIgnoredAndMisspeltOnesRefused) {

@@ -165,8 +165,8 @@ std::string parameter_table_markdown() {
   for (const ParameterSpec& s : t.patterns) at = rows.insert(at, &s) + 1;
   // a | inside a cell is written \| (|x(k) - x(k-1)|)
   const auto cell = [](std::string text) {
-    for (size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2))
-      text.insert(at, "\\");
+    for (size_t i = text.find('|'); i != std::string::npos; i = text.find('|', i + 2))
+      text.insert(i, "\\");
     return text;
   };
   for (const ParameterSpec* s : rows) {

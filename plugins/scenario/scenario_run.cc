@@ -60,6 +60,7 @@ nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
     }
     j["torque_range"] = {{"lower", lower}, {"upper", upper}};
   }
+  if (!r.constraints.empty()) j["constraints"] = r.constraints;
   if (!r.notes.empty()) j["notes"] = r.notes;
   j["energy_start"] = r.energy_start;
   j["energy_end"] = r.energy_end;

@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "plugins/mujoco/chain.h"
+#include "plugins/sim/constraint_ledger.h"
 #include "plugins/sim/settle_clock.h"
 
 namespace gymsim {
@@ -37,7 +39,12 @@ class Loop {
         observers_(observers),
         sim_(spec.model, spec.section),
         converged_{spec.settings.converge_tol},
-        log_dt_(sample_interval(spec.settings.log_dt, spec.model->opt.timestep)) {}
+        log_dt_(sample_interval(spec.settings.log_dt, spec.model->opt.timestep)) {
+    if (ConstraintLedger::needed(spec.model)) {
+      ledger_.emplace(spec.model, spec.section.joint);
+      observers_.push_back(&*ledger_);
+    }
+  }
 
   RunResult run(const Progress& progress);
 
@@ -55,7 +62,8 @@ class Loop {
 
   const RunSpec& spec_;
   ControlLaw law_;
-  const Observers& observers_;
+  Observers observers_;  // the caller's, and the constraint ledger for a model with limits
+  std::optional<ConstraintLedger> ledger_;
   Simulator sim_;
   RunResult r_;
   Eigen::VectorXd u_;          // the input held now [N m]

@@ -67,6 +67,8 @@ struct RunResult {
   long steps = 0;                  // steps taken
   long saturated_steps = 0;        // steps on which an actuator limit bound (applied != commanded)
   std::vector<std::string> notes;  // what the user should know about the model (contacts, ...)
+  nlohmann::json constraints;  // what the model's limits and contacts did (sim/constraint_ledger.h)
+                               // for a model that has them; empty otherwise
   double energy_start = 0, energy_end = 0;  // [J]
   double wall_seconds = 0;
   bool singular = false;  // the law met a singular point, whether or not it stopped there
