@@ -341,6 +341,84 @@ TEST(UserModel, AJointLimitThatActsIsCountedWithItsWork) {
   }
 }
 
+// the section joint's located value at each crossing
+struct SectionStates final : RunObserver {
+  std::vector<double> q1;
+  void section(const SectionRecord& r) override { q1.push_back(r.qpos[0]); }
+};
+
+// issue 25: the section observes, it does not change the motion. A free run of GRM-I at 5 ms
+// under each integrator, its section at the handstand crossed on every revolution, ends where a
+// plain mj_step loop does, bit for bit; the crossings are still located (sections.csv's states
+// lie on the section to the root finder's tolerance, 1e-14 rad past it).
+TEST(UserModel, TheSectionDoesNotChangeTheMotionUnderAnyIntegrator) {
+  const std::string grm1 = slurp(model_path("gymnast-grm1.xml"));
+  for (const std::string integrator : {"Euler", "implicit", "RK4"}) {
+    const ModelPtr m =
+        load_model_from_string(edit(grm1, R"(timestep="0.001" integrator="RK4")",
+                                    R"(timestep="0.005" integrator=")" + integrator + R"(")"),
+                               integrator);
+    const Section handstand{0, -M_PI, +1};
+    RunSpec spec{m.get(), handstand, vec({-M_PI, 0, 0}), vec({7.483, -0.278, 4.383}), {}, {}};
+    spec.settings.duration = 20;
+    SectionStates located;
+    const RunResult r = run_closed_loop(spec, std::monostate{}, {&located});
+    ASSERT_EQ(r.status, RunStatus::ok) << integrator << ": " << r.message;
+    EXPECT_GT(r.sections, 5) << integrator;
+    ASSERT_EQ(located.q1.size(), static_cast<size_t>(r.sections));
+    for (const double q1 : located.q1) EXPECT_NEAR(q1, -M_PI, 1e-14) << integrator;
+    EXPECT_EQ(r.split_steps, 0);
+    const DataPtr data = make_data(m.get());
+    mjData* d = data.get();
+    d->qpos[0] = -M_PI;
+    const double qvel0[] = {7.483, -0.278, 4.383};
+    for (int i = 0; i < 3; ++i) d->qvel[i] = qvel0[i];
+    // the loop's last step ends on the duration exactly
+    for (long i = 0; i + 1 < r.steps; ++i) mj_step(m.get(), d);
+    m->opt.timestep = spec.settings.duration - d->time;
+    mj_step(m.get(), d);
+    std::printf("%s: %ld sections, q1 %.6f (mj_step %.6f)\n", integrator.c_str(), r.sections,
+                r.final_state[0] + 2 * M_PI * static_cast<double>(r.revolutions), d->qpos[0]);
+    EXPECT_EQ(r.final_state[0] + 2 * M_PI * static_cast<double>(r.revolutions), d->qpos[0])
+        << integrator;
+    for (int i = 1; i < 3; ++i) EXPECT_EQ(r.final_state[i], d->qpos[i]) << integrator;
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(r.final_state[3 + i], d->qvel[i]) << integrator;
+  }
+}
+
+// issue 25: MuJoCo's implicit integrator cannot step a 4-link chain at 5 ms through the fast
+// motions of shoot's grid (its LU factorisation of M - h df/dqvel fails: "diagonal element too
+// small"). That trajectory ends as diverged, saying why and what to change, the simulator stays
+// usable, and shoot answers as on any integrator that loses energy.
+TEST_F(ModelVariants, AnImplicitStepMujocoCannotTakeEndsThatTrajectoryOnly) {
+  std::string xml = slurp(model_path("chain4.xml"));
+  xml = edit(xml, R"(timestep="0.001" integrator="RK4")",
+             R"(timestep="0.005" integrator="implicit")");
+  const std::string path = write("chain4-implicit.xml", xml).string();
+  const ModelPtr m = load_model(path);
+  Section none;
+  none.enabled = false;
+  Simulator sim(m.get(), none);
+  // a state and fractional step of shoot's grid, where a seed's motion has blown up (recorded
+  // from `gymsim shoot` on this model): MuJoCo's step fails
+  const Eigen::VectorXd q =
+      vec({-9.5220478850586723, -0.34936093232884025, 3.4408395636950608, -4.3757632082286557});
+  const Eigen::VectorXd v =
+      vec({-53.76972312158663, 118.37605692856204, -40.099385045648496, -70.915129947503473});
+  sim.set_state(0, q, v);
+  ASSERT_EQ(sim.step(0.0047995817337413713), StepStatus::diverged);
+  std::printf("%s\n", sim.divergence().c_str());
+  EXPECT_NE(sim.divergence().find("diagonal element too small"), std::string::npos);
+  EXPECT_NE(sim.divergence().find("shorten the timestep or use RK4"), std::string::npos);
+  EXPECT_EQ(sim.qpos(), q);  // the state before the step
+  EXPECT_EQ(sim.qvel(), v);
+  // the same simulator goes on from a slow start (MuJoCo's stack given back)
+  sim.set_state(0, vec({0.1, 0, 0, 0}), vec({0, 0, 0, 0}));
+  for (int i = 0; i < 1000; ++i) ASSERT_EQ(sim.step(), StepStatus::ok);
+  expect_one_line_error("shoot " + path + " --qd1 7.483",
+                        "the implicit integration changes the energy");
+}
+
 // issue 25: another program's <custom> entries (Gymnasium's frame_skip) are ignored with a note;
 // a misspelt gymsim name is still refused
 TEST(UserModel, OtherProgramsCustomEntriesAreIgnoredAndMisspeltOnesRefused) {

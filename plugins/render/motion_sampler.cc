@@ -23,9 +23,9 @@ RunResult run_for_pictures(const Scenario& scenario, Controller& controller, dou
   return run_scenario(scenario, controller, observers, progress, {duration, false, interrupt});
 }
 
-// The states at the frame times of each step, handed to at(); those at the end of a step that
-// crossed the section wait for the crossing's record, so that the observers before this one
-// have seen it.
+// The states at the frame times of each step, handed to at(); those of a step that crossed the
+// section, from the crossing on, wait for the crossing's record, so that the observers before
+// this one have seen it.
 class FrameWatcher final : public RunObserver {
  public:
   FrameWatcher(const Scenario& scenario, const std::vector<double>& times, size_t next,
@@ -35,7 +35,7 @@ class FrameWatcher final : public RunObserver {
   void step(const MotionStep& step) override {
     for (; next_ < times_.size() && times_[next_] <= step.t1; ++next_) {
       interpolant_.state_at(step, times_[next_], state_);
-      if (step.crossed && times_[next_] == step.t1) {
+      if (step.crossed && times_[next_] >= step.t_cross) {
         pending_.emplace_back(next_, state_);
       } else {
         at_(next_, state_);
@@ -94,8 +94,8 @@ void StepInterpolant::state_at(const MotionStep& step, double t, MotionState& ou
     out.revolutions = step.revolutions0;
   }
   out.u = step.u;
-  // the crossing at t1 belongs to the state at t1 only
-  out.sections = step.sections - (step.crossed && t < step.t1 ? 1 : 0);
+  // the step's crossing belongs to the states from its time on
+  out.sections = step.sections - (step.crossed && t < step.t_cross ? 1 : 0);
   out.active = step.active;
   out.last_pulse = step.last_pulse;
   out.last_pulse_t = step.last_pulse_t;

@@ -52,6 +52,7 @@ nlohmann::json summary_json(const Scenario& scenario, const RunResult& r) {
   j["max_abs_u_commanded"] = r.max_abs_u_commanded;
   j["steps"] = r.steps;
   j["saturated_steps"] = r.saturated_steps;
+  j["split_steps"] = r.split_steps;
   if (scenario.chain.u_limited) {
     nlohmann::json lower = nlohmann::json::array(), upper = nlohmann::json::array();
     for (Eigen::Index i = 0; i < scenario.chain.u_lower.size(); ++i) {

@@ -37,7 +37,7 @@ class Loop {
       : spec_(spec),
         law_(law),
         observers_(observers),
-        sim_(spec.model, spec.section),
+        sim_(spec.model, spec.section, Crossings::observe),
         converged_{spec.settings.converge_tol},
         log_dt_(sample_interval(spec.settings.log_dt, spec.model->opt.timestep)) {
     if (ConstraintLedger::needed(spec.model)) {
@@ -55,7 +55,8 @@ class Loop {
   void watch_start();
   void watch_end(StepStatus status);
   void end_hold();
-  bool cross();  // true: the run ends (converged when asked to stop there, or escaped)
+  Pulse at_crossing();      // the section law's pulse; ends the step at the crossing if it acts
+  bool cross(Pulse pulse);  // true: the run ends (converged when asked to stop there, or escaped)
   bool stop_at(const SectionRecord& rec);  // the settings' stop conditions at a crossing
   void log_sample(bool force);
   void finish();
@@ -109,12 +110,14 @@ RunResult Loop::run(const Progress& progress) {
       r_.message = sim_.divergence();
       break;
     }
+    Pulse pulse;
+    if (status == StepStatus::crossed) pulse = at_crossing();
     ++r_.steps;
     if (sim_.saturates()) ++r_.saturated_steps;
     watch_end(status);
     end_hold();
     if (status == StepStatus::crossed) {
-      if (cross()) break;
+      if (cross(std::move(pulse))) break;
     } else {
       log_sample(false);
     }
@@ -174,6 +177,7 @@ void Loop::watch_end(StepStatus status) {
   step_.qvel1 = sim_.qvel();
   step_.revolutions1 = sim_.revolutions();
   step_.crossed = status == StepStatus::crossed;
+  step_.t_cross = step_.crossed ? sim_.last_crossing().t : step_.t1;
   step_.sections = r_.sections + (step_.crossed ? 1 : 0);
   for (RunObserver* o : observers_) o->step(step_);
 }
@@ -186,7 +190,29 @@ void Loop::end_hold() {
   pulse_held_ = false;
 }
 
-bool Loop::cross() {
+// The section law's update at the crossing the step passed. A pulse that acts (a non-zero
+// input held for a time) starts at the crossing: the step ends there (Simulator::
+// end_step_at_crossing). Otherwise the step stays whole, as MuJoCo took it: the section only
+// observes. Without a section law the input goes on as it is.
+Pulse Loop::at_crossing() {
+  Pulse pulse;
+  auto* section_law = std::get_if<SectionLaw*>(&law_);
+  if (!section_law) {
+    pulse.u = u_;
+    return pulse;
+  }
+  pulse = (*section_law)->at_section(r_.sections + 1, sim_.last_crossing());
+  if (!(pulse.duration > 0) || !(largest(pulse.u) > 0)) {
+    pulse.u.setZero(u_.size());
+    pulse.duration = 0;  // zero from here, or the law between crossings from the next step
+    return pulse;
+  }
+  sim_.end_step_at_crossing();
+  ++r_.split_steps;
+  return pulse;
+}
+
+bool Loop::cross(Pulse pulse) {
   const Crossing& x = sim_.last_crossing();
   SectionRecord rec;
   rec.k = ++r_.sections;
@@ -197,15 +223,8 @@ bool Loop::cross() {
   state << x.qpos, x.qvel;
   rec.step_norm = previous_.size() ? (state - previous_).norm() : kNaN;
   previous_ = state;
-  // a section law commits its pulse; without one the input goes on as it is
-  auto* section_law = std::get_if<SectionLaw*>(&law_);
-  Pulse pulse;
-  if (section_law) {
-    pulse = (*section_law)->at_section(rec.k, x);
-  } else {
-    pulse.u = u_;
-  }
-  // a pulse of no duration holds nothing: zero, or the law between crossings from the next step
+  // the pulse held from the crossing (at_crossing); one of no duration holds nothing
+  const bool section_law = std::holds_alternative<SectionLaw*>(law_);
   hold(pulse.duration > 0 ? pulse.u : Eigen::VectorXd::Zero(u_.size()));
   pulse_held_ = section_law && pulse.duration > 0;
   hold_until_ = pulse.duration > 0 ? x.t + pulse.duration : kInf;
@@ -223,7 +242,7 @@ bool Loop::cross() {
   r_.t_converged = converged_.settled() ? converged_.since : -1;
   r_.fixed_point = state;
   for (RunObserver* o : observers_) o->section(rec);
-  log_sample(true);
+  log_sample(sim_.time() == x.t);  // a step split at the crossing: its state is sampled
   return stop_at(rec);
 }
 

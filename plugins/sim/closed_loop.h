@@ -4,8 +4,11 @@
 //   (model, section, start, settings, law) => steps, crossings, samples => RunResult
 //
 // Each step is the model's timestep, shortened to end exactly where a pulse ends or the run
-// ends, or at a located section crossing. A section law is asked at every crossing; a step law
-// is sampled at the start of every step. Observers (RunObserver) see every trajectory sample,
+// ends. A crossing of the section is located within its step and recorded; the step still ends
+// where MuJoCo's would (the motion is a plain mj_step loop's, whatever the section and the
+// integrator), unless a section law's pulse starts there: only that step is split at the
+// crossing (RunResult::split_steps). A section law is asked at every crossing; a step law is
+// sampled at the start of every step. Observers (RunObserver) see every trajectory sample,
 // step, law output and crossing: the run files, the pictures and the laws' own reports are all
 // observers, so one loop serves every tool.
 #pragma once
@@ -39,11 +42,12 @@ struct SectionRecord {
 struct MotionStep {
   double t0 = 0, t1 = 0;                    // start and end of the step [s]
   Eigen::VectorXd qpos0, qvel0;             // state at t0 (section joint as simulated)
-  Eigen::VectorXd qpos1, qvel1;             // state at t1 (after a crossing: reduced to the level)
+  Eigen::VectorXd qpos1, qvel1;             // state at t1 (after a crossing: reduced by its turn)
   Eigen::VectorXd u;                        // joint torques applied over the step [N m]
   long revolutions0 = 0, revolutions1 = 0;  // net section crossings before and after
   long sections = 0;                        // crossings located up to t1
-  bool crossed = false;                     // the step ends on a section crossing
+  bool crossed = false;                     // the step crossed the section
+  double t_cross = 0;          // where (the step ends there only if a pulse starts there) [s]
   bool active = false;         // the law acted at the last crossing (or acts on this step)
   Eigen::VectorXd last_pulse;  // the last non-zero input held from a crossing (empty: none) [N m]
   double last_pulse_t = 0;     // its start [s]
@@ -66,6 +70,7 @@ struct RunResult {
   double max_abs_u_commanded = 0;  // largest torque the law commanded [N m]
   long steps = 0;                  // steps taken
   long saturated_steps = 0;        // steps on which an actuator limit bound (applied != commanded)
+  long split_steps = 0;            // steps ended at a crossing, where a law's pulse started
   std::vector<std::string> notes;  // what the user should know about the model (contacts, ...)
   nlohmann::json constraints;  // what the model's limits and contacts did (sim/constraint_ledger.h)
                                // for a model that has them; empty otherwise

@@ -48,7 +48,9 @@ class SectionLaw {
   // the names of the extra sections.csv columns that Pulse::log fills
   virtual std::vector<std::string> log_names() const { return {}; }
   // crossing k (1 for the first) at the located state x: the law's discrete update. A pulse
-  // of duration 0 holds nothing: from the crossing on the law between crossings acts (or zero).
+  // of duration 0, or of zero input, holds nothing: from the step's end on the law between
+  // crossings acts (or zero). A pulse that acts starts at the crossing, so the loop ends that
+  // step there.
   virtual Pulse at_section(long k, const Crossing& x) = 0;
   // the law sampled at every step while no pulse is held, until the next crossing (nullptr:
   // zero input there); asked before the first step and after every crossing

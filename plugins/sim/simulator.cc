@@ -50,10 +50,11 @@ void Section::validate(int n) const {
   if (direction != 1 && direction != -1) throw FieldError("direction", "must be +1 or -1");
 }
 
-Simulator::Simulator(const mjModel* model, const Section& section)
+Simulator::Simulator(const mjModel* model, const Section& section, Crossings crossings)
     : m_(copy_model(model)),
       d_(make_data(m_.get())),
       section_(section),
+      crossings_(crossings),
       dt_(model->opt.timestep),
       actuation_(model),
       ctrl_hold_(Eigen::VectorXd::Zero(model->nu)),
@@ -89,6 +90,7 @@ void Simulator::set_state(double t, const Eigen::VectorXd& qpos, const Eigen::Ve
   Eigen::Map<Eigen::VectorXd>(d_->qpos, m_->nq) = qpos;
   Eigen::Map<Eigen::VectorXd>(d_->qvel, m_->nv) = qvel;
   revolutions_ = 0;
+  shift_ = 0;
   divergence_.clear();
 }
 
@@ -106,8 +108,10 @@ void Simulator::set_torque(const Eigen::VectorXd& tau) {
 
 void Simulator::save(Saved& s) const {
   s.t = d_->time;
-  s.qpos = qpos();
+  s.qpos = Eigen::Map<const Eigen::VectorXd>(d_->qpos, m_->nq);
   s.qvel = qvel();
+  s.warmstart = Eigen::Map<const Eigen::VectorXd>(d_->qacc_warmstart, m_->nv);
+  s.shift = shift_;
 }
 
 void Simulator::restore(const Saved& s) {
@@ -115,6 +119,26 @@ void Simulator::restore(const Saved& s) {
   d_->time = s.t;
   Eigen::Map<Eigen::VectorXd>(d_->qpos, m_->nq) = s.qpos;
   Eigen::Map<Eigen::VectorXd>(d_->qvel, m_->nv) = s.qvel;
+  Eigen::Map<Eigen::VectorXd>(d_->qacc_warmstart, m_->nv) = s.warmstart;
+  shift_ = s.shift;
+  refresh_view();
+}
+
+// the section joint as the simulator shows it: MuJoCo's, less the 2 pi turns not yet taken out
+void Simulator::refresh_view() {
+  if (shift_ == 0) return;
+  view_ = Eigen::Map<const Eigen::VectorXd>(d_->qpos, m_->nq);
+  view_[section_.joint] -= kTwoPi * static_cast<double>(shift_);
+}
+
+Eigen::Map<const Eigen::VectorXd> Simulator::qpos() const {
+  return {shift_ == 0 ? d_->qpos : view_.data(), m_->nq};
+}
+
+Simulator::StepRecord Simulator::last_step() const {
+  StepRecord r{pre_.t, last_h_, pre_.qpos, pre_.qvel};
+  r.qpos0[section_.joint] -= kTwoPi * static_cast<double>(pre_.shift);
+  return r;
 }
 
 const mjData* Simulator::begin_step() {
@@ -156,10 +180,23 @@ bool Simulator::advance(double h) {
   const int warnings = begun_ ? begun_warnings_ : warning_count(d_.get());
   begun_ = false;
   m_->opt.timestep = h;
-  if (begun) {
-    finish_step();
-  } else {
-    mj_step(m_.get(), d_.get());
+  try {
+    if (begun) {
+      finish_step();
+    } else {
+      mj_step(m_.get(), d_.get());
+    }
+  } catch (const MujocoError& e) {
+    // MuJoCo stopped inside the step (its error handler throws): the step's scratch stack is
+    // given back, and the trajectory ends here as diverged
+    m_->opt.timestep = dt_;
+    d_->pstack = 0;
+    divergence_ = "MuJoCo could not take the step at t = " + std::to_string(t0) + " (" + e.what() +
+                  (m_->opt.integrator == mjINT_IMPLICIT
+                       ? "; the implicit integrator's matrix M - h df/dqvel is singular at this "
+                         "state: shorten the timestep or use RK4)"
+                       : ")");
+    return false;
   }
   m_->opt.timestep = dt_;
   // MuJoCo resets the data (and warns) when the state or acceleration goes bad
@@ -168,10 +205,11 @@ bool Simulator::advance(double h) {
                   " (MuJoCo: " + last_mujoco_warning() + ")";
     return false;
   }
-  if (!qpos().allFinite() || !qvel().allFinite()) {
+  if (!Eigen::Map<const Eigen::VectorXd>(d_->qpos, m_->nq).allFinite() || !qvel().allFinite()) {
     divergence_ = "the state became non-finite at t = " + std::to_string(d_->time);
     return false;
   }
+  refresh_view();
   return true;
 }
 
@@ -197,19 +235,39 @@ StepStatus Simulator::step(double t_limit) {
   const long k_pre = section_index(pre_.qpos[j], section_.level, s);
   const long k = section_index(d_->qpos[j], section_.level, s);
   if (s * (k - k_pre) <= 0) return end_on_limit();
+  // the whole step, as MuJoCo took it; the crossing is located from its start
+  save(post_);
+  const double h_whole = h;
   locate(pre_, h, section_.level + kTwoPi * static_cast<double>(k));
   if (!divergence_.empty()) return StepStatus::diverged;
-
-  // reduce the section joint to the level: the crossing is the new origin
-  double& q = d_->qpos[j];
-  const double past = s * (q - (section_.level + kTwoPi * static_cast<double>(k)));
-  q = section_.level + s * past;
-  revolutions_ += k;
+  save(located_);
+  located_.h = last_h_;
+  const double past = s * (d_->qpos[j] - (section_.level + kTwoPi * static_cast<double>(k)));
   crossing_.t = d_->time;
-  crossing_.qpos = qpos();
+  crossing_.qpos = Eigen::Map<const Eigen::VectorXd>(d_->qpos, m_->nq);
+  crossing_.qpos[j] = section_.level + s * past;
   crossing_.qvel = qvel();
   crossing_.residual = past;
+  // the turns the view takes out: k of MuJoCo's coordinate, of which shift_ already were
+  revolutions_ += k - shift_;
+  if (crossings_ == Crossings::split) {
+    end_step_at_crossing();
+  } else {
+    restore(post_);
+    last_h_ = h_whole;
+    shift_ = k;
+    refresh_view();
+    end_on_limit();
+  }
   return StepStatus::crossed;
+}
+
+void Simulator::end_step_at_crossing() {
+  restore(located_);
+  last_h_ = located_.h;
+  // reduce the section joint to the level: the crossing is the new origin
+  d_->qpos[section_.joint] = crossing_.qpos[section_.joint];
+  shift_ = 0;
 }
 
 // Finds h* in (0, h] with q_j(pre + h*) on the section: regula falsi to start,

@@ -10,6 +10,15 @@
 // near `level` (a hinge is 2 pi-periodic; the net shift is counted in
 // revolutions()). Each Simulator owns a copy of the model, so it may change the
 // copy's timestep for fractional steps; one Simulator per thread.
+//
+// Where the step goes on from a crossing (Crossings):
+//   split    the step ends on the located crossing, which is the new origin of MuJoCo's
+//            coordinates (the Poincaré map and its Jacobians, which start and end there)
+//   observe  the crossing is located from the step's start and recorded, and the step goes on
+//            to its whole length as MuJoCo takes it: the motion is that of a plain mj_step loop
+//            whatever the section, for every integrator. The 2 pi shift is taken out of what
+//            qpos() shows, not out of MuJoCo's coordinate. end_step_at_crossing() splits the
+//            step after all, for a law whose pulse starts at the crossing.
 #pragma once
 
 #include <Eigen/Core>
@@ -43,9 +52,11 @@ struct Crossing {
 
 enum class StepStatus { ok, crossed, diverged };
 
+enum class Crossings { split, observe };
+
 class Simulator {
  public:
-  Simulator(const mjModel* model, const Section& section);
+  Simulator(const mjModel* model, const Section& section, Crossings crossings = Crossings::split);
   ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
@@ -72,7 +83,12 @@ class Simulator {
   // section within it, the step ends exactly on the crossing (StepStatus::crossed,
   // see last_crossing()). A non-finite state or a MuJoCo reset gives
   // StepStatus::diverged and a message; the state is then left as it was before.
+  // (Crossings::observe: the step goes on to its whole length, and last_crossing() is where
+  // it crossed.)
   StepStatus step(double t_limit = std::numeric_limits<double>::infinity());
+  // After a step that crossed (Crossings::observe): ends it on the crossing instead, as a split
+  // step would have (the state, the time and last_step() then are the crossing's).
+  void end_step_at_crossing();
 
   // MuJoCo's position and velocity stages at the current state (mj_step1): mass matrix, bias
   // forces, centres of mass, ... for a law sampled once per step to read instead of
@@ -94,11 +110,12 @@ class Simulator {
     double t0 = 0, h = 0;
     Eigen::VectorXd qpos0, qvel0;
   };
-  StepRecord last_step() const { return {pre_.t, last_h_, pre_.qpos, pre_.qvel}; }
+  StepRecord last_step() const;
   const std::string& divergence() const { return divergence_; }
 
   double time() const { return d_->time; }
-  Eigen::Map<const Eigen::VectorXd> qpos() const { return {d_->qpos, m_->nq}; }
+  // the section joint reduced as above (MuJoCo's own in data())
+  Eigen::Map<const Eigen::VectorXd> qpos() const;
   Eigen::Map<const Eigen::VectorXd> qvel() const { return {d_->qvel, m_->nv}; }
   Eigen::Map<const Eigen::VectorXd> ctrl() const { return {d_->ctrl, m_->nu}; }
   long revolutions() const { return revolutions_; }
@@ -113,11 +130,14 @@ class Simulator {
  private:
   struct Saved {
     double t = 0;
-    Eigen::VectorXd qpos, qvel;
+    Eigen::VectorXd qpos, qvel;  // MuJoCo's
+    Eigen::VectorXd warmstart;   // the constraint solver's starting guess, which mj_step reads
+    long shift = 0;
     double h = 0;  // length of the step that produced this state
   };
   void save(Saved& s) const;
   void restore(const Saved& s);
+  void refresh_view();
   bool advance(double h);  // one mj_step of length h; false on divergence
   void finish_step();      // the rest of mj_step after begin_step()
   void locate(const Saved& pre, double h, double target);
@@ -125,12 +145,16 @@ class Simulator {
   ModelPtr m_;
   DataPtr d_;
   Section section_;
+  Crossings crossings_;
   double dt_;
   Actuation actuation_;
   Eigen::VectorXd ctrl_hold_, applied_, saturated_;
   bool saturates_ = false;
   std::unique_ptr<ControlBinding> binding_;
   Saved pre_, trial_;
+  Saved post_, located_;  // the whole step's end and its located crossing (observe)
+  long shift_ = 0;        // 2 pi turns of the section joint in MuJoCo's coordinate, not in qpos()
+  Eigen::VectorXd view_;  // qpos() while shift_ != 0
   Crossing crossing_;
   std::string divergence_;
   long revolutions_ = 0;
