@@ -419,6 +419,70 @@ TEST_F(ModelVariants, AnImplicitStepMujocoCannotTakeEndsThatTrajectoryOnly) {
                         "the implicit integration changes the energy");
 }
 
+// the shipped model `file` with its first body turned by `degrees` about the hinge axis (0 -1 0)
+std::string turned_first_link(const std::string& file, double degrees) {
+  const double half = degrees * M_PI / 360;
+  return edit(slurp(model_path(file)), R"(<body name="link1")",
+              fmt::format(R"(<body name="link1" quat="{:.17g} 0 {:.17g} 0")", std::cos(half),
+                          -std::sin(half)));
+}
+
+// issue 25: a first link placed turned about its hinge axis moves q1's origin, nothing else.
+// The handstand comes from the geometry (the straight chain's centre of mass above the pivot):
+// for GRM-I turned by 30, 90 and -45 degrees it is q1 = -pi - turn, the default section lies
+// there, and `shoot` finds eq. (38)'s orbit from it as on the shipped model; DDFC (the fast
+// case I) and composite control (Fig. 7's start) do what they do on the shipped models, from
+// the same physical starts. The shipped models keep -pi and 0 exactly.
+TEST_F(ModelVariants, AFirstLinkTurnedAboutItsAxisMovesOnlyTheOriginOfQ1) {
+  EXPECT_EQ(load_robot(model_path("gymnast-grm1.xml")).chain.top_angle, -M_PI);
+  EXPECT_EQ(load_robot(model_path("gymnast-grm2.xml")).chain.top_angle, -M_PI);
+  EXPECT_EQ(load_robot(model_path("acrobot.xml")).chain.top_angle, 0.0);
+  EXPECT_EQ(load_robot(model_path("chain4.xml")).chain.top_angle, 0.0);
+  const Scenario shipped = load_robot(model_path("gymnast-grm1.xml"));
+  const PeriodicOrbit plain = find_symmetric_orbit(shipped.model.get(), shipped.chain, 7.483);
+  for (const double turn : {30.0, 90.0, -45.0}) {
+    const std::string path =
+        write("turned.xml", turned_first_link("gymnast-grm1.xml", turn)).string();
+    const Scenario sc = load_robot(path);
+    const double top = std::remainder(-M_PI - turn * M_PI / 180, 2 * M_PI);
+    EXPECT_NEAR(sc.chain.top_angle, top, 1e-12) << turn;
+    EXPECT_EQ(sc.chain.convention, Convention::gymnast) << turn;
+    EXPECT_NEAR(sc.section().level, top, 1e-12) << turn;
+    const PeriodicOrbit orbit = find_symmetric_orbit(sc.model.get(), sc.chain, 7.483);
+    EXPECT_NEAR(orbit.x0[0], top, 1e-12) << turn;
+    EXPECT_NEAR(orbit.period, plain.period, 1e-9) << turn;
+    EXPECT_LT((orbit.x0.tail(5) - plain.x0.tail(5)).norm(), 1e-9) << turn;
+  }
+  // DDFC from the fast case I's start, turned by 30 degrees
+  const std::string ddfc = slurp(model_path("scenarios/ddfc-grm1-case1-fast.xml"));
+  write("turned30.xml", turned_first_link("gymnast-grm1.xml", 30));
+  const std::string top30 = fmt::format("{:.17g}", -M_PI - M_PI / 6 + 2 * M_PI);
+  const RunResult paper =
+      run_scenario(load_scenario(model_path("scenarios/ddfc-grm1-case1-fast.xml")));
+  const RunResult turned = run_scenario(
+      load_scenario(write("ddfc-turned.xml", edit(edit(ddfc, "../gymnast-grm1.xml", "turned30.xml"),
+                                                  R"(qpos="-3.141592653589793 0.1 0.2")",
+                                                  "qpos=\"" + top30 + R"( 0.1 0.2")"))
+                        .string()));
+  ASSERT_TRUE(paper.converged && turned.converged);
+  std::printf("DDFC case I fast: converged at %.9f s, turned by 30 degrees %.9f s\n",
+              paper.t_converged, turned.t_converged);
+  EXPECT_NEAR(turned.t_converged, paper.t_converged, 1e-6);
+  // composite control of the Acrobot turned by -30 degrees, from Fig. 7's (0.4, 2.0)
+  write("acrobot-turned.xml", turned_first_link("acrobot.xml", -30));
+  const std::string composite = slurp(model_path("scenarios/composite-acrobot.xml"));
+  const RunResult upright =
+      run_scenario(load_scenario(model_path("scenarios/composite-acrobot.xml")));
+  const RunResult tilted = run_scenario(load_scenario(
+      write("composite-turned.xml",
+            edit(edit(composite, "../acrobot.xml", "acrobot-turned.xml"), R"(qpos="0.4 2.0")",
+                 fmt::format(R"(qpos="{:.17g} 2.0")", 0.4 + M_PI / 6)))
+          .string()));
+  ASSERT_TRUE(upright.converged && tilted.converged);
+  EXPECT_NEAR(tilted.t_converged, upright.t_converged, 1e-6);
+  EXPECT_NEAR(tilted.final_state[0], M_PI / 6, 1e-6);
+}
+
 // issue 25: another program's <custom> entries (Gymnasium's frame_skip) are ignored with a note;
 // a misspelt gymsim name is still refused
 TEST(UserModel, OtherProgramsCustomEntriesAreIgnoredAndMisspeltOnesRefused) {

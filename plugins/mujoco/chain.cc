@@ -1,5 +1,6 @@
 #include "plugins/mujoco/chain.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -47,6 +48,18 @@ std::string non_finite(const mjModel* m) {
     }
   }
   return "";
+}
+
+// The q1 that turns the straight chain's centre of mass, r from the pivot at q = 0, to straight
+// above the pivot: the rotation about the hinge axis from r to `up`, in (-pi, pi]. Within 1e-9
+// of 0 or pi it is 0 or -pi exactly (the shipped models, whose first link is not rotated: the
+// chain upright at q = 0, the gymnast hanging).
+double handstand_angle(const Eigen::Vector3d& r, const Eigen::Vector3d& axis,
+                       const Eigen::Vector3d& up) {
+  const double angle = std::atan2(axis.dot(r.cross(up)), r.dot(up));
+  if (std::abs(angle) < 1e-9) return 0.0;
+  if (std::abs(angle) > M_PI - 1e-9) return -M_PI;
+  return angle;
 }
 
 }  // namespace
@@ -111,8 +124,9 @@ ChainInfo inspect_chain(const mjModel* m) {
   const Eigen::Vector3d com(d->subtree_com[3], d->subtree_com[4], d->subtree_com[5]);
   const Eigen::Vector3d down =
       g.norm() > 0 ? Eigen::Vector3d(g.normalized()) : Eigen::Vector3d(0, 0, -1);
-  info.convention = (com - pivot).dot(down) > 0 ? Convention::gymnast : Convention::chain;
-  info.top_angle = info.convention == Convention::gymnast ? -M_PI : 0.0;
+  info.top_angle = handstand_angle(com - pivot, axis, -down);
+  info.convention =
+      std::abs(info.top_angle) > M_PI / 2 - 1e-9 ? Convention::gymnast : Convention::chain;
   // reach: pivot to the far end of the last link's geoms is not defined in general;
   // use the distance from the pivot to the last joint plus twice its centre of mass offset
   const Eigen::Vector3d last(d->xanchor[3 * (n - 1)], d->xanchor[3 * (n - 1) + 1],

@@ -20,11 +20,14 @@ struct ChainInfo {
   Eigen::Vector3d axis;              // the common hinge axis, world frame
   Eigen::VectorXd u_lower, u_upper;  // joint torque range of q2..qn [N m] (±inf: none)
   bool u_limited = false;            // some range is finite
-  Convention convention;             // from the centre of mass at q = 0 (below the pivot: gymnast)
-  double top_angle = 0;              // q1 of the straight handstand (-pi gymnast, 0 chain)
-  double gravity = 0;                // |g| [m/s^2]
-  double total_mass = 0;             // [kg]
-  double reach = 0;                  // sum of link lengths (pivot to tip, straight) [m]
+  Convention convention;  // gymnast: the straight chain at q = 0 nearer hanging than upright
+                          // (|top_angle| >= pi/2), else chain
+  double top_angle = 0;   // q1 of the straight handstand, from the geometry: the centre of mass
+                          // straight above the pivot (-pi for a gymnast that hangs at q = 0, 0
+                          // for an upright chain; other angles when the first link is rotated)
+  double gravity = 0;     // |g| [m/s^2]
+  double total_mass = 0;  // [kg]
+  double reach = 0;       // sum of link lengths (pivot to tip, straight) [m]
 };
 
 // Checks the model and describes it; throws std::invalid_argument saying which
