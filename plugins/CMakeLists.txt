@@ -41,6 +41,7 @@ gymsim_plugin(mujoco "gymsim_base;mujoco::mujoco"
   mujoco/mjcf_includes.cc
   mujoco/model_builder.cc
   mujoco/mujoco_handles.cc
+  mujoco/urdf.cc
 )
 # tinyxml2 (MuJoCo's own XML parser) expands includes before MuJoCo sees a model
 # (mujoco/mjcf_includes.h)

@@ -3,6 +3,7 @@
 add_library(gymsim_cli STATIC
   command_support.cc
   cmd_bench.cc
+  cmd_convert.cc
   cmd_genmodel.cc
   cmd_linearize.cc
   cmd_parameters.cc

@@ -27,6 +27,7 @@ struct Command {
 Command add_run(CLI::App& app);
 Command add_shoot(CLI::App& app);
 Command add_genmodel(CLI::App& app);
+Command add_convert(CLI::App& app);
 Command add_linearize(CLI::App& app);
 Command add_lyapunov(CLI::App& app);
 Command add_sweep(CLI::App& app);

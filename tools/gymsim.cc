@@ -57,8 +57,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "gymsim " GYMSIM_VERSION);
   std::map<CLI::App*, Command> commands;
   for (Command (*adder)(CLI::App&) :
-       {add_run, add_shoot, add_genmodel, add_linearize, add_lyapunov, add_sweep, add_bench,
-        add_render, add_stick, add_plot, add_parameters}) {
+       {add_run, add_shoot, add_genmodel, add_convert, add_linearize, add_lyapunov, add_sweep,
+        add_bench, add_render, add_stick, add_plot, add_parameters}) {
     const size_t before = app.get_subcommands({}).size();
     Command c = adder(app);
     commands[app.get_subcommands({}).at(before)] = std::move(c);

@@ -7,24 +7,15 @@
 #include <string>
 
 #include "plugins/mujoco/mjcf_includes.h"
+#include "plugins/mujoco/urdf.h"
 
 namespace gymsim {
 namespace {
 
-// MuJoCo's messages span lines ("Error: ...\nObject name = ..."); fold them.
-std::string one_line(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  for (char& c : s) {
-    if (c == '\n') c = ';';
-  }
-  if (s.rfind("Error: ", 0) == 0) s.erase(0, 7);
-  return s;
-}
-
 // MuJoCo's error handler must not return (its caller goes on with bad state): it throws, and
 // the exception unwinds through MuJoCo's C frames (built with unwind tables, as Debian builds
-// it; tests/bad_input_test.cc checks it). The mjData it was working on is left to its owner to
-// delete, never to be stepped again.
+// it; tests/bad_input_test.cc checks it). The mjData it was working on is left to its owner,
+// which deletes it or, between steps, gives back its scratch stack (sim/simulator.cc).
 void on_mujoco_error(const char* msg) { throw MujocoError("mujoco error: " + one_line(msg)); }
 
 thread_local std::string last_warning;
@@ -72,6 +63,15 @@ ModelPtr load_file(const std::string& path) {
 
 }  // namespace
 
+std::string one_line(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  for (char& c : s) {
+    if (c == '\n') c = ';';
+  }
+  if (s.rfind("Error: ", 0) == 0) s.erase(0, 7);
+  return s;
+}
+
 std::string last_mujoco_warning() { return last_warning; }
 
 void install_mujoco_handlers() {
@@ -85,6 +85,7 @@ void install_mujoco_handlers() {
 ModelPtr load_model(const std::string& path) {
   install_mujoco_handlers();
   const ExpandedMjcf e = expand_mjcf(path);
+  if (!e.mjcf && is_urdf(path)) return load_model_from_string(urdf_to_mjcf(path).xml, path);
   if (!e.mjcf) return load_file(path);
   std::string error;
   ModelPtr m = compile(e.xml, path, error);

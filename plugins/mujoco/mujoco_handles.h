@@ -24,7 +24,8 @@ using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 // Loads an MJCF file; throws std::runtime_error "cannot load PATH: reason" (malformed XML,
 // compiler error) on one line, FileError for a file that cannot be read. Its includes and asset
 // files are taken relative to the file that holds them (mujoco/mjcf_includes.h), and errors name
-// the included file and line they come from. Other roots (URDF) go to MuJoCo as they are.
+// the included file and line they come from. A URDF is loaded as MuJoCo translates it, with
+// motors where it has none (mujoco/urdf.h); other roots go to MuJoCo as they are.
 ModelPtr load_model(const std::string& path);
 
 // Loads MJCF from a string (tests, genmodel's self-check). `label` names it in errors.
@@ -45,6 +46,10 @@ class MujocoError : public std::runtime_error {
 // return, and a library must not exit); a warning is kept, per thread, for
 // last_mujoco_warning(). Idempotent and thread-safe.
 void install_mujoco_handlers();
+
+// MuJoCo's message on one line: its lines ("Error: ...\nObject name = ...") joined by ';',
+// without the "Error: " in front.
+std::string one_line(std::string message);
 
 // The last MuJoCo warning raised on this thread ("" if none).
 std::string last_mujoco_warning();

@@ -139,15 +139,17 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, const ChainInfo& chai
   }
 
   // looking along the hinge axis at the pivot: joint 1's anchor at the reference pose
-  const mjtNum* g = m_->opt.gravity;
-  view_ = view_frame(chain.axis, Eigen::Vector3d(g[0], g[1], g[2]));
+  const mjtNum* gravity = m_->opt.gravity;
+  view_ = view_frame(chain.axis, Eigen::Vector3d(gravity[0], gravity[1], gravity[2]));
   mj_kinematics(m_.get(), d_.get());
   const Eigen::Vector3d pivot(d_->xanchor[0], d_->xanchor[1], d_->xanchor[2]);
   // what the picture frames: the chain's geoms, each to its bounding sphere, at the reference
   // pose (straight for the shipped chains), not only the reach to the last centre of mass's
   // mirror (a gymnast's feet are beyond it)
+  stand_in_ = true;  // no geom on the chain: links drawn in its place
   for (int g = 0; g < m_->ngeom; ++g) {
     if (m_->geom_bodyid[g] == 0) continue;  // the bar, the floor: not the chain
+    stand_in_ = false;
     const Eigen::Vector3d at(d_->geom_xpos[3 * g], d_->geom_xpos[3 * g + 1],
                              d_->geom_xpos[3 * g + 2]);
     reach_ = std::max(reach_, (at - pivot).norm() + m_->geom_rbound[g]);
@@ -226,6 +228,7 @@ void OffscreenRenderer::pose(const Eigen::VectorXd& qpos) {
 void OffscreenRenderer::add_decor(const Trail* trail) {
   mjvScene* scn = scn_.get();
   add_scene_decor(scn, settings_.scene, frame_);
+  if (stand_in_) add_stand_in_links(scn, m_.get(), d_.get(), toes_now(), 0.02 * frame_.reach);
   if (trail) {
     const float red[4] = {0.86f, 0.13f, 0.33f, 0.95f};
     add_trail(scn, *trail, red, std::max(2.0, height() / 240.0));
@@ -268,6 +271,10 @@ void OffscreenRenderer::draw(const Eigen::VectorXd& qpos, const Overlay& overlay
 
 Eigen::Vector3d OffscreenRenderer::toes(const Eigen::VectorXd& qpos) {
   pose(qpos);
+  return toes_now();
+}
+
+Eigen::Vector3d OffscreenRenderer::toes_now() const {
   return toes_position(m_.get(), d_.get(), toes_in_body_);
 }
 
@@ -288,6 +295,7 @@ void OffscreenRenderer::draw_poses(const std::vector<Eigen::VectorXd>& poses, do
     } else {
       mjv_addGeoms(m_.get(), d_.get(), &opt_, nullptr, mjCAT_DYNAMIC, scn);
     }
+    if (stand_in_) add_stand_in_links(scn, m_.get(), d_.get(), toes_now(), 0.01 * frame_.reach);
     // thin links and joints; the earliest poses fade towards the background
     const float fade =
         0.55f * static_cast<float>(n - 1 - i) / static_cast<float>(std::max(1, n - 1));

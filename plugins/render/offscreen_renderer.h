@@ -121,6 +121,7 @@ class OffscreenRenderer {
   void draw(const Eigen::VectorXd& qpos, const Overlay& overlay = {}, const Trail* trail = nullptr);
   // where the toes (toes_in_last_body) are at qpos, world frame
   Eigen::Vector3d toes(const Eigen::VectorXd& qpos);
+  Eigen::Vector3d toes_now() const;  // the toes at the current pose (pose())
   // Draws several poses into one picture (a multi-exposure stick diagram):
   // links thinned by `thin`, poses listed first drawn lightest.
   void draw_poses(const std::vector<Eigen::VectorXd>& poses, double thin = 0.5);
@@ -153,6 +154,7 @@ class OffscreenRenderer {
   double reach_;  // the chain's extent from the pivot: its reach, or its geoms' where further [m]
   SceneFrame frame_;              // where the decor goes
   Eigen::Vector3d toes_in_body_;  // toes_in_last_body
+  bool stand_in_ = false;         // the chain has no geoms: add_stand_in_links draws it
 };
 
 }  // namespace gymsim

@@ -96,6 +96,19 @@ void Trail::add(double t, const Eigen::Vector3d& toes) {
   while (!points_.empty() && points_.front().t < t - seconds_) points_.pop_front();
 }
 
+void add_stand_in_links(mjvScene* scn, const mjModel* m, const mjData* d,
+                        const Eigen::Vector3d& toes, double radius) {
+  const float grey[4] = {0.45f, 0.47f, 0.5f, 1};
+  for (int j = 0; j < m->njnt; ++j) {
+    const Eigen::Vector3d a(d->xanchor[3 * j], d->xanchor[3 * j + 1], d->xanchor[3 * j + 2]);
+    const Eigen::Vector3d b =
+        j + 1 < m->njnt
+            ? Eigen::Vector3d(d->xanchor[3 * j + 3], d->xanchor[3 * j + 4], d->xanchor[3 * j + 5])
+            : toes;
+    add_segment(scn, a, b, radius, grey, 0.1f);
+  }
+}
+
 void add_trail(mjvScene* scn, const Trail& trail, const float rgba[4], double width) {
   const auto& p = trail.points();
   const size_t n = p.size();

@@ -38,6 +38,12 @@ inline constexpr double kFloorDepth = 1.1;
 // Adds the style's geoms to the scene (as many as it has room for).
 void add_scene_decor(mjvScene* scn, SceneStyle style, const SceneFrame& frame);
 
+// Links drawn for a model whose chain has no geoms of its own (a URDF without collision
+// geometry): a capsule from each joint to the next, the last to the toes (`toes`, world), at
+// the kinematics in d.
+void add_stand_in_links(mjvScene* scn, const mjModel* m, const mjData* d,
+                        const Eigen::Vector3d& toes, double radius);
+
 // The toes' path over the last `seconds` of frames: points at the frame times they were
 // drawn, the oldest first.
 class Trail {

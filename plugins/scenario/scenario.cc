@@ -8,6 +8,8 @@
 
 #include "plugins/base/field_error.h"
 #include "plugins/control/registry.h"
+#include "plugins/mujoco/mujoco_handles.h"
+#include "plugins/mujoco/urdf.h"
 #include "plugins/scenario/model_parameters.h"
 
 namespace gymsim {
@@ -120,7 +122,25 @@ Scenario load_robot(const std::string& path) {
   Scenario s;
   s.path = path;
   s.name = std::filesystem::path(path).stem().string();
-  s.model = load_model(path);
+  if (is_urdf(path)) {
+    const UrdfMjcf urdf = urdf_to_mjcf(path);
+    s.model = load_model_from_string(urdf.xml, path);
+    const mjOption& o = s.model->opt;
+    s.notes.push_back(fmt::format(
+        "a URDF: {}MuJoCo's default options (timestep {:g} s, {}); `gymsim convert {} -o "
+        "FILE.xml` writes the MJCF that runs, to edit",
+        urdf.motors_added.empty()
+            ? ""
+            : fmt::format("a motor of gear 1 on {} (a URDF has no actuators), ",
+                          fmt::join(urdf.motors_added, ", ")),
+        o.timestep,
+        o.integrator == mjINT_RK4     ? "RK4"
+        : o.integrator == mjINT_EULER ? "Euler"
+                                      : "implicit",
+        path));
+  } else {
+    s.model = load_model(path);
+  }
   s.chain = chain_of(s.model.get(), path);
   s.loaded = std::shared_ptr<const mjModel>(copy_model(s.model.get()).release(), ModelDeleter{});
   register_model_parameters(s.model.get(), s.params);
