@@ -2,7 +2,9 @@
 // and a render's end state, against the values `gymsim` printed before plugins/ was split by
 // concern (commit 65d1259; the commands are in each test's comment). The DDFC runs' values were
 // taken again when a crossing stopped splitting its step unless a pulse starts there (issue 25:
-// the free motion before the law acts is now a plain mj_step loop's): they moved by 5e-8.
+// the free motion before the law acts is now a plain mj_step loop's, and each crossing is
+// located in reduced turns): they moved by 3e-6, the DDFC scenarios' convergence times by
+// < 2e-6 s.
 //
 // Tolerance: on the machine the values were recorded on, the runs agree to the bit (each test
 // prints the largest difference). Elsewhere glibc may choose other code paths for sin, cos and
@@ -40,18 +42,18 @@ TEST(Regression, DdfcRunEndsWhereItDidBefore) {
   const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=30"});
   const RunResult r = run_scenario(sc);
   const Eigen::VectorXd final_state =
-      vec({0.5083635187293076, -0.27156021863103397, 0.5172092007446101, 9.092758248574539,
-           1.546721991800232, 0.44632879147659155});
+      vec({0.5083635149629337, -0.27156021791989504, 0.5172091819215638, 9.092757417622021,
+           1.5467244989134474, 0.44632618705900745});
   const Eigen::VectorXd fixed_point =
-      vec({-3.141592653589793, 0.2731720842553727, -0.22288385365768157, 5.417850107128222,
-           7.147967683846969, -6.077773068784834});
+      vec({-3.141592653589793, 0.273172203621028, -0.2228839935615291, 5.417851069994531,
+           7.14796505712821, -6.077770235572041});
   const double d = std::max(largest_difference(r.final_state, final_state),
                             largest_difference(r.fixed_point, fixed_point));
   std::printf("DDFC, GRM-II, 30 s: largest difference %.3g\n", d);
   EXPECT_LT(d, kTol);
   EXPECT_EQ(r.sections, 42);
-  EXPECT_NEAR(r.step_norm, 3.7180484910617113, kTol);
-  EXPECT_NEAR(r.max_abs_u, 445.4859434532468, kTol * 445);
+  EXPECT_NEAR(r.step_norm, 3.7180484078957914, kTol);
+  EXPECT_NEAR(r.max_abs_u, 445.4858947735478, kTol * 445);
   EXPECT_EQ(r.split_steps, 25);  // one per pulse: the crossings where the law acted
   EXPECT_EQ(r.controller["active_sections"], 25);
   EXPECT_NEAR(r.controller["first_active_time"].get<double>(), 2.802098209802946, kTol);
@@ -87,8 +89,8 @@ TEST(Regression, RenderEndsWhereItDidBefore) {
   Controller controller = make_controller(sc);
   const RecordResult r = record(sc, controller, s);
   const Eigen::VectorXd final_state =
-      vec({-2.936657353920436, -0.20919563264047392, 0.36901480999483455, 6.062705762075603,
-           5.322966563055573, -4.111870455452554});
+      vec({-2.93665737163139, -0.2091956280460745, 0.36901480469168674, 6.062705581011961,
+           5.322967040159242, -4.111870851237176});
   const double d = largest_difference(r.final_state, final_state);
   std::printf("render, GRM-II, 12 s: largest difference %.3g, %ld frames\n", d, r.frames);
   EXPECT_LT(d, kTol);

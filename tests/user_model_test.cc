@@ -347,10 +347,11 @@ struct SectionStates final : RunObserver {
   void section(const SectionRecord& r) override { q1.push_back(r.qpos[0]); }
 };
 
-// issue 25: the section observes, it does not change the motion. A free run of GRM-I at 5 ms
+// issue 25: the section observes, it does not change the motion. A 60 s free run of GRM-I at 5 ms
 // under each integrator, its section at the handstand crossed on every revolution, ends where a
 // plain mj_step loop does, bit for bit; the crossings are still located (sections.csv's states
-// lie on the section to the root finder's tolerance, 1e-14 rad past it).
+// lie on the section to the root finder's tolerance, 1e-14 rad past it, though MuJoCo's q1 has
+// grown to 400-700 rad, whose last bit is 1e-13: the crossing is located in reduced turns).
 TEST(UserModel, TheSectionDoesNotChangeTheMotionUnderAnyIntegrator) {
   const std::string grm1 = slurp(model_path("gymnast-grm1.xml"));
   for (const std::string integrator : {"Euler", "implicit", "RK4"}) {
@@ -360,13 +361,18 @@ TEST(UserModel, TheSectionDoesNotChangeTheMotionUnderAnyIntegrator) {
                                integrator);
     const Section handstand{0, -M_PI, +1};
     RunSpec spec{m.get(), handstand, vec({-M_PI, 0, 0}), vec({7.483, -0.278, 4.383}), {}, {}};
-    spec.settings.duration = 20;
+    spec.settings.duration = 60;  // 65-109 revolutions: MuJoCo's q1 grows to 400-700 rad
     SectionStates located;
     const RunResult r = run_closed_loop(spec, std::monostate{}, {&located});
     ASSERT_EQ(r.status, RunStatus::ok) << integrator << ": " << r.message;
     EXPECT_GT(r.sections, 5) << integrator;
     ASSERT_EQ(located.q1.size(), static_cast<size_t>(r.sections));
     for (const double q1 : located.q1) EXPECT_NEAR(q1, -M_PI, 1e-14) << integrator;
+    std::printf(
+        "%s: largest |q1 + pi| at a crossing %.2g\n", integrator.c_str(),
+        std::abs(*std::max_element(located.q1.begin(), located.q1.end(), [](double a, double b) {
+          return std::abs(a + M_PI) < std::abs(b + M_PI);
+        }) + M_PI));
     EXPECT_EQ(r.split_steps, 0);
     const DataPtr data = make_data(m.get());
     mjData* d = data.get();

@@ -235,14 +235,20 @@ StepStatus Simulator::step(double t_limit) {
   const long k_pre = section_index(pre_.qpos[j], section_.level, s);
   const long k = section_index(d_->qpos[j], section_.level, s);
   if (s * (k - k_pre) <= 0) return end_on_limit();
-  // the whole step, as MuJoCo took it; the crossing is located from its start
+  // the whole step, as MuJoCo took it; the crossing is located from its start, the section
+  // joint's turns taken out first (in MuJoCo's coordinate a long run's angle has grown, and
+  // its last bit with it: ulp(200 rad) = 3e-14)
   save(post_);
   const double h_whole = h;
-  locate(pre_, h, section_.level + kTwoPi * static_cast<double>(k));
+  Saved from = pre_;
+  from.qpos[j] -= kTwoPi * static_cast<double>(k_pre);
+  d_->qpos[j] -= kTwoPi * static_cast<double>(k_pre);  // the step's end, the bracket's far side
+  const double target = section_.level + kTwoPi * static_cast<double>(k - k_pre);
+  locate(from, h, target);
   if (!divergence_.empty()) return StepStatus::diverged;
   save(located_);
   located_.h = last_h_;
-  const double past = s * (d_->qpos[j] - (section_.level + kTwoPi * static_cast<double>(k)));
+  const double past = s * (d_->qpos[j] - target);
   crossing_.t = d_->time;
   crossing_.qpos = Eigen::Map<const Eigen::VectorXd>(d_->qpos, m_->nq);
   crossing_.qpos[j] = section_.level + s * past;
