@@ -8,6 +8,7 @@ import math
 import os
 import re
 import signal
+import statistics
 import subprocess
 import threading
 import time
@@ -389,11 +390,13 @@ def test_no_leak_over_a_thousand_short_runs():
     for _ in range(1200):
         gymsim.run(FREE, duration=0.02, controller=law)
         rss.append(rss_kib())
-    # the resident set swings by ~16 MiB as the allocator takes and returns mjData's blocks;
-    # its peaks do not grow: a leak of one model (~50 KiB) or one run's arrays a run would
-    # raise the peak of the last 200 runs over that of runs 200-400 by 30 MB or more
-    grown = max(rss[1000:]) - max(rss[200:400])
-    assert grown < 4 * 1024, f"the peak RSS grew by {grown} KiB over 800 runs"
+    # the resident set swings by up to ~16 MiB as the allocator takes and returns mjData's
+    # blocks, so its peaks may rise by a few MiB with no leak (a CI run once: 6 MiB, where 2400
+    # runs on their own grow it by 44 KiB); its median does not: a leak of one model (~50 KiB)
+    # or one run's arrays a run would raise the median of the last 200 runs over that of runs
+    # 200-400 by 30 MB or more
+    grown = statistics.median(rss[1000:]) - statistics.median(rss[200:400])
+    assert grown < 4 * 1024, f"the median RSS grew by {grown} KiB over 800 runs"
 
 
 # --- help ------------------------------------------------------------------------------------
