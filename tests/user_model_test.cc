@@ -44,6 +44,25 @@ std::string edit(std::string text, const std::string& from, const std::string& t
   return text;
 }
 
+// (q, qd) where a plain mj_step loop from spec's start ends after `steps` steps, the last one
+// ending on spec's duration exactly, as the closed loop's does (t accumulated over 20000 steps
+// of 1 ms falls 1.5e-12 s short of 20 s)
+Eigen::VectorXd plain_mj_step_end(mjModel* m, const RunSpec& spec, long steps) {
+  const DataPtr data = make_data(m);
+  mjData* d = data.get();
+  Eigen::Map<Eigen::VectorXd>(d->qpos, m->nq) = spec.qpos0;
+  Eigen::Map<Eigen::VectorXd>(d->qvel, m->nv) = spec.qvel0;
+  for (long i = 0; i + 1 < steps; ++i) mj_step(m, d);
+  const double timestep = m->opt.timestep;
+  m->opt.timestep = spec.settings.duration - d->time;
+  mj_step(m, d);
+  m->opt.timestep = timestep;
+  Eigen::VectorXd x(m->nq + m->nv);
+  x << Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq),
+      Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
+  return x;
+}
+
 // The slope of log max_i |q_i - q_i*| (q* = 0, every joint modulo 2 pi) over [t0, t1]: the
 // measured slow decay [1/s].
 class DecayMeter final : public RunObserver {
@@ -325,19 +344,7 @@ TEST(UserModel, AJointLimitThatActsIsCountedWithItsWork) {
       EXPECT_EQ(work, 0.0);
       EXPECT_FALSE(noted);
     }
-    const DataPtr data = make_data(m.get());
-    mjData* d = data.get();
-    d->qpos[0] = -M_PI;
-    const double qvel0[] = {7.483, -0.278, 4.383};
-    for (int i = 0; i < 3; ++i) d->qvel[i] = qvel0[i];
-    // the loop's last step ends on the duration exactly: 20 - t, 1.5e-12 s short of a step
-    for (long i = 0; i + 1 < r.steps; ++i) mj_step(m.get(), d);
-    m->opt.timestep = spec.settings.duration - d->time;
-    mj_step(m.get(), d);
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_EQ(r.final_state[i], d->qpos[i]);
-      EXPECT_EQ(r.final_state[3 + i], d->qvel[i]);
-    }
+    EXPECT_EQ(r.final_state, plain_mj_step_end(m.get(), spec, r.steps));
   }
 }
 
@@ -374,21 +381,12 @@ TEST(UserModel, TheSectionDoesNotChangeTheMotionUnderAnyIntegrator) {
           return std::abs(a + M_PI) < std::abs(b + M_PI);
         }) + M_PI));
     EXPECT_EQ(r.split_steps, 0);
-    const DataPtr data = make_data(m.get());
-    mjData* d = data.get();
-    d->qpos[0] = -M_PI;
-    const double qvel0[] = {7.483, -0.278, 4.383};
-    for (int i = 0; i < 3; ++i) d->qvel[i] = qvel0[i];
-    // the loop's last step ends on the duration exactly
-    for (long i = 0; i + 1 < r.steps; ++i) mj_step(m.get(), d);
-    m->opt.timestep = spec.settings.duration - d->time;
-    mj_step(m.get(), d);
+    const Eigen::VectorXd plain = plain_mj_step_end(m.get(), spec, r.steps);
+    Eigen::VectorXd unwrapped = r.final_state;  // the section joint's turns put back
+    unwrapped[0] += 2 * M_PI * static_cast<double>(r.revolutions);
     std::printf("%s: %ld sections, q1 %.6f (mj_step %.6f)\n", integrator.c_str(), r.sections,
-                r.final_state[0] + 2 * M_PI * static_cast<double>(r.revolutions), d->qpos[0]);
-    EXPECT_EQ(r.final_state[0] + 2 * M_PI * static_cast<double>(r.revolutions), d->qpos[0])
-        << integrator;
-    for (int i = 1; i < 3; ++i) EXPECT_EQ(r.final_state[i], d->qpos[i]) << integrator;
-    for (int i = 0; i < 3; ++i) EXPECT_EQ(r.final_state[3 + i], d->qvel[i]) << integrator;
+                unwrapped[0], plain[0]);
+    EXPECT_EQ(unwrapped, plain) << integrator;
   }
 }
 

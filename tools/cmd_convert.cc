@@ -23,8 +23,9 @@ Command add_convert(CLI::App& app) {
   c->add_option("model", args->in, "the URDF or MJCF file")->required();
   c->add_option("-o,--output", args->out, "the MJCF file to write")->required();
   auto run = [args] {
-    const UrdfMjcf urdf = is_urdf(args->in) ? urdf_to_mjcf(args->in) : UrdfMjcf{};
-    const std::string xml = is_urdf(args->in) ? urdf.xml : expand_mjcf(args->in).xml;
+    const bool from_urdf = is_urdf(args->in);
+    const UrdfMjcf urdf = from_urdf ? urdf_to_mjcf(args->in) : UrdfMjcf{};
+    const std::string xml = from_urdf ? urdf.xml : expand_mjcf(args->in).xml;
     load_model_from_string(xml, args->in);  // what is written loads
     AtomicFile f(args->out);
     f.write(xml);

@@ -23,8 +23,8 @@ using tinyxml2::XMLDocument;
 using tinyxml2::XMLElement;
 
 // MuJoCo's translation: mj_saveLastXML writes the last model mj_loadXML read, a process-wide
-// state, so the two calls hold one lock (MuJoCo's XML loader is used from one thread here at a
-// time anyway)
+// state, so the two calls hold one lock against another URDF's (an MJCF loaded on another
+// thread in between, mujoco_handles.cc's compile, does not take it)
 std::string mujoco_translation(const std::string& path) {
   static std::mutex loader;
   static std::atomic<int> counter{0};
