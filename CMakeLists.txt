@@ -30,6 +30,13 @@ find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+# libyuv (Chromium's colour conversion; Debian ships no pkg-config file for it): the video
+# frames' RGB => yuv420p, ten times libswscale's speed for RGB24 at 1280x720
+find_path(LIBYUV_INCLUDE_DIR libyuv.h REQUIRED)
+find_library(LIBYUV_LIBRARY yuv REQUIRED)
+add_library(gymsim_libyuv INTERFACE)
+target_include_directories(gymsim_libyuv SYSTEM INTERFACE ${LIBYUV_INCLUDE_DIR})
+target_link_libraries(gymsim_libyuv INTERFACE ${LIBYUV_LIBRARY})
 if(GYMSIM_MPI)
   find_package(MPI COMPONENTS C)
 endif()

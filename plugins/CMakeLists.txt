@@ -99,7 +99,7 @@ gymsim_plugin(render gymsim_batch
   render/stick_figure.cc
   render/video_encoder.cc
 )
-target_link_libraries(gymsim_render PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG)
+target_link_libraries(gymsim_render PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG gymsim_libyuv PNG::PNG)
 
 # the whole library, for the command line and the tests
 add_library(gymsim_plugins INTERFACE)

@@ -5,7 +5,7 @@ cd "$(dirname "$0")/.."
 packages=(
   cmake g++ pkg-config
   libmujoco-dev libqhull-dev libeigen3-dev
-  libosmesa6-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
+  libosmesa6-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libyuv-dev
   libpng-dev libtinyxml2-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libslicot-dev
   libopenmpi-dev openmpi-bin

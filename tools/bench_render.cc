@@ -3,12 +3,12 @@
 //
 // Renders the same motion (default: 10 s of models/scenarios/free-grm1-case1.xml
 // at 1280x720, 60 fps) twice in one process and prints the wall times as JSON:
-//   naive    one thread: update scene, render, read pixels, encode, in turn, with
-//            MuJoCo's default picture (4x multisampling, 28 facets) and libx264's
-//            default preset (medium)
+//   naive    one thread: update scene, render, read pixels (RGB), convert them with
+//            libswscale and encode, in turn, with MuJoCo's default picture (4x
+//            multisampling, 28 facets) and libx264's default preset (medium)
 //   shipped  gymsim's recorder (plugins/render/recorder.h): encoding on its own thread
-//            behind a queue of frames, no multisampling, 16 facets, libx264
-//            veryfast/animation
+//            behind a queue of frames, no multisampling, 16 facets, pixels read as the
+//            buffer holds them (RGBA) and converted by libyuv, libx264 veryfast/animation
 //   stick    the shipped recorder in the stick style (--style stick: a 2-D stick figure drawn
 //            on the CPU, 8 earlier instants), with its ratio to the 3-D video per frame, and
 //            the stick figure's drawing alone (draw and read a frame, no encoding)
@@ -60,7 +60,8 @@ nlohmann::json naive(const Scenario& scenario, double duration, int fps, int wid
   RenderSettings rs;  // MuJoCo's defaults
   rs.width = width;
   rs.height = height;
-  EncoderSettings es;  // libx264's defaults
+  EncoderSettings es;  // libx264's defaults, FFmpeg's own converter
+  es.converter = "swscale";
   es.width = width;
   es.height = height;
   es.fps = fps;
@@ -146,7 +147,7 @@ void add_options(CLI::App& app, Options& o, std::string& size) {
   app.add_option("--slices", o.slices, "its facets around capsules (-1: its own)");
   app.add_option("--preset", o.preset, "its libx264 preset (empty: its own)");
   app.add_option("--tune", o.tune, "its libx264 tuning (-: its own)");
-  app.add_option("--x264-threads", o.x264_threads, "its encoder threads (-1: its own)");
+  app.add_option("--x264-threads", o.x264_threads, "its encoder threads (-1 or 0: its own)");
   app.add_option("--queue", o.queue, "its frames between drawing and encoding (-1: its own)");
   app.add_option("--plots", o.plots, "its insets (empty: the controller's)");
   app.add_flag("!--no-naive", o.naive, "leave the naive loop out");
@@ -216,7 +217,7 @@ int main(int argc, char** argv) {
                              {"slices", s.render.slices},
                              {"preset", s.encoder.preset},
                              {"tune", s.encoder.tune},
-                             {"x264_threads", s.encoder.threads},
+                             {"x264_threads", s.video_encoder().threads},
                              {"queue", s.queue},
                              {"plots", s.plots}};
     if (o.naive) {

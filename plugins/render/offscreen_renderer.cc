@@ -311,9 +311,22 @@ void OffscreenRenderer::draw_poses(const std::vector<Eigen::VectorXd>& poses, do
   render_scene(nullptr);
 }
 
-void OffscreenRenderer::read(unsigned char* rgb) {
+void OffscreenRenderer::read(unsigned char* out, FramePixels pixels) {
   gl_.make_current();
-  mjr_readPixels(rgb, nullptr, viewport_, con_.get());
+  if (pixels == FramePixels::rgb) {
+    mjr_readPixels(out, nullptr, viewport_, con_.get());
+  } else if (settings_.samples == 0) {
+    // the off-screen buffer (bound by mjr_setBuffer) is RGBA: read as it is
+    glReadPixels(viewport_.left, viewport_.bottom, viewport_.width, viewport_.height, GL_RGBA,
+                 GL_UNSIGNED_BYTE, out);
+  } else {
+    // multisampled: mjr_readPixels resolves it, as RGB; spread into RGBA from the back
+    mjr_readPixels(out, nullptr, viewport_, con_.get());
+    for (size_t i = static_cast<size_t>(width()) * height(); i-- > 0;) {
+      out[4 * i + 3] = 255;
+      for (int c = 2; c >= 0; --c) out[4 * i + c] = out[3 * i + c];
+    }
+  }
   if (const int error = mjr_getError()) {
     throw std::runtime_error("OpenGL error " + std::to_string(error) + " while rendering");
   }

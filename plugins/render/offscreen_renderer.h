@@ -25,6 +25,7 @@
 #include "plugins/base/command_doc.h"
 #include "plugins/mujoco/chain.h"
 #include "plugins/mujoco/mujoco_handles.h"
+#include "plugins/render/frame_pixels.h"
 #include "plugins/render/scene_decor.h"
 
 struct osmesa_context;  // <GL/osmesa.h>'s OSMesaContext points to one
@@ -125,13 +126,16 @@ class OffscreenRenderer {
   // Draws several poses into one picture (a multi-exposure stick diagram):
   // links thinned by `thin`, poses listed first drawn lightest.
   void draw_poses(const std::vector<Eigen::VectorXd>& poses, double thin = 0.5);
-  // Reads the last drawing: width * height * 3 bytes of RGB, bottom row first
-  // (OpenGL's order). Checks that the GL reported no error.
-  void read(unsigned char* rgb);
+  // Reads the last drawing: width * height pixels laid out as `pixels` says, bottom row first
+  // (OpenGL's order). RGBA is the buffer's own layout: without multisampling, a copy (ten times
+  // faster than RGB, which the GL packs pixel by pixel). Checks that the GL reported no error.
+  void read(unsigned char* out, FramePixels pixels = FramePixels::rgb);
 
   int width() const { return settings_.width; }
   int height() const { return settings_.height; }
-  size_t frame_bytes() const { return static_cast<size_t>(3) * width() * height(); }
+  size_t frame_bytes(FramePixels pixels = FramePixels::rgb) const {
+    return gymsim::frame_bytes(pixels, width(), height());
+  }
   const RenderSettings& settings() const { return settings_; }
 
  private:

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "plugins/base/atomic_file.h"
@@ -76,21 +77,23 @@ struct Pane {
   std::unique_ptr<OffscreenRenderer> video, still;
   std::unique_ptr<StickFigure> stick;
   Trail trail;
-  std::vector<unsigned char> rgb;  // this pane's pixels, when there are several
+  std::vector<unsigned char> rgb;  // this pane's pixels (RGB or RGBA), when there are several
 
   // the video's or the snapshot's renderer
   using Renderer = std::unique_ptr<OffscreenRenderer> Pane::*;
   int width(Renderer which) const { return stick ? stick->width() : (this->*which)->width(); }
   int height(Renderer which) const { return stick ? stick->height() : (this->*which)->height(); }
-  // draws the state (with its overlay and the trail) and reads the picture into rgb
-  void draw(Renderer which, const MotionState& state, const Overlay& overlay, unsigned char* out) {
+  // draws the state (with its overlay and the trail) and reads the picture into `out` (the stick
+  // figure's, RGB)
+  void draw(Renderer which, const MotionState& state, const Overlay& overlay, FramePixels pixels,
+            unsigned char* out) {
     if (stick) {
       stick->draw(state.t, state.qpos);
       stick->read(out);
       return;
     }
     (this->*which)->draw(state.qpos, overlay, trail.enabled() ? &trail : nullptr);
-    (this->*which)->read(out);
+    (this->*which)->read(out, pixels);
   }
 };
 
@@ -100,7 +103,14 @@ struct Pane {
 class Outputs {
  public:
   Outputs(const std::vector<const Scenario*>& runs, const RecordSettings& s) {
-    if (!s.video.empty()) encoder_ = std::make_unique<VideoEncoder>(s.video, s.video_encoder());
+    // the video's frames as the renderer holds them (RGBA: read without conversion); the stick
+    // figure draws RGB
+    video_pixels_ = s.style == "stick" ? FramePixels::rgb : FramePixels::rgba;
+    if (!s.video.empty()) {
+      EncoderSettings es = s.video_encoder();
+      es.pixels = video_pixels_;
+      encoder_ = std::make_unique<VideoEncoder>(s.video, es);
+    }
     if (!s.snapshot.empty()) snapshot_ = std::make_unique<AtomicFile>(s.snapshot);
     const int count = static_cast<int>(runs.size());
     for (int i = 0; i < count; ++i) {
@@ -122,7 +132,7 @@ class Outputs {
             std::make_unique<OffscreenRenderer>(runs[i]->model.get(), runs[i]->chain, quality);
     }
     if (encoder_) {
-      pixels_.resize(static_cast<size_t>(3) * s.render.width * s.render.height);
+      pixels_.resize(encoder_->frame_bytes());
       if (s.queue > 0) pipe_ = std::make_unique<EncoderThread>(*encoder_, pixels_.size(), s.queue);
     }
   }
@@ -138,16 +148,16 @@ class Outputs {
         p.trail.add(states[i]->t, p.video->toes(states[i]->qpos));
     }
     if (kind & FramePlan::kSnapshot) {
-      std::vector<unsigned char> rgb(pixels_size(&Pane::still));
-      compose(&Pane::still, states, overlays, rgb.data());
+      std::vector<unsigned char> rgb(pixels_size(&Pane::still, FramePixels::rgb));
+      compose(&Pane::still, states, overlays, FramePixels::rgb, rgb.data());
       write_png(*snapshot_, width(&Pane::still), panes_[0].height(&Pane::still), rgb.data());
     }
     if (!(kind & FramePlan::kFrame)) return;
     if (pipe_) {
-      compose(&Pane::video, states, overlays, pipe_->acquire());
+      compose(&Pane::video, states, overlays, video_pixels_, pipe_->acquire());
       pipe_->submit();
     } else {
-      compose(&Pane::video, states, overlays, pixels_.data());
+      compose(&Pane::video, states, overlays, video_pixels_, pixels_.data());
       encoder_->add_frame(pixels_.data());
     }
   }
@@ -177,28 +187,29 @@ class Outputs {
     for (const Pane& p : panes_) w += p.width(which);
     return w;
   }
-  size_t pixels_size(Renderer which) const {
-    return static_cast<size_t>(3) * width(which) * panes_[0].height(which);
+  size_t pixels_size(Renderer which, FramePixels pixels) const {
+    return frame_bytes(pixels, width(which), panes_[0].height(which));
   }
 
-  // draws each pane and puts them side by side into `rgb` (rows bottom first, as GL reads them)
+  // draws each pane and puts them side by side into `out` (rows bottom first, as GL reads them)
   void compose(Renderer which, const std::vector<const MotionState*>& states,
-               const std::vector<Overlay>& overlays, unsigned char* rgb) {
+               const std::vector<Overlay>& overlays, FramePixels pixels, unsigned char* out) {
     if (panes_.size() == 1) {
-      panes_[0].draw(which, *states[0], overlays[0], rgb);
+      panes_[0].draw(which, *states[0], overlays[0], pixels, out);
       return;
     }
     for (size_t i = 0; i < panes_.size(); ++i) {
       Pane& p = panes_[i];
-      p.rgb.resize(static_cast<size_t>(3) * p.width(which) * p.height(which));
-      p.draw(which, *states[i], overlays[i], p.rgb.data());
+      p.rgb.resize(frame_bytes(pixels, p.width(which), p.height(which)));
+      p.draw(which, *states[i], overlays[i], pixels, p.rgb.data());
     }
-    const size_t row = static_cast<size_t>(3) * width(which);
+    const size_t bytes = static_cast<size_t>(bytes_per_pixel(pixels));
+    const size_t row = bytes * width(which);
     size_t left = 0;
     for (Pane& p : panes_) {
-      const size_t pane_row = static_cast<size_t>(3) * p.width(which);
+      const size_t pane_row = bytes * p.width(which);
       for (int y = 0; y < p.height(which); ++y)
-        std::copy_n(p.rgb.data() + y * pane_row, pane_row, rgb + y * row + left);
+        std::copy_n(p.rgb.data() + y * pane_row, pane_row, out + y * row + left);
       left += pane_row;
     }
   }
@@ -208,6 +219,7 @@ class Outputs {
   std::vector<Pane> panes_;
   std::unique_ptr<EncoderThread> pipe_;
   std::vector<unsigned char> pixels_;
+  FramePixels video_pixels_ = FramePixels::rgb;
 };
 
 }  // namespace
@@ -277,6 +289,12 @@ EncoderSettings RecordSettings::video_encoder() const {
   es.width = render.width;
   es.height = render.height;
   es.fps = fps;
+  // a 3-D video's drawing needs cores too (llvmpipe's threads): libx264 gets half of them unless
+  // told. Its own choice (1.5 frame threads per core) spends a third more CPU per frame waiting
+  // on itself: on 2 cores 11.2 ms per frame against 12.6-17.0 ms (tools/bench_render.cc). The
+  // stick figure's drawing is cheap: there the codec chooses.
+  if (es.threads == 0 && style != "stick")
+    es.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency() / 2));
   return es;
 }
 

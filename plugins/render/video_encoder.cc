@@ -7,6 +7,7 @@ extern "C" {
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 }
+#include <libyuv/convert.h>
 
 #include <filesystem>
 #include <stdexcept>
@@ -21,6 +22,13 @@ std::string av_error(int error) {
   char text[AV_ERROR_MAX_STRING_SIZE] = {};
   av_strerror(error, text, sizeof text);
   return text;
+}
+
+// libswscale's converter from the frames' pixels to the codec's
+SwsContext* swscale_to_yuv420p(const EncoderSettings& s, AVPixelFormat out) {
+  const AVPixelFormat in = s.pixels == FramePixels::rgba ? AV_PIX_FMT_RGBA : AV_PIX_FMT_RGB24;
+  return sws_getContext(s.width, s.height, in, s.width, s.height, out, SWS_BILINEAR, nullptr,
+                        nullptr, nullptr);
 }
 
 }  // namespace
@@ -50,6 +58,8 @@ void EncoderSettings::validate() const {
   if (fps <= 0 || fps > 1000) throw FieldError("fps", "must be in [1, 1000]");
   if (crf < 0 || crf > 51) throw FieldError("crf", "must be in [0, 51]");
   if (threads < 0) throw FieldError("threads", "must be >= 0");
+  if (converter != "libyuv" && converter != "swscale")
+    throw FieldError("converter", "'" + converter + "': expected libyuv or swscale");
 }
 
 void check_video_path(const std::string& path) {
@@ -104,7 +114,7 @@ VideoEncoder::VideoEncoder(std::string path, const EncoderSettings& settings)
   c->framerate = AVRational{settings_.fps, 1};
   c->gop_size = 2 * settings_.fps;
   c->thread_count = settings_.threads;
-  // swscale's default RGB => YUV is BT.601, limited range: say so in the stream
+  // libyuv's and libswscale's RGB => yuv420p are BT.601, limited range: say so in the stream
   c->color_range = AVCOL_RANGE_MPEG;
   c->colorspace = AVCOL_SPC_SMPTE170M;
   c->color_primaries = AVCOL_PRI_SMPTE170M;
@@ -131,9 +141,10 @@ VideoEncoder::VideoEncoder(std::string path, const EncoderSettings& settings)
   frame_->width = c->width;
   frame_->height = c->height;
   if ((e = av_frame_get_buffer(frame_.get(), 0)) < 0) fail("av_frame_get_buffer", e);
-  sws_.reset(sws_getContext(c->width, c->height, AV_PIX_FMT_RGB24, c->width, c->height,
-                            AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr, nullptr));
-  if (!sws_) fail("sws_getContext", 0);
+  if (settings_.converter == "swscale") {
+    sws_.reset(swscale_to_yuv420p(settings_, c->pix_fmt));
+    if (!sws_) fail("sws_getContext", 0);
+  }
 
   // the file, then the header (the moov atom moves to the front when finished)
   if (!(fc->oformat->flags & AVFMT_NOFILE) &&
@@ -161,16 +172,31 @@ VideoEncoder::~VideoEncoder() {
 
 std::string VideoEncoder::encoder_name() const { return codec_->codec->name; }
 
-void VideoEncoder::add_frame(const unsigned char* rgb, bool bottom_up) {
+size_t VideoEncoder::frame_bytes() const {
+  return gymsim::frame_bytes(settings_.pixels, settings_.width, settings_.height);
+}
+
+void VideoEncoder::add_frame(const unsigned char* pixels, bool bottom_up) {
   if (finished_) throw std::logic_error("VideoEncoder: add_frame after finish");
   AVFrame* f = frame_.get();
   int e = av_frame_make_writable(f);
   if (e < 0) fail("av_frame_make_writable", e);
-  const int stride = 3 * settings_.width;
-  const uint8_t* src[1] = {bottom_up ? rgb + static_cast<size_t>(stride) * (settings_.height - 1)
-                                     : rgb};
-  const int src_stride[1] = {bottom_up ? -stride : stride};
-  sws_scale(sws_.get(), src, src_stride, 0, settings_.height, f->data, f->linesize);
+  const int stride = bytes_per_pixel(settings_.pixels) * settings_.width;
+  if (sws_) {
+    const uint8_t* src[1] = {
+        bottom_up ? pixels + static_cast<size_t>(stride) * (settings_.height - 1) : pixels};
+    const int src_stride[1] = {bottom_up ? -stride : stride};
+    sws_scale(sws_.get(), src, src_stride, 0, settings_.height, f->data, f->linesize);
+  } else {
+    // libyuv names formats by the word, little-endian: its RAW is bytes R, G, B and its ABGR is
+    // bytes R, G, B, A; a negative height reads the rows bottom first
+    const int rows = bottom_up ? -settings_.height : settings_.height;
+    const auto convert =
+        settings_.pixels == FramePixels::rgba ? libyuv::ABGRToI420 : libyuv::RAWToI420;
+    if (convert(pixels, stride, f->data[0], f->linesize[0], f->data[1], f->linesize[1], f->data[2],
+                f->linesize[2], settings_.width, rows) != 0)
+      fail("RGB => yuv420p (libyuv)", 0);
+  }
   f->pts = frames_++;
   if ((e = avcodec_send_frame(codec_.get(), f)) < 0) fail("avcodec_send_frame", e);
   write_packets(false);

@@ -1,6 +1,10 @@
 // H.264 video files with FFmpeg's libraries (no ffmpeg program):
 //
-//   RGB24 frame => libswscale => yuv420p => libavcodec (libx264) => libavformat (MP4)
+//   RGB24 or RGBA frame => libyuv (BT.601, limited range) => yuv420p => libavcodec (libx264)
+//     => libavformat (MP4)
+//
+// (libswscale converts instead when EncoderSettings::converter says so: the naive loop of
+// tools/bench_render.cc, and a check of libyuv's colours.)
 //
 // Frame k gets pts = k in a time base of 1/fps, and lasts one tick, so the file
 // lasts frames / fps. The file is written under a temporary name (base/atomic_file.h)
@@ -9,6 +13,8 @@
 
 #include <memory>
 #include <string>
+
+#include "plugins/render/frame_pixels.h"
 
 extern "C" {
 struct AVFormatContext;
@@ -25,12 +31,14 @@ namespace gymsim {
 void validate_frame_size(int width, int height);
 
 struct EncoderSettings {
-  int width = 1280, height = 720;  // [pixels], even
-  int fps = 60;                    // frames per second; the time base is 1/fps
-  std::string preset = "medium";   // libx264's speed/size trade-off
-  std::string tune;                // libx264 tuning ("animation" suits flat colours)
-  int crf = 23;                    // libx264's constant quality (0 lossless .. 51)
-  int threads = 0;                 // encoder threads (0: the codec's choice)
+  int width = 1280, height = 720;         // [pixels], even
+  int fps = 60;                           // frames per second; the time base is 1/fps
+  std::string preset = "medium";          // libx264's speed/size trade-off
+  std::string tune;                       // libx264 tuning ("animation" suits flat colours)
+  int crf = 23;                           // libx264's constant quality (0 lossless .. 51)
+  int threads = 0;                        // encoder threads (0: the codec's choice)
+  FramePixels pixels = FramePixels::rgb;  // what add_frame is given
+  std::string converter = "libyuv";       // RGB => yuv420p: libyuv, or swscale (libswscale)
 
   void validate() const;  // throws std::invalid_argument
 };
@@ -64,9 +72,10 @@ class VideoEncoder {
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;
 
-  // Encodes one frame of width * height * 3 bytes of RGB; bottom_up: rows run
-  // from the bottom of the picture (OpenGL's order, as mjr_readPixels gives them).
-  void add_frame(const unsigned char* rgb, bool bottom_up = true);
+  // Encodes one frame of width * height pixels laid out as settings.pixels says; bottom_up: rows
+  // run from the bottom of the picture (OpenGL's order, as glReadPixels gives them).
+  void add_frame(const unsigned char* pixels, bool bottom_up = true);
+  size_t frame_bytes() const;
   // Flushes the encoder, writes the trailer, closes and renames into place.
   void finish();
 
@@ -85,7 +94,7 @@ class VideoEncoder {
   std::unique_ptr<AVCodecContext, AvCodecDeleter> codec_;
   std::unique_ptr<AVFrame, AvFrameDeleter> frame_;
   std::unique_ptr<AVPacket, AvPacketDeleter> packet_;
-  std::unique_ptr<SwsContext, SwsDeleter> sws_;
+  std::unique_ptr<SwsContext, SwsDeleter> sws_;  // converter = swscale only
   int stream_index_ = 0;
   long frames_ = 0;
   bool finished_ = false;

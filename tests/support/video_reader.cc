@@ -20,6 +20,11 @@ struct InputDeleter {
   void operator()(AVFormatContext* fc) const { avformat_close_input(&fc); }
 };
 
+// decoding goes back through libswscale: a check of the encoder's colours by other code
+struct SwsDeleter {
+  void operator()(SwsContext* s) const { sws_freeContext(s); }
+};
+
 }  // namespace
 
 VideoInfo read_video(const std::string& path, bool keep_frames) {
