@@ -31,6 +31,7 @@ gymsim_plugin(base "Eigen3::Eigen;nlohmann_json::nlohmann_json;fmt::fmt;Threads:
   base/field_error.cc
   base/json_output.cc
   base/parameters.cc
+  base/signal_exit.cc
   base/text.cc
 )
 gymsim_plugin(mujoco "gymsim_base;mujoco::mujoco"

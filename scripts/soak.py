@@ -1,11 +1,16 @@
 #!/usr/bin/env python3
 """Soak test: hundreds of randomised short gymsim jobs, valid and invalid, run in parallel, with
-two writers on one output and kill -9 at random moments, checking gymsim's promises:
+two writers on one output, kill -9 and SIGINT, SIGTERM or SIGHUP at random moments, checking
+gymsim's promises:
 
 - no crash: every job exits 0, 1, 2 or 3, never by a signal it did not get;
 - a failed job (exit 1 or 2) says why in exactly one stderr line beginning "gymsim: ";
 - a job refused or failed (exit 1 or 2) leaves no output behind (one that diverged, exit 3,
   publishes its files, saying so);
+- a job interrupted by SIGINT, SIGTERM or SIGHUP exits 128 + the signal with one last stderr
+  line "gymsim: interrupted by ...", and leaves no temporary and, for a name of its own, no
+  output;
+- one name for two outputs of a job is refused;
 - a job that succeeds leaves a whole output: every CSV row as long as its header, JSON that
   parses, no NaN or infinity in any output;
 - when everything has ended, no temporary (*.partial) is left, but those of killed writers;
@@ -66,7 +71,7 @@ def random_set(rng):
 def job(rng, out):
     """One random command line writing OUT (a file or a directory): (argv, output kind)."""
     kind = rng.choice(["run", "run", "sweep", "render", "stick", "lyapunov", "linearize",
-                       "shoot", "genmodel", "plot"])
+                       "shoot", "genmodel", "plot", "same-name"])
     sc = scenario(rng.choice(SCENARIOS))
     duration = maybe_bad(rng, f"{rng.uniform(0.2, 3):.2f}")
     sets = random_set(rng) if rng.random() < 0.5 else []
@@ -99,6 +104,15 @@ def job(rng, out):
                          for _ in range(rng.randint(1, 4)))
         return ["genmodel", "--links", links, "--name", rng.choice(["ok", 'a"b<c>&d']),
                 "--source", rng.choice(["paper", "x --> <y/>"]), "-o", out + ".xml"], "xml"
+    if kind == "same-name":
+        # two outputs of one job under one name: refused before any work
+        return rng.choice([
+            ["render", sc, "--duration", "0.2", "--size", "160x120", "-o", out + ".mp4",
+             "--snapshot", out + ".mp4"],
+            ["sweep", sc, "--duration", "0.1", "--vary", "initial.qvel.0=7:8:2", "-o",
+             out + ".csv", "--png", out + ".csv"],
+            ["lyapunov", model("gymnast-grm1.xml"), STATE, "--duration", "0.5", "--history",
+             out + ".csv", "--png", out + ".csv"]]), "refused"
     return ["plot", out, "--to", maybe_bad(rng, "2")], None
 
 
@@ -186,18 +200,37 @@ class Soak:
         target = argv[argv.index("-o") + 1] if "-o" in argv else (
             argv[argv.index("--out") + 1] if "--out" in argv else
             argv[argv.index("--history") + 1] if "--history" in argv else None)
-        kill_after = rng.uniform(0.05, 1.5) if rng.random() < 0.1 else None
+        kill_after = rng.uniform(0.05, 1.5) if rng.random() < 0.2 else None
+        # half the kills are kill -9, the others a signal gymsim catches
+        sent = rng.choice([signal.SIGKILL, signal.SIGKILL, signal.SIGKILL, signal.SIGINT,
+                           signal.SIGTERM, signal.SIGHUP])
         proc = subprocess.Popen([self.args.gymsim] + argv, stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, cwd=self.work)
         try:
             out_text, err_text = proc.communicate(timeout=kill_after or 300)
+            sent = None
         except subprocess.TimeoutExpired:
-            proc.send_signal(signal.SIGKILL)
+            sent = sent if kill_after else signal.SIGKILL
+            proc.send_signal(sent)
             out_text, err_text = proc.communicate()
         code = proc.returncode
         self.count(argv[0])
-        self.check(argv, code, err_text.decode("utf-8", "replace"), target if not shared else None,
-                   target, kill_after)
+        err = err_text.decode("utf-8", "replace")
+        own = target if not shared else None
+        if sent in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP) and code == 128 + sent:
+            self.count("interrupted")
+            lines = err.splitlines()
+            if not lines or not lines[-1].startswith("gymsim: interrupted by "):
+                self.found(f"exit {code} after signal {sent} without the line: {' '.join(argv)}")
+            if own and os.path.exists(own):
+                self.found(f"interrupted by signal {sent}, left {own}: {' '.join(argv)}")
+            return
+        if sent in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP) and code == -sent:
+            self.count("interrupted before main")  # the handler is not yet in place
+            return
+        if kind == "refused" and code != 1:
+            self.found(f"two outputs under one name not refused (exit {code}): {' '.join(argv)}")
+        self.check(argv, code, err, own, target, sent == signal.SIGKILL)
 
     def check(self, argv, code, err, own, target, killed):
         line = " ".join(argv)

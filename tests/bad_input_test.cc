@@ -2,6 +2,8 @@
 // the output that must not appear. Each must exit non-zero with exactly one line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -109,12 +111,73 @@ TEST_F(BadInput, OutputsThatCannotBePublished) {
       {"run " + free + " --duration 0.1 --out " + (dir_ / "r1").string(), "it holds summary.json"},
       {"run " + free + " --duration 0.1 --out " + (folder / "keep.txt").string(),
        "it is not a directory"},
+      // one name for two outputs, or an output on an input
+      {"render " + free + " --duration 0.1 -o " + (dir_ / "v.mp4").string() + " --snapshot " +
+           (dir_ / "." / "v.mp4").string(),
+       "-o and --snapshot name the same file"},
+      {"sweep " + free + " --duration 0.1 --vary initial.qvel.0=7:8:2 -o " +
+           (dir_ / "s.csv").string() + " --png " + (dir_ / "s.csv").string(),
+       "-o and --png name the same file"},
+      {"lyapunov " + model_path("gymnast-grm1.xml") + state + " --duration 1 --history " +
+           (dir_ / "h.csv").string() + " --png " + (dir_ / "h.csv").string(),
+       "--history and --png name the same file"},
+      {"sweep " + free + " --duration 0.1 --vary initial.qvel.0=7:8:2 -o " + free,
+       "the output would overwrite it"},
+      {"convert " + model_path("acrobot.xml") + " -o " + model_path("../models/acrobot.xml"),
+       "the output would overwrite it"},
   };
   for (const auto& [args, says] : cases) expect_one_line_error(args, says);
   EXPECT_EQ(slurp(folder / "keep.txt"), "a user's file");
   EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
   for (const auto& e : fs::recursive_directory_iterator(dir_))
     EXPECT_NE(e.path().extension(), ".partial") << e.path();
+}
+
+// a run folder is replaced only when gymsim wrote all of it: a user's file anywhere in it, down
+// in figures/, or a name that merely ends like a temporary, stops the run before any work
+TEST_F(BadInput, ARunFolderHoldingAUsersFileIsNotReplaced) {
+  const std::string run = "run " + model_path("scenarios/free-grm1-case1.xml") + " --duration 0.1";
+  const fs::path out = dir_ / "r";
+  Result r = gymsim(run + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  // what gymsim writes there may be replaced: plot's figures and writers' temporaries
+  write("r/figures/phase.png", "a figure");
+  write("r/figures/inputs.png.host.example.org.4242.0123abcd.partial", "one being written");
+  write("r/trajectory.csv.somehost.77.deadbeef.partial", "a run's temporary");
+  r = gymsim(run + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / "figures")) << "the old figures go with the old run";
+  const std::vector<std::pair<std::string, std::string>> users = {
+      {"r/figures/notes.txt", "it holds figures/notes.txt"},
+      {"r/figures/my-data/table.csv", "it holds figures/my-data"},
+      {"r/figures/my-plot.png", "it holds figures/my-plot.png"},
+      {"r/thesis.partial", "it holds thesis.partial"},
+      {"r/summary.json.partial", "it holds summary.json.partial"},
+      {"r/data/table.csv", "it holds data/"},
+  };
+  for (const auto& [file, says] : users) {
+    const fs::path mine = write(file, "a user's file");
+    r = gymsim(run + " --out " + out.string());  // (expect_one_line_error: no .partial may exist)
+    EXPECT_NE(r.code, 0) << file;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("gymsim: cannot write " + out.string() + ": " + says, 0), 0u) << r.err;
+    EXPECT_EQ(slurp(mine), "a user's file") << file;
+    const fs::path top = *std::next(fs::path(file).begin());  // the entry of r/ holding it
+    fs::remove_all(out / top);
+  }
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+}
+
+// the root of the file system, however written, is refused at once (the path's normalisation
+// once looped there for ever)
+TEST_F(BadInput, TheRootIsNoRunFolder) {
+  std::string up;
+  for (int i = 0; i < 40; ++i) up += "../";
+  const std::vector<std::string> roots = {"/", "//", "/.", "/./", up, up + ".."};
+  for (const std::string& root : roots)
+    expect_one_line_error(
+        "run " + model_path("scenarios/free-grm1-case1.xml") + " --duration 0.1 --out " + root,
+        "it is the root of the file system");
 }
 
 // the section is an angle mod 2 pi: one section however it is written, and no level whose

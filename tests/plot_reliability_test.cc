@@ -12,10 +12,12 @@
 #include <functional>
 #include <future>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "plugins/sim/run_files.h"
 #include "tests/support/cli_support.h"
 #include "tests/support/test_support.h"
 
@@ -289,11 +291,25 @@ TEST_F(Plot, AnOutputThatIsNotAFigureFolderIsLeftAlone) {
   write("mine/phase.png", "not from gymsim");
   write("mine/todo.txt", "buy milk");
   expect_refused(run_.string() + " --out " + mine.string(),
-                 "holds 'todo.txt', which is not a figure", mine);
+                 "holds 'todo.txt', which gymsim plot did not write", mine);
   fs::create_directories(dir_ / "nested" / "sub");
   expect_refused(run_.string() + " --out " + (dir_ / "nested").string(), "holds 'sub'",
                  dir_ / "nested");
   expect_refused(run_.string() + " --out " + run_.string(), "holds 'sections.csv'", run_);
+}
+
+// `run` replaces a run folder's figures/ only when it holds the figures plot draws: the two lists
+// are one
+TEST(PlotFigures, RunKnowsTheFiguresPlotDraws) {
+  const std::string script = slurp(fs::path(GYMSIM_MODELS_DIR) / ".." / "tools" / "plot.py");
+  const size_t from = script.find("FIGURES = [");
+  ASSERT_NE(from, std::string::npos);
+  const std::string list = script.substr(from, script.find(']', from) - from);
+  static const std::regex name(R"re(\("([^"]+)", )re");
+  std::vector<std::string> drawn;
+  for (std::sregex_iterator it(list.begin(), list.end(), name), end; it != end; ++it)
+    drawn.push_back((*it)[1]);
+  EXPECT_EQ(drawn, run_figure_names());
 }
 
 // a plot that fails or is killed after two figures leaves the old figures as they were

@@ -123,7 +123,9 @@ TEST_F(Publish, StaleTemporariesOfEndedWritersAreRemovedOthersKept) {
 
 TEST_F(Publish, ADirectoryIsReplacedWholeOrNotAtAll) {
   const fs::path target = dir_ / "run";
-  const auto owned = [](const std::string& name, bool) { return name != "notes.txt"; };
+  const auto owned = [](const fs::path& entry) {
+    return entry.filename() == "notes.txt" ? std::string("notes.txt") : std::string();
+  };
   {
     AtomicDirectory d(target.string(), owned);
     std::ofstream(d.staging() + "/a") << "old a";

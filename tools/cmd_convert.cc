@@ -23,6 +23,7 @@ Command add_convert(CLI::App& app) {
   c->add_option("model", args->in, "the URDF or MJCF file")->required();
   c->add_option("-o,--output", args->out, "the MJCF file to write")->required();
   auto run = [args] {
+    check_distinct_files({{"-o", args->out}, {"the model", args->in, false}});
     const bool from_urdf = is_urdf(args->in);
     const UrdfMjcf urdf = from_urdf ? urdf_to_mjcf(args->in) : UrdfMjcf{};
     const std::string xml = from_urdf ? urdf.xml : expand_mjcf(args->in).xml;

@@ -45,6 +45,8 @@ Command add_lyapunov(CLI::App& app) {
   c->add_option("--history", args->history, doc["history"]);
   c->add_option("--png", args->png, doc["png"]);
   auto run = [args]() -> int {
+    check_distinct_files(
+        {{"--history", args->history}, {"--png", args->png}, {"the model", args->model, false}});
     const Scenario robot = load_robot(args->model);
     const std::vector<double> s = numbers_of("--state", args->state);
     const Eigen::VectorXd x =

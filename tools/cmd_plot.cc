@@ -87,8 +87,20 @@ Output spawn(const std::vector<std::string>& args) {
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
   posix_spawn_file_actions_adddup2(&actions, err[1], STDERR_FILENO);
+  // the child takes Ctrl-C itself (gymsim blocks it for its signal thread: signal_exit.h), and
+  // removes its own temporaries then (tools/figure_support.py)
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  const sigset_t none = [] {
+    sigset_t s;
+    sigemptyset(&s);
+    return s;
+  }();
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
-  const int e = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), env.data());
+  const int e = posix_spawnp(&pid, argv[0], &actions, &attr, argv.data(), env.data());
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
   close(out[1]);
   close(err[1]);

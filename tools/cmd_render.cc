@@ -91,6 +91,10 @@ std::optional<Scenario> compared(const RenderArgs& args) {
 }
 
 int render_command(const RenderArgs& args) {
+  check_distinct_files({{"-o", args.settings.video},
+                        {"--snapshot", args.settings.snapshot},
+                        {"the scenario", args.scenario.path, false},
+                        {"--compare", args.compare, false}});
   const Scenario scenario = args.scenario.load();
   const std::optional<Scenario> right = compared(args);
   const RecordSettings s = record_settings(args, scenario);
@@ -163,6 +167,7 @@ Command add_stick(CLI::App& app) {
   c->add_option("--instants", o.instants, doc["instants"])->capture_default_str();
   auto run = [args] {
     StickSettings s = args->settings;
+    check_distinct_files({{"-o", s.path}, {"the scenario", args->scenario.path, false}});
     parse_size(args->size, s.render);
     s.render.scene = parse_scene_style(args->scene);
     const Scenario scenario = args->scenario.load();

@@ -95,6 +95,8 @@ std::function<void(long, long)> sweep_progress() {
 
 int run_sweep_command(const Args& args) {
   const MpiSession mpi;
+  check_distinct_files(
+      {{"-o", args.out}, {"--png", args.png}, {"the scenario", args.scenario, false}});
   const SweepOptions options = sweep_options(args, mpi);
   check_sweep(args.scenario, options);  // every point before a line is printed
   if (!args.png.empty() && options.axes.size() > 2)

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "plugins/base/atomic_file.h"
@@ -50,6 +51,31 @@ std::vector<double> numbers_of(const char* flag, const std::string& text) {
 
 void probe_output(const std::string& path) {
   if (!path.empty()) AtomicFile file(path);
+}
+
+void check_distinct_files(const std::vector<NamedFile>& files) {
+  namespace fs = std::filesystem;
+  const auto same = [](const std::string& a, const std::string& b) {
+    std::error_code ec;
+    if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+    const fs::path ca = fs::weakly_canonical(fs::absolute(a), ec);
+    const fs::path cb = fs::weakly_canonical(fs::absolute(b), ec);
+    return !ec && ca == cb;
+  };
+  for (size_t i = 0; i < files.size(); ++i) {
+    for (size_t j = i + 1; j < files.size(); ++j) {
+      const NamedFile &a = files[i], &b = files[j];
+      if (a.path.empty() || b.path.empty() || !(a.output || b.output) || !same(a.path, b.path))
+        continue;
+      const NamedFile& in = a.output ? b : a;
+      throw std::invalid_argument(
+          a.output && b.output
+              ? fmt::format("{} and {} name the same file {}: give each output its own name",
+                            a.flag, b.flag, b.path)
+              : fmt::format("{} names {}, the {} read: the output would overwrite it",
+                            (a.output ? a : b).flag, (a.output ? a : b).path, in.flag));
+    }
+  }
 }
 
 void progress_line(const std::string& text) {

@@ -62,6 +62,16 @@ std::vector<double> numbers_of(const char* flag, const std::string& text);
 // Checks that `path` ("" for none) can be written, before any work (the probe leaves no file).
 void probe_output(const std::string& path);
 
+// A file a command reads or writes, and the flag (or argument) that names it.
+struct NamedFile {
+  std::string flag, path;
+  bool output = true;
+};
+// Throws std::invalid_argument, before any work, when two of `files` ("" paths skipped) that
+// include an output are one file (after "." and "..", symbolic links and hard links): one name for
+// two outputs would keep only the last written, an output on an input would overwrite it.
+void check_distinct_files(const std::vector<NamedFile>& files);
+
 // One-line progress on stderr, overwritten in place when stderr is a terminal.
 void progress_line(const std::string& text);
 void progress_done();

@@ -136,16 +136,19 @@ def remove_stale(target):
             remove(os.path.join(parent, entry))
 
 
-def check_replaceable(target):
-    """refuses a target that is not a folder of figures, as publishing replaces it whole (what
-    vanishes meanwhile, replaced by another writer, is fine)"""
+def check_replaceable(target, names):
+    """refuses a target that is not a folder of the figures named (or their temporaries), as
+    publishing replaces it whole (what vanishes meanwhile, replaced by another writer, is fine)"""
     with contextlib.suppress(FileNotFoundError):
         if not stat.S_ISDIR(os.lstat(target).st_mode):
             fail(f"{target} is not a directory (the figures go into a directory of their own)")
+        temporary = re.compile(r"(.+)\.[^/]+\.\d+\.[0-9a-f]{8}\.partial")
         for entry in sorted(os.listdir(target)):
-            if not (entry.endswith((".png", ".png.partial")) and regular_file(os.path.join(target, entry))):
-                fail(f"{target} holds '{entry}', which is not a figure: gymsim plot replaces only a "
-                     "directory of PNG files")
+            m = temporary.fullmatch(entry)
+            named = entry in names or (m is not None and m.group(1) in names)
+            if not (named and regular_file(os.path.join(target, entry))):
+                fail(f"{target} holds '{entry}', which gymsim plot did not write: it replaces only "
+                     "a directory of its own figures (" + ", ".join(names) + ")")
 
 
 def regular_file(path):
@@ -185,7 +188,7 @@ def renamed(src, dst):
     return True
 
 
-def publish(tmp, target, attempts=10):
+def publish(tmp, target, names, attempts=10):
     """tmp becomes target in one step: renamed when target is new, else exchanged with it (tmp
     then holds the old figures). Where the filesystem cannot exchange, the old figures go aside
     under a temporary name first; tried again when another writer got in between."""
@@ -195,7 +198,7 @@ def publish(tmp, target, attempts=10):
             if renamed(tmp, target):
                 return
             with contextlib.suppress(FileNotFoundError):  # another writer moved it meanwhile
-                check_replaceable(target)
+                check_replaceable(target, names)
                 if exchange(tmp, target):
                     return
                 aside.append(temporary_name(target))
@@ -210,13 +213,13 @@ def publish(tmp, target, attempts=10):
 
 
 @contextlib.contextmanager
-def figure_set(target):
+def figure_set(target, names):
     """a new temporary folder next to target to draw into, published as target when the block
     ends without an error; removed in any case (by then it holds target's old figures, if any)"""
     parent = os.path.dirname(target)
     try:
         os.makedirs(parent, exist_ok=True)
-        check_replaceable(target)
+        check_replaceable(target, names)
         remove_stale(target)
         tmp = temporary_name(target)
         os.mkdir(tmp)
@@ -224,6 +227,6 @@ def figure_set(target):
         fail(f"cannot write {target}: {e.strerror}")
     try:
         yield tmp
-        publish(tmp, target)
+        publish(tmp, target, names)
     finally:
         remove(tmp)

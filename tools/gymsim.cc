@@ -9,6 +9,7 @@
 
 #include "plugins/base/exit_status.h"
 #include "plugins/base/field_error.h"
+#include "plugins/base/signal_exit.h"
 #include "tools/commands.h"
 
 namespace {
@@ -51,6 +52,8 @@ int main(int argc, char** argv) {
   // a file grown past the size limit (ulimit -f) fails its write with EFBIG, reported as one
   // line and with the old output kept, instead of killing gymsim
   std::signal(SIGXFSZ, SIG_IGN);
+  // Ctrl-C, kill, a closed terminal: one line, the unfinished outputs removed (before any thread)
+  const gymsim::SignalExit signals("gymsim");
   CLI::App app{"gymsim: simulation and control of underactuated link chains (MuJoCo 2.2)",
                "gymsim"};
   app.require_subcommand(1);

@@ -316,7 +316,7 @@ def main():
 
     out = a.out or os.path.join(a.rundir, "figures")
     written, skipped = [], {}
-    with figure_set(os.path.realpath(out)) as folder:
+    with figure_set(os.path.realpath(out), [name for name, _ in FIGURES]) as folder:
         for name, draw in FIGURES:
             fig = draw(r)
             if isinstance(fig, str):

@@ -3,12 +3,14 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 #include "plugins/base/field_error.h"
 
@@ -31,37 +33,62 @@ std::string host_name() {
   return name;
 }
 
-// PATH without trailing separators; "." and ".." made absolute, so that a sibling exists
+// PATH without trailing separators; "." and ".." made absolute, so that a sibling exists. The
+// root stays the root ("/", "//", "/." and "../.." from near it all end there).
 fs::path normalized(const std::string& path) {
   fs::path p(path);
-  while (p.has_parent_path() && p.filename().empty()) p = p.parent_path();
+  const auto strip = [&p] {
+    while (p.has_relative_path() && p.filename().empty()) p = p.parent_path();
+  };
+  strip();
   if (p.filename() == "." || p.filename() == "..") p = fs::absolute(p).lexically_normal();
-  while (p.has_parent_path() && p.filename().empty()) p = p.parent_path();
+  strip();
   return p;
+}
+
+// ENTRY as a temporary of NAME: the writer's host and pid, if it is one
+struct Temporary {
+  std::string host;
+  pid_t pid = 0;
+};
+std::optional<Temporary> parse_temporary(const std::string& entry, const std::string& name) {
+  const std::string suffix = ".partial";
+  if (entry.size() <= name.size() + 1 + suffix.size() || entry.compare(0, name.size(), name) ||
+      entry[name.size()] != '.' ||
+      entry.compare(entry.size() - suffix.size(), suffix.size(), suffix))
+    return std::nullopt;
+  // <host>.<pid>.<hex8>: the last two fields fixed, the host any non-empty name
+  const std::string middle =
+      entry.substr(name.size() + 1, entry.size() - name.size() - 1 - suffix.size());
+  const size_t hex = middle.rfind('.');
+  if (hex == std::string::npos || hex == 0 || middle.size() - hex - 1 != 8 ||
+      middle.find_first_not_of("0123456789abcdef", hex + 1) != std::string::npos)
+    return std::nullopt;
+  const size_t dot = middle.rfind('.', hex - 1);
+  if (dot == std::string::npos || dot == 0) return std::nullopt;
+  const std::string pid = middle.substr(dot + 1, hex - dot - 1);
+  if (pid.empty() || pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  return Temporary{middle.substr(0, dot), static_cast<pid_t>(std::stol(pid))};
 }
 
 // the pid of a temporary of NAME written on this host, or 0 if ENTRY is not one
 pid_t temporary_owner(const std::string& entry, const std::string& name, const std::string& host) {
-  const std::string prefix = name + "." + host + ".", suffix = ".partial";
-  if (entry.size() <= prefix.size() + suffix.size() || entry.compare(0, prefix.size(), prefix) ||
-      entry.compare(entry.size() - suffix.size(), suffix.size(), suffix))
-    return 0;
-  const std::string middle =
-      entry.substr(prefix.size(), entry.size() - prefix.size() - suffix.size());
-  const size_t dot = middle.find('.');
-  if (dot == std::string::npos || dot == 0 || middle.size() - dot - 1 != 8) return 0;
-  const std::string pid = middle.substr(0, dot), hex = middle.substr(dot + 1);
-  if (pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9 ||
-      hex.find_first_not_of("0123456789abcdef") != std::string::npos)
-    return 0;
-  return static_cast<pid_t>(std::stol(pid));
-}
-
-bool ends_with(const std::string& s, const std::string& end) {
-  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+  const std::optional<Temporary> t = parse_temporary(entry, name);
+  return t && t->host == host ? t->pid : 0;
 }
 
 }  // namespace
+
+bool is_temporary_of(const std::string& entry, const std::string& name) {
+  return parse_temporary(entry, name).has_value();
+}
+
+bool is_own_temporary(const std::string& entry) {
+  const std::string own = "." + host_name() + "." + std::to_string(getpid()) + ".";
+  const size_t at = entry.rfind(own);
+  return at != std::string::npos && at > 0 && is_temporary_of(entry, entry.substr(0, at));
+}
 
 std::string temporary_name(const std::string& path) {
   std::random_device random;
@@ -139,19 +166,26 @@ void AtomicFile::commit() {
   publish_file(partial_, path_);
 }
 
-AtomicDirectory::AtomicDirectory(const std::string& dir,
-                                 const std::function<bool(const std::string&, bool)>& owned)
+AtomicDirectory::AtomicDirectory(const std::string& dir, const Foreign& foreign)
     : path_(normalized(dir).string()) {
+  if (fs::path(path_) == fs::path(path_).root_path())
+    cannot_write(dir, "it is the root of the file system; name a folder for the outputs");
   std::error_code ec;
   const fs::file_status s = fs::status(path_, ec);
   if (fs::exists(s) && !fs::is_directory(s)) cannot_write(dir, "it is not a directory");
   if (fs::exists(s)) {
-    for (fs::directory_iterator it(path_, ec), end; !ec && it != end; it.increment(ec)) {
-      const std::string name = it->path().filename().string();
-      if (!owned(name, it->is_directory(ec)) && !ends_with(name, ".partial"))
-        cannot_write(dir, "it holds " + name + ", which gymsim did not write there");
-    }
+    std::vector<fs::path> entries;
+    for (fs::directory_iterator it(path_, ec), end; !ec && it != end; it.increment(ec))
+      entries.push_back(it->path());
     if (ec) cannot_write(dir, ec.message());
+    std::sort(entries.begin(), entries.end());  // the same entry named on every run
+    for (const fs::path& entry : entries) {
+      const std::string other = foreign(entry);
+      if (!other.empty())
+        cannot_write(dir, "it holds " + other +
+                              ", which gymsim did not write there (move it, or choose another "
+                              "folder)");
+    }
   }
   const fs::path parent = fs::path(path_).parent_path();
   if (!parent.empty() && (fs::create_directories(parent, ec), ec)) cannot_write(dir, ec.message());

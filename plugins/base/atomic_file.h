@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -18,6 +19,13 @@ std::string temporary_name(const std::string& path);
 
 // Removes the temporaries of PATH left by writers on this host whose process has ended.
 void remove_stale_temporaries(const std::string& path);
+
+// Whether ENTRY (a file name) is a temporary of NAME written by any writer on any host:
+// NAME.<host>.<pid>.<8 hex digits>.partial.
+bool is_temporary_of(const std::string& entry, const std::string& name);
+
+// Whether ENTRY (a file name) is a temporary of any name written by this process on this host.
+bool is_own_temporary(const std::string& entry);
 
 // A file written under temporary_name(PATH) and renamed to PATH by commit(). Destroyed
 // uncommitted, it removes the temporary, so a failed job never leaves a file that looks finished.
@@ -43,15 +51,19 @@ class AtomicFile {
 };
 
 // A directory built under temporary_name(DIR) and published as DIR by commit(), replacing the old
-// DIR as a whole. An existing DIR is replaced only if every entry in it is one the writer owns
-// (`owned(name, is_directory)`) or a temporary, so a user's folder is never deleted; destroyed
+// DIR as a whole. An existing DIR is replaced only if every entry in it, down to the files in its
+// folders, is one the writer wrote (`foreign` says), so a user's file is never deleted; destroyed
 // uncommitted, the temporary goes.
 class AtomicDirectory {
  public:
-  // Throws std::runtime_error "cannot write DIR: reason" when DIR is not a directory or holds an
-  // entry the writer does not own, or when the temporary cannot be made.
-  AtomicDirectory(const std::string& dir,
-                  const std::function<bool(const std::string& name, bool is_directory)>& owned);
+  // The part of an entry of DIR (its path) that the writer did not write, as a path relative to
+  // DIR ("figures/notes.txt"), or "" when all of it is the writer's.
+  using Foreign = std::function<std::string(const std::filesystem::path& entry)>;
+
+  // Throws std::runtime_error "cannot write DIR: reason" when DIR is not a directory, is the root
+  // of the file system, or holds an entry the writer did not write (the reason names it), or
+  // when the temporary cannot be made.
+  AtomicDirectory(const std::string& dir, const Foreign& foreign);
   ~AtomicDirectory();
   AtomicDirectory(const AtomicDirectory&) = delete;
   AtomicDirectory& operator=(const AtomicDirectory&) = delete;

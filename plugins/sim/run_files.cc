@@ -2,8 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
+
+#include "plugins/base/atomic_file.h"
 
 namespace gymsim {
 namespace {
@@ -20,16 +24,48 @@ void append(std::string& line, const Eigen::VectorXd& v) {
   for (Eigen::Index i = 0; i < v.size(); ++i) fmt::format_to(std::back_inserter(line), ",{}", v[i]);
 }
 
-// what a run directory holds: its files, and the figures `gymsim plot` draws into it
-bool run_file(const std::string& name, bool is_directory) {
-  if (is_directory) return name == "figures";
-  return name == "trajectory.csv" || name == "sections.csv" || name == "summary.json";
+// what a run directory holds: its files and their temporaries, and the folder of figures
+// `gymsim plot` draws into it (its figures and theirs); the first entry that is none of these,
+// relative to the run directory
+std::string not_a_run_file(const std::filesystem::path& entry) {
+  const std::string name = entry.filename().string();
+  std::error_code ec;
+  const bool folder = std::filesystem::is_directory(std::filesystem::symlink_status(entry, ec));
+  if (!folder) {
+    for (const char* own : {"trajectory.csv", "sections.csv", "summary.json", "figures"})
+      if (name == own || is_temporary_of(name, own)) return "";
+    return name;
+  }
+  if (name != "figures") {
+    if (is_temporary_of(name, "figures")) return "";  // plot's figures being written
+    return name + "/";
+  }
+  std::vector<std::filesystem::path> figures;
+  for (std::filesystem::directory_iterator it(entry, ec), end; !ec && it != end; it.increment(ec))
+    figures.push_back(it->path());
+  if (ec) return name + "/ (" + ec.message() + ")";
+  std::sort(figures.begin(), figures.end());
+  for (const std::filesystem::path& f : figures) {
+    const std::string figure = f.filename().string();
+    bool own = false;
+    for (const std::string& plotted : run_figure_names())
+      own |= figure == plotted || is_temporary_of(figure, plotted);
+    if (!own || !std::filesystem::is_regular_file(std::filesystem::symlink_status(f, ec)))
+      return name + "/" + figure;
+  }
+  return "";
 }
 
 }  // namespace
 
+const std::vector<std::string>& run_figure_names() {
+  static const std::vector<std::string> names{"phase.png", "inputs.png", "period.png",
+                                              "poincare.png", "composite.png"};
+  return names;
+}
+
 RunFiles::RunFiles(const std::string& dir, int n, bool commanded)
-    : dir_(dir, run_file), n_(n), nu_(n - 1), commanded_(commanded) {
+    : dir_(dir, not_a_run_file), n_(n), nu_(n - 1), commanded_(commanded) {
   trajectory_ = std::make_unique<AtomicFile>(dir_.staging() + "/trajectory.csv",
                                              dir_.path() + "/trajectory.csv");
   sections_ =

@@ -13,6 +13,10 @@
 
 namespace gymsim {
 
+// The figures `gymsim plot` draws into a run directory's figures/ (tools/plot.py's FIGURES; a
+// test holds the two lists equal): a run directory holding anything else is not replaced.
+const std::vector<std::string>& run_figure_names();
+
 class RunFiles final : public RunObserver {
  public:
   // Throws std::runtime_error if it cannot write DIR, or DIR exists and holds files other than
