@@ -133,6 +133,8 @@ py::object lyapunov(const std::string& model, const py::object& state, double du
     py::object d = python_of(r.to_json(), {{"spectrum", Numpy::real}});
     d["history_t"] = py::array_t<double>(r.history_t.size(), r.history_t.data());
     d["history"] = array_of(history);
+    raise_unless_ok(
+        r.status, "the motion diverged after " + std::to_string(r.elapsed) + " s: no spectrum", d);
     return d;
   });
 }

@@ -187,7 +187,47 @@ TEST_F(BadInputCli, NumbersOfOtherOptions) {
       {"linearize " + kRobot + kState + " --threads 10000", 1,
        "--threads = 10000 must be from 1 to", ""},
       {"linearize " + kRobot + kState + " --threads x", 2, "--threads", ""},
+      // meaningless values: refused with the valid range
+      {"bench --duration 0", 1, "--duration = 0 is outside [1, 3600] [s]", ""},
+      {"bench --duration -1", 1, "--duration = -1 is outside [1, 3600] [s]", ""},
+      {"linearize " + kRobot + kState + " --input-step 1e-300", 1,
+       "--input-step = 1e-300 is outside [1e-08, 100]", ""},
+      {"linearize " + kRobot + kState + " --input-step 1e300", 1,
+       "--input-step = 1e+300 is outside [1e-08, 100]", ""},
+      {"lyapunov " + kRobot + " --state=1e300,0,0,0,0,0 --history {dir}/h.csv", 1,
+       "--state component 0 = 1e+300 is outside [-1e+10, 1e+10]", "h.csv"},
+      {"lyapunov " + kRobot + " --state=0,0,0,0,nan,0", 1, "--state: not a finite number", ""},
   });
+}
+
+// messages that name the parameter at fault, in the user's terms
+TEST_F(BadInputCli, MessagesNameWhatToChange) {
+  write("binary.xml", std::string("<mujoco>\0\x01\x02</mujoco>", 20));
+  const std::string euler = slurp(model_path("gymnast-grm1.xml"));
+  write("euler.xml",
+        std::regex_replace(euler, std::regex("integrator=\"RK4\""), "integrator=\"Euler\""));
+  expect_all({
+      {"run " + kDdfc + kRun + " --set ddfc.epsilon=0", 1,
+       "parameter ddfc.epsilon = 0 is outside (0, inf]", "o"},
+      {"run " + kDdfc + kRun + " --set section.direction=-1", 1,
+       "did not cross the section q1 = -3.14159 with q decreasing again", "o"},
+      {"run " + kDdfc + kRun + " --set ddfc.design_model={dir}/euler.xml", 1,
+       "ddfc.design_model: {dir}/euler.xml integrates with Euler", "o"},
+      {"render " + kDdfc + " --duration 1 --compare-set ddfc.epsilon=0 -o {dir}/v.mp4", 1,
+       "the right-hand run (--compare-set): parameter ddfc.epsilon", "v.mp4"},
+      {"run {dir}/binary.xml" + kRun, 1, "not an XML file (binary data: a zero byte at offset 8)",
+       "o"},
+      {"stick " + kFree + " --duration 0.3 -o {dir}/p.png", 1, "no full revolution", "p.png"},
+  });
+}
+
+// a diverging start: exit 3, one line, no history written
+TEST_F(BadInputCli, ALyapunovRunThatDivergesSaysSoInOneLine) {
+  expect_one_line_error(
+      expand("lyapunov " + kRobot +
+             " --state=0,0,0,1e9,1e9,1e9 --history {dir}/h.csv --png {dir}/h.png"),
+      "lyapunov: the motion diverged after 0 s", dir_ / "h.csv", 3);
+  EXPECT_FALSE(fs::exists(dir_ / "h.png"));
 }
 
 // outputs and values that could only fail after the work are refused before it

@@ -197,6 +197,10 @@ Command add_bench(CLI::App& app) {
   c->add_option("--duration", *duration, "simulated seconds per loop measurement")
       ->capture_default_str();
   auto run = [duration] {
+    // long enough for a rate (1000 steps of 1 ms), short enough to finish
+    if (!(*duration >= 1 && *duration <= 3600))
+      throw std::invalid_argument(
+          fmt::format("--duration = {:g} is outside [1, 3600] [s]", *duration));
     const std::string models = GYMSIM_MODELS_DIR;
     nlohmann::json j;
     bench_loops(models, *duration, j);

@@ -58,10 +58,19 @@ Command add_lyapunov(CLI::App& app) {
     probe_output(args->png);
     std::unique_ptr<AtomicFile> history;
     if (!args->history.empty()) history = std::make_unique<AtomicFile>(args->history);
-    std::fprintf(stderr, "lyapunov: %s, %g s (after %g s transient), QR every 1 ms step\n",
-                 robot.path.c_str(), args->options.duration, args->options.transient);
+    progress_header(fmt::format("lyapunov: {}, {:g} s (after {:g} s transient), QR every step",
+                                robot.path, args->options.duration, args->options.transient));
     const LyapunovResult r = lyapunov_spectrum(robot.model.get(), x, args->options);
     nlohmann::json j = r.to_json();
+    if (r.status != RunStatus::ok) {
+      // no spectrum: the history (if asked for) stays unwritten, the old one kept
+      std::cout << j.dump(2) << std::endl;
+      std::fprintf(stderr,
+                   "gymsim: lyapunov: the motion diverged after %g s (a state beyond MuJoCo's "
+                   "limit): no spectrum%s\n",
+                   r.elapsed, history ? "; --history not written" : "");
+      return kExitRunNotOk;
+    }
     if (history) {
       history->write(history_csv(r, static_cast<int>(x.size())));
       history->commit();

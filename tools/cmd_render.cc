@@ -96,23 +96,35 @@ int render_command(const RenderArgs& args) {
                         {"the scenario", args.scenario.path, false},
                         {"--compare", args.compare, false}});
   const Scenario scenario = args.scenario.load();
-  const std::optional<Scenario> right = compared(args);
+  // an error of the right-hand run says it is that run's
+  const auto right_hand = [&](auto make) {
+    try {
+      return make();
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(std::string("the right-hand run (") +
+                                  (args.compare.empty() ? "--compare-set" : "--compare") +
+                                  "): " + e.what());
+    }
+  };
+  const std::optional<Scenario> right = right_hand([&] { return compared(args); });
   const RecordSettings s = record_settings(args, scenario);
   probe_output(s.video);
   probe_output(s.snapshot);
   // the controllers' designs (which may refuse) come before any output
   Controller controller = make_controller(scenario, notes_to_stderr());
   std::optional<Controller> right_controller;
-  if (right) right_controller.emplace(make_controller(*right, notes_to_stderr()));
+  if (right)
+    right_controller.emplace(
+        right_hand([&] { return make_controller(*right, notes_to_stderr()); }));
   // a plot that does not apply to a controller, before the output
   plots_for(s.plots, scenario, controller);
   if (right) plots_for(s.plots, *right, *right_controller);
-  std::fprintf(
-      stderr, "render: %s, controller %s, t = %g..%g s at %d fps, %dx%d, %s%s%s%s\n",
-      scenario.path.c_str(), controller.name().c_str(), s.from, s.duration, s.fps, s.render.width,
-      s.render.height, s.style.c_str(), s.video.empty() ? "" : (", video " + s.video).c_str(),
-      s.snapshot.empty() ? "" : (", snapshot " + s.snapshot).c_str(),
-      right ? (", beside " + right->path + " (" + right_controller->title() + ")").c_str() : "");
+  progress_header(
+      fmt::format("render: {}, controller {}, t = {:g}..{:g} s at {} fps, {}x{}, {}{}{}{}",
+                  scenario.path, controller.name(), s.from, s.duration, s.fps, s.render.width,
+                  s.render.height, s.style, s.video.empty() ? "" : ", video " + s.video,
+                  s.snapshot.empty() ? "" : ", snapshot " + s.snapshot,
+                  right ? ", beside " + right->path + " (" + right_controller->title() + ")" : ""));
   std::vector<RecordedRun> runs{{&scenario, &controller, right ? controller.title() : ""}};
   if (right) runs.push_back({&*right, &*right_controller, right_controller->title()});
   std::vector<RunResult> others;
@@ -176,9 +188,9 @@ Command add_stick(CLI::App& app) {
     s.render.validate(scenario.model.get());
     probe_output(s.path);
     Controller controller = make_controller(scenario, notes_to_stderr());
-    std::fprintf(stderr, "stick: %s, controller %s, %g s, %d instants, %dx%d, out %s\n",
-                 scenario.path.c_str(), controller.name().c_str(), s.duration, s.instants,
-                 s.render.width, s.render.height, s.path.c_str());
+    progress_header(fmt::format("stick: {}, controller {}, {:g} s, {} instants, {}x{}, out {}",
+                                scenario.path, controller.name(), s.duration, s.instants,
+                                s.render.width, s.render.height, s.path));
     const StickResult r = draw_stick(scenario, controller, s, progress_for("stick"));
     progress_done();
     return report_run(stick_summary_json(scenario, r, s), r, "stick: the run ");

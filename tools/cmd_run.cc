@@ -1,4 +1,6 @@
 // gymsim run: a scenario's run headless, its files and its summary.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <optional>
 
@@ -26,8 +28,8 @@ Command add_run(CLI::App& app) {
     // the controller's design (which may refuse) comes before any output
     Controller controller = make_controller(scenario, notes_to_stderr());
     RunFiles files(out, scenario.chain.n, scenario.chain.u_limited);
-    std::fprintf(stderr, "run: %s, controller %s, %g s, out %s\n", scenario.path.c_str(),
-                 controller.name().c_str(), scenario.settings().duration, out.c_str());
+    progress_header(fmt::format("run: {}, controller {}, {:g} s, out {}", scenario.path,
+                                controller.name(), scenario.settings().duration, out));
     const RunResult result = run_scenario(scenario, controller, {&files}, progress_for("run"));
     progress_done();
     const nlohmann::json summary = summary_json(scenario, result);

@@ -110,10 +110,9 @@ int run_sweep_command(const Args& args) {
       options.samples > 0 ? fmt::format("{} random points, seed {}", options.size(), options.seed)
                           : fmt::format("grid of {}", options.size());
   const std::string rank = mpi.active() ? fmt::format(" [rank {}/{}]", mpi.rank(), mpi.size()) : "";
-  std::fprintf(stderr, "sweep%s: %s, %ld runs (%s, shard %d/%d), %d thread(s), out %s\n",
-               rank.c_str(), args.scenario.c_str(), last - first, points.c_str(),
-               options.shard_index, options.shard_count, resolve_threads(options.threads),
-               args.out.c_str());
+  progress_header(fmt::format("sweep{}: {}, {} runs ({}, shard {}/{}), {} thread(s), out {}", rank,
+                              args.scenario, last - first, points, options.shard_index,
+                              options.shard_count, resolve_threads(options.threads), args.out));
   const std::vector<SweepRow> rows =
       run_sweep(args.scenario, options, sweep_progress(), notes_to_stderr());
   progress_done();

@@ -86,6 +86,10 @@ void progress_line(const std::string& text) {
   }
 }
 
+void progress_header(const std::string& text) {
+  if (isatty(fileno(stderr))) std::fprintf(stderr, "%s\n", text.c_str());
+}
+
 void progress_done() {
   if (isatty(fileno(stderr))) std::fprintf(stderr, "\n");
 }

@@ -74,6 +74,9 @@ void check_distinct_files(const std::vector<NamedFile>& files);
 
 // One-line progress on stderr, overwritten in place when stderr is a terminal.
 void progress_line(const std::string& text);
+// The line saying what a job is about to do ("run: S, controller ddfc, 300 s, out DIR"): on a
+// terminal only, so that in a log or a pipe an error line comes alone.
+void progress_header(const std::string& text);
 void progress_done();
 // erases a progress line left on a terminal, so that an error line stands alone
 void progress_clear();

@@ -129,6 +129,7 @@ def remove(path):
 def remove_stale(target):
     """the temporaries of target left by processes of this host that are gone"""
     parent, name = os.path.split(target)
+    parent = parent or "."  # a name in the working folder
     stale = re.compile(re.escape(f"{name}.{socket.gethostname()}.") + r"(\d+)\.[0-9a-f]{8}\.partial")
     for entry in os.listdir(parent):
         m = stale.fullmatch(entry)

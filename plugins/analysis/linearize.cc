@@ -62,10 +62,14 @@ void check_on_section(const Section& section, const Eigen::VectorXd& x, int n) {
 
 void check_options(const LinearizeOptions& opt, double timestep) {
   check_pulse_length(pulse_length(opt, timestep), timestep);
-  if (!(opt.state_step > 0) || !std::isfinite(opt.state_step))
-    throw FieldError("state_step", "must be a positive, finite step");
-  if (!(opt.input_step > 0) || !std::isfinite(opt.input_step))
-    throw FieldError("input_step", "must be a positive, finite torque [N m]");
+  // Central differences of a map computed to ~1e-12 (the located crossings): below these steps
+  // the difference is rounding (1e-300 N m gives B = 0 exactly), above them the map is not
+  // linear over the step (the rollouts leave the section's neighbourhood)
+  if (!(opt.state_step >= 1e-10 && opt.state_step <= 0.1))
+    throw FieldError("state_step", fmt::format("= {:g} is outside [1e-10, 0.1]", opt.state_step));
+  if (!(opt.input_step >= 1e-8 && opt.input_step <= 100))
+    throw FieldError("input_step",
+                     fmt::format("= {:g} is outside [1e-08, 100] [N m]", opt.input_step));
   check_threads(opt.threads);
 }
 
@@ -161,8 +165,13 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
         o.min_time = 0.01;  // the first crossing is at least this far away for any real swing
         auto image = poincare_map(*sim, start.head(n), start.tail(n), u, *opt.tau, o);
         if (!image)
-          throw std::runtime_error(
-              fmt::format("linearize: rollout {} did not return to the section", r));
+          throw std::runtime_error(fmt::format(
+              "linearize: the state{} did not cross the section q{} = {:g} {} again within "
+              "{:g} s: it does not swing through the section that way (section.direction, the "
+              "sign of qd{} in the state or ddfc.orbit_qd1, or a step too large)",
+              r == 0 ? "" : fmt::format(" of rollout {} (a step from it)", r), section.joint + 1,
+              section.level, section.direction > 0 ? "with q increasing" : "with q decreasing",
+              opt.max_time, section.joint + 1));
         Eigen::VectorXd xi(2 * n);
         xi << image->x.qpos, image->x.qvel;
         images[r] = xi;

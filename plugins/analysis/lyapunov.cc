@@ -95,6 +95,11 @@ LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& qpos,
 void check_state(const mjModel* m, const Eigen::VectorXd& x) {
   if (x.size() != 2 * m->nq)
     throw FieldError("state", fmt::format("needs {} values (q, qd), got {}", 2 * m->nq, x.size()));
+  // beyond mjMAXVAL MuJoCo calls a state diverged: as the scenarios' initial.* refuse it
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    if (!(std::abs(x[i]) <= mjMAXVAL))
+      throw FieldError("state", fmt::format("component {} = {:g} is outside [{:g}, {:g}]", i, x[i],
+                                            -mjMAXVAL, mjMAXVAL));
 }
 
 LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& x,

@@ -108,6 +108,15 @@ Binding<S> number(const char* name, F field, const char* units, double lo, doubl
   return detail::number_binding<S>(name, field, units, lo, hi, doc, false, nullptr);
 }
 
+// a real number in (lo, hi]: lo itself is no value (a radius that must be positive)
+template <class S, class F>
+Binding<S> number_above(const char* name, F field, const char* units, double lo, double hi,
+                        const char* doc) {
+  Binding<S> b = detail::number_binding<S>(name, field, units, lo, hi, doc, false, nullptr);
+  b.spec.lo_open = true;
+  return b;
+}
+
 // a whole number in [lo, hi] (an int, a bool as 0/1, or a sign)
 template <class S, class F>
 Binding<S> whole(const char* name, F field, double lo, double hi, const char* doc) {

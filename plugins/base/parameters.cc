@@ -136,8 +136,9 @@ void Parameters::check_value(const ParameterSpec& spec, double x, const std::str
     if (x == value) return;  // a word's value, given as the word or the number
   }
   if (!std::isfinite(x)) throw FieldError(label, "must be finite");
-  if (x < spec.lo || x > spec.hi)
-    throw FieldError(label, fmt::format("= {:g} is outside [{:g}, {:g}]", x, spec.lo, spec.hi));
+  if (x < spec.lo || x > spec.hi || (spec.lo_open && x == spec.lo))
+    throw FieldError(label, fmt::format("= {:g} is outside {}{:g}, {:g}]", x,
+                                        spec.lo_open ? "(" : "[", spec.lo, spec.hi));
   if (spec.integer && x != std::round(x))
     throw FieldError(label, fmt::format("= {} must be a whole number", x));
   // a whole number is read as an int: beyond one, it would wrap

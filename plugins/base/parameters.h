@@ -38,6 +38,7 @@ struct ParameterSpec {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   bool integer = false;
+  bool lo_open = false;              // (lo, hi]: lo itself is outside
   std::vector<std::string> choices;  // text: the allowed values
   // number: words that stand for a value outside [lo, hi] ("auto" for 0)
   std::vector<std::pair<std::string, double>> words;

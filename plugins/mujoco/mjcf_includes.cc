@@ -3,9 +3,11 @@
 #include <strings.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <optional>
 #include <regex>
 #include <stdexcept>
@@ -44,9 +46,22 @@ std::string unreadable(const fs::path& file, int& code) {
 
 bool named(const XMLElement* e, const char* name) { return strcasecmp(e->Name(), name) == 0; }
 
-// parses `file`; "" or "FILE line N: what tinyxml2 says"
+// the byte offset of the first NUL in the file's first 64 KiB, or -1: text files hold none
+long first_nul(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::vector<char> head(1 << 16);
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  const auto end = head.begin() + in.gcount();
+  const auto nul = std::find(head.begin(), end, '\0');
+  return nul == end ? -1 : static_cast<long>(nul - head.begin());
+}
+
+// parses `file`; "" or "FILE line N: what tinyxml2 says" (or that it is no text at all)
 std::string parse(XMLDocument& doc, const fs::path& file) {
   if (doc.LoadFile(file.c_str()) == tinyxml2::XML_SUCCESS) return "";
+  if (const long nul = first_nul(file); nul >= 0)
+    return file.string() + ": not an XML file (binary data: a zero byte at offset " +
+           std::to_string(nul) + ")";
   // ErrorStr() is "Error=NAME ErrorID=.. (..) Line number=N[: detail]"
   const std::string all = doc.ErrorStr();
   const auto detail = all.find(": ");

@@ -38,9 +38,16 @@ void write_png(AtomicFile& file, int width, int height, const unsigned char* rgb
   png.image.format = PNG_FORMAT_RGB;
   // a negative stride tells libpng the rows run bottom-up
   const png_int_32 stride = (bottom_up ? -1 : 1) * 3 * width;
-  if (!png_image_write_to_stdio(&png.image, file.get(), 0, rgb, stride, nullptr)) {
+  // encoded in memory, then written by the file: a full disk or `ulimit -f` is reported as the
+  // CSV and MP4 writers report it ("File too large"), not as libpng's "Write Error"
+  png_alloc_size_t size = 0;
+  if (!png_image_write_get_memory_size(png.image, size, 0, rgb, stride, nullptr))
     throw std::runtime_error("cannot write " + file.path() + ": " + png.image.message);
-  }
+  std::string bytes(size, '\0');
+  if (!png_image_write_to_memory(&png.image, bytes.data(), &size, 0, rgb, stride, nullptr))
+    throw std::runtime_error("cannot write " + file.path() + ": " + png.image.message);
+  bytes.resize(size);
+  file.write(bytes);
   file.commit();
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <mujoco/mujoco.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -16,8 +17,8 @@ using namespace binding;
 using Kind = ParameterSpec::Kind;
 using Length = ParameterSpec::Length;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// beyond it MuJoCo calls a state diverged (mjMAXVAL)
-constexpr double kMaxState = 1e10;
+// beyond it MuJoCo calls a state diverged
+constexpr double kMaxState = mjMAXVAL;
 
 // `controller`: none, or the name of a registered module
 ParameterSpec controller_spec() {
@@ -113,7 +114,8 @@ std::string range_cell(const ParameterSpec& s) {
   };
   std::string range;
   if (std::isfinite(s.lo) || std::isfinite(s.hi))
-    range = fmt::format("{}[{}, {}]", s.integer ? "whole, " : "", bound(s.lo), bound(s.hi));
+    range = fmt::format("{}{}{}, {}]", s.integer ? "whole, " : "", s.lo_open ? "(" : "[",
+                        bound(s.lo), bound(s.hi));
   if (!size.empty() && !range.empty()) return size + ", each in " + range;
   return size + range;
 }

@@ -1,5 +1,8 @@
 #include "plugins/scenario/scenario_run.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "plugins/base/json_output.h"
 #include "plugins/control/registry.h"
 
@@ -19,7 +22,12 @@ RunResult run_scenario(const Scenario& scenario, Controller& controller, const O
                        const Progress& progress, const RunOptions& options) {
   RunSpec spec = scenario.run_spec();  // run.converge_tol as the scenario sets it
   if (options.duration) spec.settings.duration = *options.duration;
-  if (!options.samples) spec.settings.log_dt = spec.settings.duration;  // none are kept
+  if (!options.samples) {
+    // none are kept: one sample interval as long as the run, in whole model steps (so no note
+    // says the user's run.log_dt was changed)
+    const double h = spec.model->opt.timestep;
+    spec.settings.log_dt = std::max(1.0, std::ceil(spec.settings.duration / h)) * h;
+  }
   spec.interrupt = options.interrupt;
   RunResult r = run_controller(spec, controller, observers, progress);
   r.notes.insert(r.notes.begin(), scenario.notes.begin(), scenario.notes.end());

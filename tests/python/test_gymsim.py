@@ -326,6 +326,14 @@ def test_a_diverged_run_is_gymsim_diverged_with_its_result():
     assert len(e.value.result.trajectory["t"]) > 0
 
 
+def test_a_diverging_lyapunov_start_is_gymsim_diverged_and_a_huge_one_is_refused():
+    with pytest.raises(gymsim.Diverged) as e:
+        gymsim.lyapunov(GRM1, state=[0, 0, 0, 1e9, 1e9, 1e9], duration=1)
+    assert e.value.result["status"] == "diverged"
+    with pytest.raises(ValueError, match=r"state component 0 = 1e\+300 is outside"):
+        gymsim.lyapunov(GRM1, state=[1e300] * 6, duration=1)
+
+
 # --- threads, interrupts, memory ------------------------------------------------------------
 
 

@@ -35,12 +35,12 @@ const Bindings<DdfcSettings>& ddfc_bindings() {
       choice<S>("ddfc.design", &S::design, std::vector<DdfcDesignKind>{DdfcDesignKind::paper, DdfcDesignKind::projected, DdfcDesignKind::automatic}, "`paper` (eq. 27, 37 as printed), `projected` (family mode split off) or `auto` (candidates tried on the nonlinear closed loop)"),
       choice<S>("ddfc.gains", &S::gains, std::vector<DdfcGains>{DdfcGains::poles, DdfcGains::radial, DdfcGains::lqr}, "projected design: `poles` (ddfc.poles), `radial` (ddfc.radius) or `lqr`"),
       whole<S>("ddfc.mu", &S::mu, -1, 1, "sign of the delayed difference y = mu (x(k) - x(k-1)) (eq. 24), +1 or -1"),
-      number<S>("ddfc.epsilon", &S::epsilon, "rad, rad/s", 0, kInf, "capture radius: the law acts only while |x(k) - x(k-1)| < epsilon"),
+      number_above<S>("ddfc.epsilon", &S::epsilon, "rad, rad/s", 0, kInf, "capture radius: the law acts only while |x(k) - x(k-1)| < epsilon"),
       derived<S>("ddfc.tau", &S::tau, "s", -kInf, kInf, "5 model timesteps (5 ms at 1 ms)", "control period: each pulse lasts tau after its crossing (eq. 23), from one model timestep to 1 s"),
       vector_read<S>("ddfc.poles", "", "none", "closed-loop poles as re,im pairs", read_poles),
       number<S>("ddfc.radius", &S::radius, "", 0, 1, "`radial` gains: the modulus the open-loop multipliers are moved to"),
       number<S>("ddfc.fast_radius", &S::fast_radius, "", 0, 1, "gain schedule: once captured, the multipliers moved radially to this modulus, below the capture stage's (0: one stage)"),
-      number<S>("ddfc.fast_below", &S::fast_below, "rad, rad/s", 0, kInf, "gain schedule: the fast stage takes over once |x(k) - x(k-1)| < fast_below, at crossings where its pulse fits within ddfc.u_max"),
+      number_above<S>("ddfc.fast_below", &S::fast_below, "rad, rad/s", 0, kInf, "gain schedule: the fast stage takes over once |x(k) - x(k-1)| < fast_below, at crossings where its pulse fits within ddfc.u_max"),
       number<S>("ddfc.fast_leave", &S::fast_leave, "rad, rad/s", 0, kInf, "gain schedule: and hands back to the capture stage once |x(k) - x(k-1)| >= fast_leave (>= fast_below)"),
       whole<S>("ddfc.fast_redesign", &S::fast_redesign, 0, 1, "gain schedule: 1 designs the fast stage again, at run time, on the orbit of the family through the state where it takes over (when its qd1 is more than 0.02 from the last design's); 0 keeps the design orbit's"),
       number<S>("ddfc.lqr_q", &S::lqr_q, "", 0, kInf, "LQR state weight (Q = q I)"),
@@ -97,6 +97,17 @@ std::shared_ptr<const mjModel> design_model(const ControllerSetup& plant, const 
             "and section",
             path.string(), chain.n, to_string(chain.convention), plant.path, b.n,
             to_string(b.convention)));
+  }
+  // the design shoots for a periodic orbit of the model's own free motion: only RK4 keeps one
+  // (Euler and implicit change the energy every revolution)
+  if (m->opt.integrator != mjINT_RK4) {
+    throw FieldError("design_model",
+                     fmt::format(": {} integrates with {}, whose free motion has no periodic "
+                                 "orbit to design on; give it <option integrator=\"RK4\"/>",
+                                 path.string(),
+                                 m->opt.integrator == mjINT_EULER ? "Euler"
+                                                                  : "the implicit "
+                                                                    "integrator"));
   }
   return m;
 }
