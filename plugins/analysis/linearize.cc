@@ -89,6 +89,17 @@ Eigen::VectorXd input_steps(const Actuation& actuation, double input_step) {
   return steps;
 }
 
+// why rollout r found no image: the state does not swing through the section that way
+std::string no_return(const Section& section, long r, double max_time) {
+  return fmt::format(
+      "linearize: the state{} did not cross the section q{} = {:g} {} again within {:g} s: it "
+      "does not swing through the section that way (section.direction, the sign of qd{} in the "
+      "state or ddfc.orbit_qd1, or a step too large)",
+      r == 0 ? "" : fmt::format(" of rollout {} (a step from it)", r), section.joint + 1,
+      section.level, section.direction > 0 ? "with q increasing" : "with q decreasing", max_time,
+      section.joint + 1);
+}
+
 }  // namespace
 
 Eigen::MatrixXd step_transition_jacobian(mjModel* m, mjData* d, const Eigen::VectorXd& qpos,
@@ -164,14 +175,7 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
         PoincareMapOptions o = map_options;
         o.min_time = 0.01;  // the first crossing is at least this far away for any real swing
         auto image = poincare_map(*sim, start.head(n), start.tail(n), u, *opt.tau, o);
-        if (!image)
-          throw std::runtime_error(fmt::format(
-              "linearize: the state{} did not cross the section q{} = {:g} {} again within "
-              "{:g} s: it does not swing through the section that way (section.direction, the "
-              "sign of qd{} in the state or ddfc.orbit_qd1, or a step too large)",
-              r == 0 ? "" : fmt::format(" of rollout {} (a step from it)", r), section.joint + 1,
-              section.level, section.direction > 0 ? "with q increasing" : "with q decreasing",
-              opt.max_time, section.joint + 1));
+        if (!image) throw std::runtime_error(no_return(section, r, opt.max_time));
         Eigen::VectorXd xi(2 * n);
         xi << image->x.qpos, image->x.qvel;
         images[r] = xi;
