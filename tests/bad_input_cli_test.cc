@@ -105,6 +105,16 @@ TEST_F(BadInputCli, Parameters) {
        "parameter run.duration: not a finite number: 'nan'", "o"},
       {"run " + kFree + " --set run.duration=1e308" + kRun, 1,
        "parameter run.duration = 1e+308 is outside [0, 1e+07]", "o"},
+      // a whole number beyond an int (it would wrap), or not whole
+      {"run " + kFree + " --set section.joint=4294967297" + kRun, 1,
+       "parameter section.joint = 4294967297 is outside [0, 2147483647]", "o"},
+      {"run " + kFree + " --set section.joint=1e300" + kRun, 1,
+       "parameter section.joint = 1e+300 is outside [0, 2147483647]", "o"},
+      {"run " + kFree + " --set section.joint=1.5" + kRun, 1,
+       "parameter section.joint = 1.5 must be a whole number", "o"},
+      {"run {models}/scenarios/composite-acrobot.xml --set composite.center_joint=4294967297" +
+           kRun,
+       1, "parameter composite.center_joint = 4294967297 is outside [1, 2147483647]", "o"},
       // a start MuJoCo would call diverged (beyond mjMAXVAL)
       {"run " + kFree + " --set initial.qvel=-1e308,0,0" + kRun, 1,
        "parameter initial.qvel.0 = -1e+308 is outside [-1e+10, 1e+10]", "o"},

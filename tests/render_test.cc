@@ -202,14 +202,10 @@ TEST_F(Render, BadInputIsAOneLineErrorAndLeavesNoFile) {
   const std::string stick_cmd = "stick " + model_path(kFree);
   expect_one_line_error(stick_cmd + " -o " + under_file.string(), "cannot write", under_file);
   expect_one_line_error(stick_cmd + " -o " + stick.string() + " --size 0x0", "positive", stick);
-  // a run too short for a revolution fails after the settings line, in one line
-  const Result r = gymsim(stick_cmd + " -o " + stick.string() + " --duration 0.5");
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.err.find("\ngymsim: no full revolution"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.back(), '\n');
-  EXPECT_EQ(r.err.find('\n', r.err.find("\ngymsim: ") + 1), r.err.size() - 1) << r.err;
-  EXPECT_FALSE(fs::exists(stick));
-  EXPECT_FALSE(fs::exists(stick.string() + ".partial"));
+  // a run too short for a revolution fails after the work, in one line alone (the settings
+  // line goes to a terminal only)
+  expect_one_line_error(stick_cmd + " -o " + stick.string() + " --duration 0.5",
+                        "no full revolution", stick);
 }
 
 // The end of the frame loop against run_closed_loop with every step logged.

@@ -136,16 +136,15 @@ void Parameters::check_value(const ParameterSpec& spec, double x, const std::str
     if (x == value) return;  // a word's value, given as the word or the number
   }
   if (!std::isfinite(x)) throw FieldError(label, "must be finite");
+  // a whole number's value and bounds in full (4294967297, not 4.29497e+09)
+  const auto shown = [&](double v) {
+    return spec.integer && std::abs(v) < 1e17 ? fmt::format("{:.0f}", v) : fmt::format("{:g}", v);
+  };
   if (x < spec.lo || x > spec.hi || (spec.lo_open && x == spec.lo))
-    throw FieldError(label, fmt::format("= {:g} is outside {}{:g}, {:g}]", x,
-                                        spec.lo_open ? "(" : "[", spec.lo, spec.hi));
+    throw FieldError(label, fmt::format("= {} is outside {}{}, {}]", shown(x),
+                                        spec.lo_open ? "(" : "[", shown(spec.lo), shown(spec.hi)));
   if (spec.integer && x != std::round(x))
     throw FieldError(label, fmt::format("= {} must be a whole number", x));
-  // a whole number is read as an int: beyond one, it would wrap
-  constexpr double kIntMax = std::numeric_limits<int>::max();
-  if (spec.integer && std::abs(x) > kIntMax)
-    throw FieldError(label, fmt::format("= {:g} is outside [{:g}, {:g}]", x,
-                                        std::max(spec.lo, -kIntMax), std::min(spec.hi, kIntMax)));
 }
 
 void Parameters::set(const std::string& name, const std::string& value) {
