@@ -340,7 +340,7 @@ TEST(DdfcRun, ABadScheduleIsRefused) {
             "stage's (spectral radius 0.7000 against 0.6000)");
   EXPECT_EQ(refusal({"ddfc.fast_below=0.3"}),
             "parameter ddfc.fast_below = 0.3 must not exceed ddfc.fast_leave = 0.2");
-  EXPECT_EQ(refusal({"ddfc.fast_below=0"}), "parameter ddfc.fast_below must be > 0");
+  EXPECT_EQ(refusal({"ddfc.fast_below=0"}), "parameter ddfc.fast_below = 0 is outside (0, inf]");
   EXPECT_EQ(refusal({"ddfc.design=paper"}),
             "parameter ddfc.fast_radius needs ddfc.design = projected or auto");
 }
