@@ -72,7 +72,8 @@ void check_distinct_files(const std::vector<NamedFile>& files) {
           a.output && b.output
               ? fmt::format("{} and {} name the same file {}: give each output its own name",
                             a.flag, b.flag, b.path)
-              : fmt::format("{} names {}, the {} read: the output would overwrite it",
+              : fmt::format("{} names {}, which is {} this command reads: the output would "
+                            "overwrite it",
                             (a.output ? a : b).flag, (a.output ? a : b).path, in.flag));
     }
   }

@@ -32,7 +32,7 @@ std::string not_a_run_file(const std::filesystem::path& entry) {
   std::error_code ec;
   const bool folder = std::filesystem::is_directory(std::filesystem::symlink_status(entry, ec));
   if (!folder) {
-    for (const char* own : {"trajectory.csv", "sections.csv", "summary.json", "figures"})
+    for (const char* own : {"trajectory.csv", "sections.csv", "summary.json"})
       if (name == own || is_temporary_of(name, own)) return "";
     return name;
   }
