@@ -32,7 +32,8 @@ void check(const std::vector<Eigen::MatrixXd>& A, const std::vector<Eigen::Matri
 
 PeriodicLqrResult periodic_lqr(const std::vector<Eigen::MatrixXd>& A,
                                const std::vector<Eigen::MatrixXd>& B, const Eigen::MatrixXd& Q,
-                               const Eigen::MatrixXd& R, int max_sweeps, double tol) {
+                               const Eigen::MatrixXd& R, const std::function<void()>& after_sweep,
+                               int max_sweeps, double tol) {
   check(A, B, Q, R);
   const size_t N = A.size();
   PeriodicLqrResult r;
@@ -52,6 +53,7 @@ PeriodicLqrResult periodic_lqr(const std::vector<Eigen::MatrixXd>& A,
     }
     // periodic once the sweep's P_0 is the P_N it started from
     settled = (next - end).norm() <= tol * (1 + next.norm());
+    if (after_sweep) after_sweep();
   }
   --r.sweeps;
   if (!settled || !next.allFinite())

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 namespace gymsim {
@@ -26,9 +27,12 @@ struct PeriodicLqrResult {
 
 // Throws std::invalid_argument for an empty cycle, sizes that do not match, non-finite entries
 // or R not symmetric positive definite; std::runtime_error when P_0 has not settled after
-// max_sweeps sweeps or the closed loop is not Schur.
+// max_sweeps sweeps or the closed loop is not Schur. `after_sweep` (may be empty) is called after
+// each sweep: a caller's interrupt, which stops the iteration by throwing.
 PeriodicLqrResult periodic_lqr(const std::vector<Eigen::MatrixXd>& A,
                                const std::vector<Eigen::MatrixXd>& B, const Eigen::MatrixXd& Q,
-                               const Eigen::MatrixXd& R, int max_sweeps = 1000, double tol = 1e-10);
+                               const Eigen::MatrixXd& R,
+                               const std::function<void()>& after_sweep = {}, int max_sweeps = 1000,
+                               double tol = 1e-10);
 
 }  // namespace gymsim

@@ -33,12 +33,13 @@
 namespace gymsim::python {
 namespace {
 
-// a scenario's controller: the Python law if given, else its own (designed here)
-Controller controller_for(const Scenario& scenario, const py::object& law, bool progress) {
+// a scenario's controller: the Python law if given, else its own, designed here with `watch`
+// able to stop the design and the law's redesigns (the watch must outlive the controller)
+Controller controller_for(const Scenario& scenario, const py::object& law, bool progress,
+                          SignalWatch& watch) {
   if (!law.is_none()) return python_controller(law, scenario.chain.n - 1);
   const Notify notify = notes_to_stderr(progress);
-  py::gil_scoped_release release;
-  return make_controller(scenario, notify);
+  return without_gil(watch, [&] { return make_controller(scenario, notify, watch.interrupt()); });
 }
 
 // raises the RunError kind of a run that did not end ok, with the result as its .result
@@ -61,9 +62,9 @@ py::object run(const std::string& path, std::optional<double> duration, const py
     std::vector<std::string> overrides = overrides_of(set);
     add_duration(overrides, duration);
     const Scenario scenario = load_scenario(path, overrides);
-    Controller controller = controller_for(scenario, law, progress);
-    RunRecord record(scenario.chain.n);
     SignalWatch watch;
+    Controller controller = controller_for(scenario, law, progress, watch);
+    RunRecord record(scenario.chain.n);
     const Progress report = progress_to_stderr("run", progress);
     const RunResult r = without_gil(watch, [&] {
       return run_scenario(scenario, controller, {&record}, report,
@@ -86,6 +87,7 @@ py::object shoot(const std::string& model, double qd1, const py::object& guess, 
     options.return_tol = tol;
     if (!guess.is_none()) options.guess = vector_of(guess, "guess");
     SignalWatch watch;
+    options.interrupt = watch.interrupt();
     const nlohmann::json j = without_gil(
         watch, [&] { return shoot_json(robot.model.get(), robot.chain, qd1, options); });
     return python_of(j, {{"x0", Numpy::real}, {"multipliers", Numpy::complex}});
@@ -104,6 +106,7 @@ py::object linearize(const std::string& model, const py::object& state, std::opt
     options.input_step = input_step;
     const Section section = robot.section();
     SignalWatch watch;
+    options.interrupt = watch.interrupt();
     const nlohmann::json j = without_gil(
         watch, [&] { return linearize_json(robot.model.get(), section, x, options, variational); });
     return python_of(j, {{"A", Numpy::real},
@@ -268,12 +271,12 @@ py::object render(const std::string& path, const std::string& out, std::optional
     s.stick_every = stick_every;
     s.validate();
     s.validate_picture(scenario.model.get());
-    Controller controller = controller_for(scenario, law, progress);
+    SignalWatch watch;
+    Controller controller = controller_for(scenario, law, progress, watch);
     std::optional<Controller> right_controller;
-    if (right) right_controller.emplace(controller_for(*right, py::none(), progress));
+    if (right) right_controller.emplace(controller_for(*right, py::none(), progress, watch));
     std::vector<RecordedRun> runs{{&scenario, &controller, right ? controller.title() : ""}};
     if (right) runs.push_back({&*right, &*right_controller, right_controller->title()});
-    SignalWatch watch;
     const Progress report = progress_to_stderr("render", progress);
     std::vector<RunResult> others;
     const RecordResult r = without_gil(
@@ -301,8 +304,8 @@ py::object stick(const std::string& path, const std::string& out, std::optional<
     std::tie(s.render.width, s.render.height) = size;
     s.validate();
     s.render.validate(scenario.model.get());
-    Controller controller = controller_for(scenario, law, progress);
     SignalWatch watch;
+    Controller controller = controller_for(scenario, law, progress, watch);
     const Progress report = progress_to_stderr("stick", progress);
     const StickResult r = without_gil(
         watch, [&] { return draw_stick(scenario, controller, s, report, watch.interrupt()); });

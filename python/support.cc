@@ -189,8 +189,8 @@ Interrupt SignalWatch::interrupt() {
 
 void SignalWatch::poll() {
   if (stop_.load(std::memory_order_relaxed)) throw Interrupted();
-  if (std::this_thread::get_id() != caller_ || ++polls_ % 64 != 0) return;
-  const Clock::time_point now = Clock::now();
+  if (std::this_thread::get_id() != caller_) return;
+  const Clock::time_point now = Clock::now();  // ~20 ns, against a step's microseconds
   if (now - last_ < std::chrono::milliseconds(20)) return;
   last_ = now;
   py::gil_scoped_acquire gil;

@@ -77,10 +77,11 @@ auto translated(const Renames& renames, Body body) {
   }
 }
 
-// KeyboardInterrupt (or any exception a Python signal handler raises) during C++ work. The
-// interrupt() it gives the library runs Python's signal handlers, on the thread that made the
-// watch, at most every 20 ms; once one raises, every thread's next poll throws Interrupted,
-// and rethrow() raises the handler's exception in Python.
+// KeyboardInterrupt (or any exception a Python signal handler raises) during C++ work: a run, a
+// design, a shooting, a linearization, a sweep. The interrupt() it gives the library runs
+// Python's signal handlers, on the thread that made the watch, at most every 20 ms; once one
+// raises, every thread's next poll throws Interrupted, and rethrow() raises the handler's
+// exception in Python.
 class SignalWatch {
  public:
   SignalWatch();
@@ -94,7 +95,6 @@ class SignalWatch {
   using Clock = std::chrono::steady_clock;
   std::thread::id caller_;
   Clock::time_point last_;
-  long polls_ = 0;
   std::atomic<bool> stop_{false};
   std::optional<py::error_already_set> raised_;
 };

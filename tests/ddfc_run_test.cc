@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 
 #include "controllers/pole_placement.h"
@@ -223,6 +224,24 @@ TEST(DdfcRun, ARunStopsOnceCapturedOrEscaped) {
 }
 
 // the choice is a function of the trials, never of the threads that ran them
+// An interrupt stops the automatic design on every thread, in its shooting, its linearization or
+// its trials, and comes out as itself: no candidate's failure takes it for a failed design
+TEST(DdfcRun, AnInterruptStopsTheAutomaticDesign) {
+  const std::string path = model_path("scenarios/ddfc-grm1-case1.xml");
+  // the polls of the design the candidates start from (the orbit, A and B, the capture stage)
+  testing::InterruptAfter count(std::numeric_limits<long>::max());
+  make_controller(load_scenario(path, {"ddfc.capture=orbit"}), {}, count.interrupt());
+  const long first = count.polls();
+  const Scenario sc = load_scenario(path, {"ddfc.design=auto", "ddfc.auto_threads=2"});
+  for (const long allowed : {first / 10, first / 2, 3 * first}) {  // the last in the trials
+    testing::InterruptAfter stop(allowed);
+    EXPECT_THROW(make_controller(sc, {}, stop.interrupt()), Interrupted) << allowed;
+    // at most 7 threads poll: the trials' 2, one more for each handover's linearization, and
+    // the 3 callers that wait for the others
+    EXPECT_LE(stop.polls(), allowed + 7);
+  }
+}
+
 TEST(DdfcRun, AutoDesignIsTheSameOnAnyNumberOfThreads) {
   const Scenario sc =
       load_scenario(model_path("scenarios/ddfc-grm1-case1.xml"), {"ddfc.design=auto"});

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <string>
+#include <utility>
 
 #include "plugins/analysis/periodic_orbit.h"
 #include "plugins/mujoco/model_builder.h"
@@ -75,6 +77,35 @@ TEST(Shoot, AQd1WithoutAnOrbitNamesTheNearestThatHasOne) {
 
 // issue 25: on an implicit 5 ms gymnast the free motion loses energy every revolution, and the
 // error says that (not that the step breaks the time symmetry)
+// An interrupt stops the grid search and Newton's seeds on every thread, and comes out as
+// itself: no seed's failure, no "no periodic orbit" error takes it for a miss
+TEST(Shoot, AnInterruptStopsTheShootingWhereverItIs) {
+  const TempDir dir;
+  const Scenario grm1 = load_robot(testing::model_path("gymnast-grm1.xml"));
+  const Scenario wild = random_gymnast(dir);
+  // an orbit found, and none (the random gymnast at 7.1: the nearest qd1 with one is sought)
+  for (const auto& [robot, qd1] : {std::pair{&grm1, 7.5}, std::pair{&wild, 7.1}}) {
+    ShootOptions o;
+    o.threads = 2;
+    testing::InterruptAfter count(std::numeric_limits<long>::max());
+    o.interrupt = count.interrupt();
+    try {
+      find_symmetric_orbit(robot->model.get(), robot->chain, qd1, o);
+    } catch (const std::runtime_error&) {
+      // the random gymnast's: no orbit at 7.1
+    }
+    // the grid, Newton's seeds, the last revolutions (or the nearest qd1's search)
+    for (const double fraction : {0.001, 0.5, 0.99}) {
+      const long allowed = static_cast<long>(fraction * static_cast<double>(count.polls()));
+      testing::InterruptAfter stop(allowed);
+      o.interrupt = stop.interrupt();
+      EXPECT_THROW(find_symmetric_orbit(robot->model.get(), robot->chain, qd1, o), Interrupted)
+          << qd1 << ", " << fraction;
+      EXPECT_LE(stop.polls(), allowed + 3);  // 2 threads and the caller waiting for the other
+    }
+  }
+}
+
 TEST(Shoot, AnImplicitModelSaysItsIntegratorLosesEnergy) {
   const TempDir dir;
   std::string xml = testing::slurp(testing::model_path("gymnast-grm1.xml"));

@@ -1,9 +1,13 @@
-// Sweeps: the rows do not depend on the thread count, and shards add up to the whole.
+// Sweeps: the rows do not depend on the thread count, and shards add up to the whole; an
+// interrupt stops them, and the thread pool under them polls it while the caller waits.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 
 #include "plugins/batch/sweep.h"
+#include "plugins/sim/parallel.h"
 #include "tests/support/test_support.h"
 
 namespace gymsim {
@@ -45,13 +49,45 @@ TEST(Sweep, SameRowsWithOneAndTwoThreads) {
 TEST(Sweep, AnInterruptStopsEveryThreadAndIsRethrown) {
   SweepOptions o = options();
   o.threads = 2;
-  std::atomic<long> polls{0};
-  const Interrupt interrupt = [&polls] {
-    if (++polls > 20000) throw Interrupted();
+  testing::InterruptAfter stop(20000);  // the 6 designs and runs would poll ~170000 times
+  EXPECT_THROW(run_sweep(kScenario, o, {}, {}, stop.interrupt()), Interrupted);
+  // at most 7 threads poll: the sweep's 2, one more for each design's linearization, and the
+  // 3 callers that wait for the others
+  EXPECT_LE(stop.polls(), 20000 + 7);
+}
+
+// The calling thread, its own indices done, polls the interrupt while another thread works: an
+// index whose work polls only a stop flag (as a SignalWatch's worker threads do) ends when the
+// caller's poll raises it, not after its 10 s.
+TEST(ParallelFor, TheWaitingCallerPollsTheInterrupt) {
+  using Clock = std::chrono::steady_clock;
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<bool> stop{false}, working{false};
+  std::atomic<int> caller_polls{0};
+  const Interrupt interrupt = [&] {
+    if (std::this_thread::get_id() == caller && ++caller_polls == 3) stop = true;
+    if (stop) throw Interrupted();
   };
-  EXPECT_THROW(run_sweep(kScenario, o, {}, {}, interrupt), Interrupted);
-  // each thread stops at its first poll after the 20000th (the 6 runs would poll 90000 times)
-  EXPECT_LE(polls.load(), 20000 + 2);
+  bool ended_by_stop = false;
+  const Clock::time_point start = Clock::now();
+  const auto within_10_s = [&] { return Clock::now() - start < std::chrono::seconds(10); };
+  // two indices: the other thread's works until stopped; the caller's ends once that one works
+  EXPECT_THROW(parallel_for(
+                   2, 2, [] { return 0; },
+                   [&](long, int&) {
+                     const bool mine = std::this_thread::get_id() == caller;
+                     if (!mine) working = true;
+                     while (within_10_s() && (mine ? !working : !stop))
+                       std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                     if (stop) {
+                       ended_by_stop = true;
+                       throw Interrupted();
+                     }
+                   },
+                   interrupt),
+               Interrupted);
+  EXPECT_EQ(caller_polls.load(), 3);  // polled while waiting, and not again once it threw
+  EXPECT_TRUE(ended_by_stop);
 }
 
 TEST(Sweep, ShardsConcatenateToTheWholeSweep) {

@@ -89,6 +89,14 @@ Eigen::VectorXd input_steps(const Actuation& actuation, double input_step) {
   return steps;
 }
 
+// a rollout thread's simulator, polling `interrupt` before every step
+std::unique_ptr<Simulator> interruptible(const mjModel* m, const Section& section,
+                                         const Interrupt& interrupt) {
+  auto sim = std::make_unique<Simulator>(m, section);
+  sim->set_interrupt(interrupt);
+  return sim;
+}
+
 // why rollout r found no image: the state does not swing through the section that way
 std::string no_return(const Section& section, long r, double max_time) {
   return fmt::format(
@@ -158,7 +166,7 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
   map_options.max_time = opt.max_time;
 
   parallel_for(
-      count, opt.threads, [&] { return std::make_unique<Simulator>(m, section); },
+      count, opt.threads, [&] { return interruptible(m, section, opt.interrupt); },
       [&](long r, std::unique_ptr<Simulator>& sim) {
         Eigen::VectorXd z = z0;
         Eigen::VectorXd u = Eigen::VectorXd::Zero(nu);
@@ -180,7 +188,8 @@ PoincareLinearization linearize_poincare_map(const mjModel* m, const Section& se
         xi << image->x.qpos, image->x.qvel;
         images[r] = xi;
         times[r] = image->time;
-      });
+      },
+      opt.interrupt);
 
   lin.image = images[0];
   lin.return_time = times[0];
@@ -216,6 +225,7 @@ Eigen::MatrixXd variational_poincare_jacobian(const mjModel* m, const Section& s
   Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(2 * n, 2 * n);
 
   Simulator sim(m, section);
+  sim.set_interrupt(opt.interrupt);
   PoincareMapOptions o;
   o.max_time = opt.max_time;
   o.min_time = 0.01;

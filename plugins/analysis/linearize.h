@@ -33,6 +33,7 @@
 #include <optional>
 
 #include "plugins/base/command_doc.h"
+#include "plugins/base/progress.h"
 #include "plugins/sim/simulator.h"
 
 namespace gymsim {
@@ -46,6 +47,7 @@ struct LinearizeOptions {
   bool full = false;         // keep the section joint's angle (the paper's 2n coordinates)
   int threads = 0;           // rollout threads (0: one per core), see check_threads
   double max_time = 20;      // a rollout without a crossing by then fails [s]
+  Interrupt interrupt;       // polled before every step of every rollout; empty: never
 };
 
 // The longest pulse [s]: a revolution of the paper's robots takes about 0.7 s.

@@ -64,6 +64,7 @@ LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& qpos,
   Section none;
   none.enabled = false;
   Simulator sim(m, none);
+  sim.set_interrupt(interrupt);
   sim.set_state(0, qpos, qvel);
   ModelPtr fd_model = copy_model(m);
   DataPtr fd_data = make_data(fd_model.get());
@@ -72,7 +73,6 @@ LyapunovResult lyapunov_spectrum(const mjModel* m, const Eigen::VectorXd& qpos,
   double next_history = opt.transient + opt.history_every;
   const double end = opt.transient + opt.duration;
   while (sim.time() < end) {
-    if (interrupt) interrupt();
     if (sim.step(sim.time() < opt.transient ? opt.transient : end) == StepStatus::diverged) {
       r.status = RunStatus::diverged;
       r.spectrum = Eigen::VectorXd::Constant(2 * n, std::numeric_limits<double>::quiet_NaN());

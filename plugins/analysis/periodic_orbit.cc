@@ -30,12 +30,15 @@ PoincareMapOptions within(double max_time) {
 
 class HalfRevolution {
  public:
-  HalfRevolution(const mjModel* m, const ChainInfo& chain, double qd1, double max_time)
+  HalfRevolution(const mjModel* m, const ChainInfo& chain, double qd1, double max_time,
+                 const Interrupt& interrupt)
       : n_(chain.n),
         qd1_(qd1),
         top_(chain.top_angle),
         max_time_(max_time),
-        sim_(m, Section{0, chain.top_angle + M_PI, qd1 > 0 ? 1 : -1}) {}
+        sim_(m, Section{0, chain.top_angle + M_PI, qd1 > 0 ? 1 : -1}) {
+    sim_.set_interrupt(interrupt);
+  }
 
   Eigen::VectorXd start(const Eigen::VectorXd& z) const {
     Eigen::VectorXd x(2 * n_);
@@ -69,8 +72,9 @@ struct Shooter {
   const mjModel* m;
   const ChainInfo& chain;
   double qd1, max_time;
+  Interrupt interrupt;
   std::unique_ptr<HalfRevolution> operator()() const {
-    return std::make_unique<HalfRevolution>(m, chain, qd1, max_time);
+    return std::make_unique<HalfRevolution>(m, chain, qd1, max_time, interrupt);
   }
 };
 
@@ -89,15 +93,18 @@ std::vector<Eigen::VectorXd> seeds(const Shooter& shooter, int dim, const ShootO
   for (const double limit : {std::min(shooter.max_time, opt.grid_max_time), shooter.max_time}) {
     Shooter quick = shooter;
     quick.max_time = limit;
-    parallel_for(total, opt.threads, quick, [&](long idx, std::unique_ptr<HalfRevolution>& F) {
-      Eigen::VectorXd z(dim);
-      long r = idx;
-      for (int i = 0; i < dim; ++i, r /= per_axis) {
-        z[i] = -opt.search_range +
-               2 * opt.search_range * static_cast<double>(r % per_axis) / (per_axis - 1);
-      }
-      all[static_cast<size_t>(idx)] = {size_of((*F)(z)), z};
-    });
+    parallel_for(
+        total, opt.threads, quick,
+        [&](long idx, std::unique_ptr<HalfRevolution>& F) {
+          Eigen::VectorXd z(dim);
+          long r = idx;
+          for (int i = 0; i < dim; ++i, r /= per_axis) {
+            z[i] = -opt.search_range +
+                   2 * opt.search_range * static_cast<double>(r % per_axis) / (per_axis - 1);
+          }
+          all[static_cast<size_t>(idx)] = {size_of((*F)(z)), z};
+        },
+        opt.interrupt);
     for (auto& g : all) {
       if (std::isfinite(g.first)) grid.push_back(std::move(g));
     }
@@ -161,10 +168,12 @@ NewtonResult newton(HalfRevolution& F, Eigen::VectorXd z, const ShootOptions& op
 std::vector<NewtonResult> solve(const Shooter& shooter, const std::vector<Eigen::VectorXd>& seeds,
                                 const ShootOptions& opt) {
   std::vector<NewtonResult> out(seeds.size());
-  parallel_for(static_cast<long>(seeds.size()), opt.threads, shooter,
-               [&](long i, std::unique_ptr<HalfRevolution>& F) {
-                 out[static_cast<size_t>(i)] = newton(*F, seeds[static_cast<size_t>(i)], opt);
-               });
+  parallel_for(
+      static_cast<long>(seeds.size()), opt.threads, shooter,
+      [&](long i, std::unique_ptr<HalfRevolution>& F) {
+        out[static_cast<size_t>(i)] = newton(*F, seeds[static_cast<size_t>(i)], opt);
+      },
+      opt.interrupt);
   return out;
 }
 
@@ -280,9 +289,10 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
   }
   if (!(opt.return_tol > 0)) throw FieldError("return_tol", "must be > 0");
   require_smooth(m, "shooting");
-  const Shooter shooter{m, chain, qd1, opt.max_time};
+  const Shooter shooter{m, chain, qd1, opt.max_time, opt.interrupt};
   const std::unique_ptr<HalfRevolution> F = shooter();
   Simulator full(m, Section{0, chain.top_angle, qd1 > 0 ? 1 : -1});
+  full.set_interrupt(opt.interrupt);
   double best = INFINITY;
   std::vector<PeriodicOrbit> found;
   std::optional<std::pair<PeriodicOrbit, Eigen::VectorXd>> open;  // the first that did not close
@@ -326,10 +336,12 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
       qd1, n, opt.search_range, opt.search_range, best, nearest()));
 }
 
-void add_multipliers(const mjModel* m, const ChainInfo& chain, PeriodicOrbit& orbit) {
+void add_multipliers(const mjModel* m, const ChainInfo& chain, PeriodicOrbit& orbit,
+                     const Interrupt& interrupt) {
   const Section section{0, chain.top_angle, orbit.x0[chain.n] > 0 ? 1 : -1};
   const auto of = [&](const Eigen::VectorXd& x0) {
-    const LinearizeOptions o;  // A does not depend on the pulse
+    LinearizeOptions o;  // A does not depend on the pulse
+    o.interrupt = interrupt;
     const Eigen::MatrixXd A = linearize_poincare_map(m, section, x0, o).A;
     Eigen::VectorXcd e = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
     std::sort(e.data(), e.data() + e.size(),
@@ -363,7 +375,7 @@ nlohmann::json PeriodicOrbit::to_json() const {
 nlohmann::json shoot_json(const mjModel* m, const ChainInfo& chain, double qd1,
                           const ShootOptions& options) {
   PeriodicOrbit orbit = find_symmetric_orbit(m, chain, qd1, options);
-  add_multipliers(m, chain, orbit);
+  add_multipliers(m, chain, orbit, options.interrupt);
   return orbit.to_json();
 }
 

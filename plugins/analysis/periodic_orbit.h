@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "plugins/base/command_doc.h"
+#include "plugins/base/progress.h"
 #include "plugins/mujoco/chain.h"
 
 namespace gymsim {
@@ -45,6 +46,7 @@ struct ShootOptions {
   double grid_max_time = 1.0;
   double return_tol = 1e-6;  // |P(x0) - x0| above this: no periodic orbit (on this model)
   bool name_nearest = true;  // without a guess, an error names the nearest qd1 with an orbit
+  Interrupt interrupt;       // polled before every step of every half revolution; empty: never
 };
 
 struct PeriodicOrbit {
@@ -84,7 +86,8 @@ PeriodicOrbit find_symmetric_orbit(const mjModel* m, const ChainInfo& chain, dou
 
 // The multipliers of each orbit of `orbit` (its own and its others'): the eigenvalues of the
 // Poincare map's Jacobian in the section coordinates, largest modulus first.
-void add_multipliers(const mjModel* m, const ChainInfo& chain, PeriodicOrbit& orbit);
+void add_multipliers(const mjModel* m, const ChainInfo& chain, PeriodicOrbit& orbit,
+                     const Interrupt& interrupt = {});
 
 // What `gymsim shoot` prints: the orbit (find_symmetric_orbit) with its multipliers and the
 // others', as JSON.

@@ -17,10 +17,11 @@ constexpr double kTwoPi = 2 * M_PI;
 // the orbit at the start of every step of one revolution from x0 on the section, and the end:
 // x*_0..x*_N with q1 unwrapped, and each step's length
 void sample(const mjModel* m, const ChainInfo& chain, const PeriodicOrbit& orbit,
-            TransverseLinearization& t, std::vector<double>& steps) {
+            const Interrupt& interrupt, TransverseLinearization& t, std::vector<double>& steps) {
   const int n = chain.n;
   const int direction = orbit.x0[n] > 0 ? 1 : -1;
   Simulator sim(m, Section{0, chain.top_angle, direction});
+  sim.set_interrupt(interrupt);
   sim.set_state(0, orbit.x0.head(n), orbit.x0.tail(n));
   const long most = static_cast<long>(2 * orbit.period / m->opt.timestep) + 10;
   for (long i = 0; i <= most; ++i) {
@@ -108,13 +109,14 @@ Eigen::VectorXd TransverseLinearization::error(size_t i, const Eigen::VectorXd& 
 }
 
 TransverseLinearization transverse_linearization(const mjModel* m, const ChainInfo& chain,
-                                                 const PeriodicOrbit& orbit) {
+                                                 const PeriodicOrbit& orbit,
+                                                 const Interrupt& interrupt) {
   require_smooth(m, "a transverse linearization");
   const int n = chain.n, nu = n - 1;
   TransverseLinearization t;
   t.n = n;
   std::vector<double> steps;
-  sample(m, chain, orbit, t, steps);
+  sample(m, chain, orbit, interrupt, t, steps);
   const size_t N = steps.size();
   ModelPtr model = copy_model(m);
   DataPtr data = make_data(model.get());
@@ -132,6 +134,7 @@ TransverseLinearization transverse_linearization(const mjModel* m, const ChainIn
   Section none;
   none.enabled = false;
   Simulator sim(m, none);
+  sim.set_interrupt(interrupt);
   const Eigen::Index dim = 2 * n;
   Eigen::MatrixXd E = Eigen::MatrixXd::Zero(dim, dim - 1);
   E.bottomRows(dim - 1).setIdentity();

@@ -50,7 +50,9 @@ struct TransverseLinearization {
 // Throws std::runtime_error when the orbit does not come back to the section within twice its
 // period, or when q1 does not move monotonically along it (|qd1| below 1e-3 rad/s somewhere: no
 // phase), std::invalid_argument for a model that is not smooth (chain.h: require_smooth).
+// `interrupt` is polled before every step it simulates (base/progress.h).
 TransverseLinearization transverse_linearization(const mjModel* m, const ChainInfo& chain,
-                                                 const PeriodicOrbit& orbit);
+                                                 const PeriodicOrbit& orbit,
+                                                 const Interrupt& interrupt = {});
 
 }  // namespace gymsim

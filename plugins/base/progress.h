@@ -7,7 +7,6 @@
 
 #include <chrono>
 #include <functional>
-#include <stdexcept>
 #include <string>
 
 namespace gymsim {
@@ -22,14 +21,17 @@ inline std::string progress_text(const char* what, double t, double duration, lo
 }
 
 // Polled by long work between its steps (every step of a simulation, from whichever thread
-// runs it); it throws, Interrupted or the caller's own exception, to stop the work there. The
-// Python module stops a run on KeyboardInterrupt through it. Empty: never.
+// runs it: a run's, a shooting's, a linearization's, a design's trials); it throws Interrupted
+// to stop the work there. The Python module stops its calls on KeyboardInterrupt through it.
+// Empty: never.
 using Interrupt = std::function<void()>;
 
-// what an Interrupt throws when the caller asked for a stop (another thread's interrupt, say)
-class Interrupted : public std::runtime_error {
- public:
-  Interrupted() : std::runtime_error("interrupted") {}
+// What an Interrupt throws when the caller asked for a stop. Not a std::exception (as Python's
+// KeyboardInterrupt is no Exception): the work's handlers of a failed attempt (a design
+// candidate, a shooting seed, a sweep's row) catch std::exception and go on to the next, and a
+// stop must pass them all.
+struct Interrupted {
+  const char* what() const noexcept { return "interrupted"; }
 };
 
 // one line of news from a long job (a design candidate tried, say)

@@ -153,53 +153,36 @@ std::vector<SweepRow> run_sweep(const std::string& scenario_path, const SweepOpt
     std::lock_guard<std::mutex> lock(notify_mutex);
     notify(line);
   };
-  // what the interrupt throws, carried out of the runs that would catch it as a row's error
-  struct Stop {
-    std::exception_ptr why;
-  };
-  const Interrupt interrupted = [&interrupt] {
-    if (!interrupt) return;
-    try {
-      interrupt();
-    } catch (...) {
-      throw Stop{std::current_exception()};
-    }
-  };
   long done = 0;
-  try {
-    parallel_for(
-        last - first, options.threads, [] { return 0; },
-        [&](long i, int&) {
-          SweepRow& row = rows[static_cast<size_t>(i)];
-          row.index = first + i;
-          row.values = options.point(row.index);
-          const std::vector<std::string> sets = point_overrides(options, row.values);
-          try {
-            Scenario scenario = base.copy();
-            apply_overrides(scenario, sets);
-            Controller controller = make_controller(scenario, serialised);
-            const RunResult r =
-                run_scenario(scenario, controller, {}, {}, {std::nullopt, true, interrupted});
-            row.status = r.status;
-            row.converged = r.converged;
-            row.time_to_converge = r.t_converged;
-            row.max_abs_u = r.max_abs_u;
-            row.singular = r.singular;
-            row.message = r.message;
-          } catch (const Stop&) {
-            throw;
-          } catch (const std::exception& e) {
-            row.status.reset();
-            row.message = e.what();
-          }
-          if (progress) {
-            std::lock_guard<std::mutex> lock(progress_mutex);
-            progress(++done, last - first);
-          }
-        });
-  } catch (const Stop& stop) {
-    std::rethrow_exception(stop.why);
-  }
+  parallel_for(
+      last - first, options.threads, [] { return 0; },
+      [&](long i, int&) {
+        SweepRow& row = rows[static_cast<size_t>(i)];
+        row.index = first + i;
+        row.values = options.point(row.index);
+        const std::vector<std::string> sets = point_overrides(options, row.values);
+        try {
+          Scenario scenario = base.copy();
+          apply_overrides(scenario, sets);
+          Controller controller = make_controller(scenario, serialised, interrupt);
+          const RunResult r =
+              run_scenario(scenario, controller, {}, {}, {std::nullopt, true, interrupt});
+          row.status = r.status;
+          row.converged = r.converged;
+          row.time_to_converge = r.t_converged;
+          row.max_abs_u = r.max_abs_u;
+          row.singular = r.singular;
+          row.message = r.message;
+        } catch (const std::exception& e) {  // Interrupted is none: it stops the sweep
+          row.status.reset();
+          row.message = e.what();
+        }
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(++done, last - first);
+        }
+      },
+      interrupt);
   return rows;
 }
 

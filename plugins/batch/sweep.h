@@ -69,8 +69,9 @@ std::pair<long, long> shard_range(long size, int index, int count);
 // progress(done, total) is called after each finished run, notify with each run's design news
 // (from worker threads, serialised). A run that throws (a design refused at that point, say)
 // becomes a row without a status (written "error") and the message; the sweep goes on, unless
-// what threw was `interrupt` (polled before every step of every run, on every worker thread,
-// the calling thread among them): that stops the sweep and is rethrown.
+// what threw was `interrupt` (polled before every step of every run and of its controller's
+// design, on every worker thread, the calling thread among them): that stops the sweep and is
+// rethrown.
 // Checks every point of the whole sweep (grid or samples) as run_sweep does before its first
 // run: throws std::invalid_argument "sweep point i (name=value, ...): why" for the first bad one.
 void check_sweep(const std::string& scenario_path, const SweepOptions& options);

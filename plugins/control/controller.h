@@ -83,6 +83,10 @@ struct ControllerSetup {
                                  // its folder, as its includes are
   const Parameters& params;
   Notify notify;  // news from a long design (each candidate tried)
+  // polled before every step the design simulates (its shooting, linearizations, trials) and
+  // by the law's own redesigns in the run; it must stay callable while the controller runs.
+  // Empty: never.
+  Interrupt interrupt;
 };
 
 // What gymsim knows of a controller: one per folder of control/, registered in registry.cc.

@@ -8,13 +8,20 @@
 
 namespace gymsim {
 
-Controller make_controller(const Scenario& scenario, const Notify& notify) {
+Controller make_controller(const Scenario& scenario, const Notify& notify,
+                           const Interrupt& interrupt) {
   const ControllerModule* module = controller_module(scenario.controller());
   if (!module) return {};
   const Section section = scenario.section();
-  const ControllerSetup setup{
-      scenario.model.get(),    scenario.chain, section,         scenario.initial_qpos(),
-      scenario.initial_qvel(), scenario.path,  scenario.params, notify};
+  const ControllerSetup setup{scenario.model.get(),
+                              scenario.chain,
+                              section,
+                              scenario.initial_qpos(),
+                              scenario.initial_qvel(),
+                              scenario.path,
+                              scenario.params,
+                              notify,
+                              interrupt};
   return module->make(setup);
 }
 

@@ -16,8 +16,10 @@ namespace gymsim {
 
 // The controller the scenario names, designed from its parameters. Throws FieldError naming a
 // parameter, or another one-line error when the design is refused (an unstable closed loop,
-// say). `notify` gets the design's news (each candidate a design tries).
-Controller make_controller(const Scenario& scenario, const Notify& notify = {});
+// say). `notify` gets the design's news (each candidate a design tries); `interrupt` is polled
+// through the design and the law's redesigns in the run (ControllerSetup::interrupt).
+Controller make_controller(const Scenario& scenario, const Notify& notify = {},
+                           const Interrupt& interrupt = {});
 
 // What a run may change of the scenario's own settings (run.*).
 struct RunOptions {

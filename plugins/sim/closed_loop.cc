@@ -40,6 +40,7 @@ class Loop {
         sim_(spec.model, spec.section, Crossings::observe),
         converged_{spec.settings.converge_tol},
         log_dt_(sample_interval(spec.settings.log_dt, spec.model->opt.timestep)) {
+    sim_.set_interrupt(spec.interrupt);
     if (ConstraintLedger::needed(spec.model)) {
       ledger_.emplace(spec.model, spec.section.joint);
       observers_.push_back(&*ledger_);
@@ -99,7 +100,6 @@ RunResult Loop::run(const Progress& progress) {
 
   const double duration = spec_.settings.duration;
   while (sim_.time() < duration) {
-    if (spec_.interrupt) spec_.interrupt();
     if (StepLaw* step_law = step_law_now()) {
       if (!sample_step_law(*step_law)) break;
     }

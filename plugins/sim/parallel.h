@@ -7,12 +7,16 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "plugins/base/field_error.h"
+#include "plugins/base/progress.h"
 
 namespace gymsim {
 
@@ -33,28 +37,59 @@ inline void check_threads(int threads) {
   }
 }
 
+// `interrupt` (base/progress.h) is for the calling thread while it waits for the others: polled
+// every 5 ms until they finish, so a job whose work polls it too (its simulators') stops soon
+// after an interrupt even when the calling thread has no index left; what it throws is
+// rethrown, after every thread has stopped.
 template <class MakeWorker, class Fn>
-void parallel_for(long count, int threads, MakeWorker make_worker, Fn fn) {
+void parallel_for(long count, int threads, MakeWorker make_worker, Fn fn,
+                  const Interrupt& interrupt = {}) {
   const int n = static_cast<int>(std::min<long>(resolve_threads(threads), std::max(1L, count)));
   std::atomic<long> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
+  const auto stop = [&](std::exception_ptr why) {
+    std::lock_guard<std::mutex> lock(error_mutex);
+    if (!error) error = std::move(why);
+    next = count;
+  };
   auto work = [&] {
     try {
       auto worker = make_worker();
       for (long i; (i = next.fetch_add(1)) < count;) fn(i, worker);
     } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = count;
+      stop(std::current_exception());
     }
   };
   if (n == 1) {
     work();
   } else {
+    std::mutex done_mutex;
+    std::condition_variable done;
+    int running = n - 1;
     std::vector<std::thread> pool;
-    for (int t = 1; t < n; ++t) pool.emplace_back(work);
+    for (int t = 1; t < n; ++t) {
+      pool.emplace_back([&] {
+        work();
+        std::lock_guard<std::mutex> lock(done_mutex);
+        if (--running == 0) done.notify_one();
+      });
+    }
     work();
+    bool polling = static_cast<bool>(interrupt);
+    std::unique_lock<std::mutex> lock(done_mutex);
+    while (!done.wait_for(lock, std::chrono::milliseconds(5), [&] { return running == 0; })) {
+      if (!polling) continue;
+      lock.unlock();
+      try {
+        interrupt();
+      } catch (...) {
+        polling = false;
+        stop(std::current_exception());
+      }
+      lock.lock();
+    }
+    lock.unlock();
     for (std::thread& t : pool) t.join();
   }
   if (error) std::rethrow_exception(error);

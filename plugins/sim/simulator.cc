@@ -214,6 +214,7 @@ bool Simulator::advance(double h) {
 }
 
 StepStatus Simulator::step(double t_limit) {
+  if (interrupt_) interrupt_();
   const double h = std::min(dt_, t_limit - d_->time);
   if (!(h > 0))
     throw std::invalid_argument("Simulator::step: t_limit is not after the current time");

@@ -26,7 +26,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
+#include "plugins/base/progress.h"
 #include "plugins/mujoco/actuation.h"
 #include "plugins/mujoco/control_binding.h"
 #include "plugins/mujoco/mujoco_handles.h"
@@ -85,6 +87,7 @@ class Simulator {
   // StepStatus::diverged and a message; the state is then left as it was before.
   // (Crossings::observe: the step goes on to its whole length, and last_crossing() is where
   // it crossed.)
+  // The interrupt (set_interrupt) is polled first: what it throws stops the work there.
   StepStatus step(double t_limit = std::numeric_limits<double>::infinity());
   // After a step that crossed (Crossings::observe): ends it on the crossing instead, as a split
   // step would have (the state, the time and last_step() then are the crossing's).
@@ -101,6 +104,10 @@ class Simulator {
   // its limits): the state is then put back, divergence() says why and the step must not
   // be taken.
   const mjData* begin_step();
+
+  // polled before every step (base/progress.h), so work that steps this simulator (a run, a
+  // shooting, a linearization's rollouts) stops within a step of an interrupt; empty: never
+  void set_interrupt(Interrupt interrupt) { interrupt_ = std::move(interrupt); }
 
   const Crossing& last_crossing() const { return crossing_; }
 
@@ -157,6 +164,7 @@ class Simulator {
   Eigen::VectorXd view_;  // qpos() while shift_ != 0
   Crossing crossing_;
   std::string divergence_;
+  Interrupt interrupt_;
   long revolutions_ = 0;
   double last_h_ = 0;
   bool begun_ = false;      // begin_step() ran at the current state

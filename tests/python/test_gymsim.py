@@ -24,6 +24,7 @@ FREE = os.path.join(ROOT, "models", "scenarios", "free-grm1-case1.xml")
 DDFC = os.path.join(ROOT, "models", "scenarios", "ddfc-grm1-case1.xml")
 ACROBOT = os.path.join(ROOT, "models", "scenarios", "composite-acrobot.xml")
 GRM1 = os.path.join(ROOT, "models", "gymnast-grm1.xml")
+CHAIN4 = os.path.join(ROOT, "models", "chain4.xml")
 
 
 def cli(*args):
@@ -358,6 +359,14 @@ def test_the_gil_is_released_while_cpp_runs():
     assert elapsed > 0.2 and len(during) > 0.2 * elapsed / 0.001 * 0.2
 
 
+# Ctrl-C reaches C++ work within 0.5 s of the signal: the work polls it before every simulated
+# step (runs, shootings, linearizations, designs and their trials) and a thread that waits for
+# others polls it every 5 ms. Measured on 2 shared cores: 1-22 ms for each job below (docs/
+# reliability.md); before designs and shootings polled it, 1.4-16 s. The bound leaves a loaded
+# CI machine room and still fails a job that is interrupted only when its design or grid ends.
+INTERRUPT_LATENCY = 0.5  # [s]
+
+
 def interrupted_within(seconds, job):
     """SIGINT 0.3 s into job(): KeyboardInterrupt, within `seconds` of the signal"""
     sent = []
@@ -369,22 +378,32 @@ def interrupted_within(seconds, job):
     timer = threading.Timer(0.3, interrupt)
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        job()  # days of simulated time: only the interrupt ends it
+        job()  # seconds of work at least: only the interrupt ends it this soon
     late = time.perf_counter() - sent[0]
     timer.join()
     assert late < seconds
 
 
-def test_keyboard_interrupt_stops_a_long_run_within_a_second():
-    interrupted_within(1, lambda: gymsim.run(FREE, duration=1e6))
-    interrupted_within(1, lambda: gymsim.run(FREE, duration=1e6,
-                                             controller=lambda t, q, qd: np.zeros(2)))
-    interrupted_within(1, lambda: gymsim.run(DDFC, duration=1e6))
+def test_keyboard_interrupt_stops_a_long_run():
+    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.run(FREE, duration=1e6))
+    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.run(
+        FREE, duration=1e6, controller=lambda t, q, qd: np.zeros(2)))
+    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.run(DDFC, duration=1e6))
 
 
 def test_keyboard_interrupt_stops_a_sweep_on_threads():
-    interrupted_within(1, lambda: gymsim.sweep(FREE, vary={"initial.qvel.1": (-1, 1, 4)},
-                                               duration=1e5, threads=2))
+    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.sweep(
+        FREE, vary={"initial.qvel.1": (-1, 1, 4)}, duration=1e5, threads=2))
+
+
+def test_keyboard_interrupt_stops_designs_and_shooting():
+    """the automatic DDFC design (15 s of trials on two threads), a sweep whose runs each make
+    one, and a grid search for a 4-link orbit (2.8 s) are interrupted while they work"""
+    auto = {"ddfc.design": "auto"}
+    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.run(DDFC, set=auto))
+    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.sweep(
+        DDFC, vary={"initial.qvel.1": (-1, 1, 2)}, set=auto, threads=2))
+    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.shoot(CHAIN4, 7.5))
 
 
 def rss_kib():

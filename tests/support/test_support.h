@@ -1,10 +1,13 @@
-// Shared helpers for the tests: model paths and loading.
+// Shared helpers for the tests: model paths and loading, an interrupt that counts its polls.
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
+#include <memory>
 #include <random>
 #include <string>
 
+#include "plugins/base/progress.h"
 #include "plugins/scenario/scenario.h"
 
 namespace gymsim::testing {
@@ -28,5 +31,24 @@ inline Eigen::MatrixXd randn(std::mt19937& rng, Eigen::Index rows, Eigen::Index 
     for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = N(rng);
   return M;
 }
+
+// An Interrupt (base/progress.h) that lets `allowed` polls through, from any thread, and throws
+// Interrupted at every poll after them; polls() counts them all. Work that stops at an
+// interrupt has polls() <= allowed + the threads that poll it: each stops at its first poll
+// after the last allowed one.
+class InterruptAfter {
+ public:
+  explicit InterruptAfter(long allowed) : allowed_(allowed) {}
+  Interrupt interrupt() {
+    return [polls = polls_, allowed = allowed_] {
+      if (++*polls > allowed) throw Interrupted();
+    };
+  }
+  long polls() const { return polls_->load(); }
+
+ private:
+  long allowed_;
+  std::shared_ptr<std::atomic<long>> polls_ = std::make_shared<std::atomic<long>>(0);
+};
 
 }  // namespace gymsim::testing

@@ -178,7 +178,8 @@ std::vector<std::vector<size_t>> same_gains(const std::vector<Tried>& tried) {
 
 // The trials of every candidate that has a design: one task per group of equal gains, on
 // `threads` threads; within a group a trial is reused where it stands for the next epsilon.
-// (`handover`: the law's redesign at a handover of the capture stage, for a candidate's design)
+// (`handover`: the law's redesign at a handover of the capture stage, for a candidate's design;
+// the starts' interrupt is polled by the calling thread while it waits for the others)
 void run_trials(std::vector<Tried>& tried, const std::vector<RunSpec>& starts,
                 const DdfcTrial& rules, int threads, double horizon, const Notify& notify,
                 const std::function<LawRedesign(const DdfcDesign&)>& handover) {
@@ -205,7 +206,8 @@ void run_trials(std::vector<Tried>& tried, const std::vector<RunSpec>& starts,
           std::lock_guard<std::mutex> lock(notify_mutex);
           notify(line);
         }
-      });
+      },
+      starts.front().interrupt);
 }
 
 std::string chosen(const DdfcSettings& s, double time, bool from_start, double horizon) {
@@ -236,8 +238,8 @@ std::optional<size_t> best_of(const std::vector<Tried>& tried, size_t count) {
 }  // namespace
 
 DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Section& section,
-                            const DdfcSettings& user, const DdfcTrial& trial,
-                            const Notify& notify) {
+                            const DdfcSettings& user, const DdfcTrial& trial, const Notify& notify,
+                            const Interrupt& interrupt) {
   const auto clock_start = std::chrono::steady_clock::now();
   try {
     check_threads(user.auto_threads);
@@ -250,20 +252,20 @@ DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Sect
   base.gains = DdfcGains::radial;
   base.fast_radius = 0;  // the candidates are tried as one-stage laws; the schedule comes after
   if (base.capture == DdfcCaptureKind::automatic) base.capture = DdfcCaptureKind::orbit;
-  const DdfcDesign first = design_ddfc(m, chain, section, base);
+  const DdfcDesign first = design_ddfc(m, chain, section, base, interrupt);
   std::vector<Tried> tried = designs(first, base);
   const int n = m->nq;
   Eigen::VectorXd x = first.orbit.x0;
   x.tail(2 * n - 1).array() += 0.01;  // 0.01 off the orbit in every component but q1
-  RunSpec off{m, section, x.head(n), x.tail(n), {}, {}};
+  RunSpec off{m, section, x.head(n), x.tail(n), {}, interrupt};
   off.settings.duration = user.auto_horizon;
   RunSpec own = off;
   own.qpos0 = trial.qpos0;
   own.qvel0 = trial.qvel0;
   const auto handover = [&](const DdfcDesign& d) -> LawRedesign {
     if (!d.capture) return {};
-    return [m, &chain, &section, d](const Eigen::VectorXd& state) {
-      return design_at(d, m, chain, section, state);
+    return [m, &chain, &section, &interrupt, d](const Eigen::VectorXd& state) {
+      return design_at(d, m, chain, section, state, interrupt);
     };
   };
   run_trials(tried, {off, own}, trial, user.auto_threads, user.auto_horizon, notify, handover);

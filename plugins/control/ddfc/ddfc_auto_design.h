@@ -58,10 +58,11 @@ struct DdfcTrial {
 };
 
 // `user` gives mu, tau, u_max, force, lqr_q, the orbit's qd1 and guess, auto_horizon and
-// auto_threads; notify gets one line per candidate.
+// auto_threads; notify gets one line per candidate; interrupt is polled before every step of the
+// design and of its trials (base/progress.h).
 // Throws std::runtime_error, in one line listing every candidate, when none is captured.
 DdfcDesign design_ddfc_auto(const mjModel* m, const ChainInfo& chain, const Section& section,
                             const DdfcSettings& user, const DdfcTrial& trial,
-                            const Notify& notify = {});
+                            const Notify& notify = {}, const Interrupt& interrupt = {});
 
 }  // namespace gymsim

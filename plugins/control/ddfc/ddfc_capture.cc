@@ -20,18 +20,18 @@ nlohmann::json DdfcCaptureDesign::to_json() const {
 
 std::shared_ptr<const DdfcCaptureDesign> design_capture(const mjModel* m, const ChainInfo& chain,
                                                         const PeriodicOrbit& orbit, double q,
-                                                        double r) {
+                                                        double r, const Interrupt& interrupt) {
   if (!(q > 0) || !std::isfinite(q)) throw FieldError("capture_q", "must be > 0");
   if (!(r > 0) || !std::isfinite(r)) throw FieldError("capture_r", "must be > 0");
   auto d = std::make_shared<DdfcCaptureDesign>();
   d->q = q;
   d->r = r;
-  d->orbit = transverse_linearization(m, chain, orbit);
+  d->orbit = transverse_linearization(m, chain, orbit, interrupt);
   // the weights per second of motion: each step's share of them
   const double h = m->opt.timestep;
   const Eigen::Index dim = 2 * chain.n - 1, nu = chain.n - 1;
   d->lqr = periodic_lqr(d->orbit.A, d->orbit.B, q * h * Eigen::MatrixXd::Identity(dim, dim),
-                        r * h * Eigen::MatrixXd::Identity(nu, nu));
+                        r * h * Eigen::MatrixXd::Identity(nu, nu), interrupt);
   return d;
 }
 

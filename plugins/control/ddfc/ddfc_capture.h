@@ -45,10 +45,11 @@ struct DdfcCaptureDesign {
 
 // The capture stage on `orbit` of model m (throws std::runtime_error when q1 cannot be the
 // phase of the orbit, or the periodic Riccati iteration does not settle; FieldError (`capture_q`,
-// `capture_r`) for weights that are not positive and finite).
+// `capture_r`) for weights that are not positive and finite). `interrupt` as the transverse
+// linearization and the periodic Riccati sweeps take it.
 std::shared_ptr<const DdfcCaptureDesign> design_capture(const mjModel* m, const ChainInfo& chain,
                                                         const PeriodicOrbit& orbit, double q,
-                                                        double r);
+                                                        double r, const Interrupt& interrupt = {});
 
 // The feedback of a capture design, clipped to [lower, upper] per joint [N m].
 class DdfcCaptureLaw final : public StepLaw {

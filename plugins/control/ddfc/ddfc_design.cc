@@ -232,10 +232,12 @@ PeriodicOrbit straight_orbit_near(const mjModel* m, const ChainInfo& chain, doub
 // the design orbit and A, B there; an error about the shooting's or the linearization's
 // fields names the DdfcSettings field that filled it
 void orbit_and_jacobians(DdfcDesign& d, const mjModel* m, const ChainInfo& chain,
-                         const Section& section, bool along_family) {
+                         const Section& section, bool along_family, const Interrupt& interrupt) {
   ShootOptions shoot;
   shoot.guess = d.settings.orbit_guess;
+  shoot.interrupt = interrupt;
   LinearizeOptions lo;
+  lo.interrupt = interrupt;
   lo.tau = d.settings.tau;
   lo.full = d.settings.design == DdfcDesignKind::paper;
   try {
@@ -336,19 +338,20 @@ DdfcSettings settings_at(const DdfcDesign& base, int n, const Eigen::VectorXd& x
 }  // namespace
 
 DdfcDesign::Fast fast_stage_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
-                               const Section& section, const Eigen::VectorXd& x) {
+                               const Section& section, const Eigen::VectorXd& x,
+                               const Interrupt& interrupt) {
   DdfcSettings s = settings_at(base, chain.n, x);
   s.gains = DdfcGains::radial;
   s.radius = s.fast_radius;
   s.fast_radius = 0;
-  const DdfcDesign f = design_ddfc(m, chain, section, s);
+  const DdfcDesign f = design_ddfc(m, chain, section, s, interrupt);
   if (!f.schur) throw std::runtime_error("the fast stage's loop there is not Schur");
   return {f.K, f.compensator, f.projection, s.orbit_qd1, f.spectrum, f.spectral_radius};
 }
 
 DdfcDesign design_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
-                     const Section& section, const Eigen::VectorXd& x) {
-  const DdfcDesign d = design_ddfc(m, chain, section, settings_at(base, chain.n, x));
+                     const Section& section, const Eigen::VectorXd& x, const Interrupt& interrupt) {
+  const DdfcDesign d = design_ddfc(m, chain, section, settings_at(base, chain.n, x), interrupt);
   if (!d.schur) throw std::runtime_error("the delayed-feedback loop there is not Schur");
   return d;
 }
@@ -359,15 +362,18 @@ Eigen::VectorXcd spectrum_on(const DdfcDesign& d, const Eigen::MatrixXd& A,
 }
 
 void assess_on_plant(DdfcDesign& d, const mjModel* plant, const ChainInfo& chain,
-                     const Section& section) {
+                     const Section& section, const Interrupt& interrupt) {
   PeriodicOrbit orbit;
   ShootOptions from_design;
   from_design.guess = d.orbit.x0.tail(chain.n - 1);
+  from_design.interrupt = interrupt;
   try {
     try {
       orbit = find_symmetric_orbit(plant, chain, d.orbit.x0[chain.n], from_design);
     } catch (const std::exception&) {
-      orbit = find_symmetric_orbit(plant, chain, d.orbit.x0[chain.n]);
+      ShootOptions grid;
+      grid.interrupt = interrupt;
+      orbit = find_symmetric_orbit(plant, chain, d.orbit.x0[chain.n], grid);
     }
   } catch (const std::exception& e) {
     d.on_plant = {
@@ -377,6 +383,7 @@ void assess_on_plant(DdfcDesign& d, const mjModel* plant, const ChainInfo& chain
   LinearizeOptions lo;
   lo.tau = d.settings.tau;
   lo.full = d.settings.design == DdfcDesignKind::paper;
+  lo.interrupt = interrupt;
   PoincareLinearization lin;
   try {
     lin = linearize_poincare_map(plant, section, orbit.x0, lo);
@@ -398,7 +405,7 @@ void assess_on_plant(DdfcDesign& d, const mjModel* plant, const ChainInfo& chain
 }
 
 DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,
-                       const DdfcSettings& s) {
+                       const DdfcSettings& s, const Interrupt& interrupt) {
   if (s.design == DdfcDesignKind::automatic)
     throw std::logic_error("design_ddfc: an automatic design is made by design_ddfc_auto");
   if (std::abs(s.mu) != 1) throw FieldError("mu", "must be 1 or -1");
@@ -417,7 +424,7 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
   d.settings = s;
   d.u_lower = chain.u_lower;
   d.u_upper = chain.u_upper;
-  orbit_and_jacobians(d, m, chain, section, s.orbit_qd1_from_start);
+  orbit_and_jacobians(d, m, chain, section, s.orbit_qd1_from_start, interrupt);
   if (s.design == DdfcDesignKind::paper) {
     design_paper(d);
   } else {
@@ -427,7 +434,7 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
   add_fast_stage(d);
   // the capture stage on the design orbit (an automatic design asks for it itself)
   if (s.capture == DdfcCaptureKind::orbit)
-    d.capture = design_capture(m, chain, d.orbit, s.capture_q, s.capture_r);
+    d.capture = design_capture(m, chain, d.orbit, s.capture_q, s.capture_r, interrupt);
   d.design_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return d;

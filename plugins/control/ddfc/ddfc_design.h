@@ -111,9 +111,10 @@ struct DdfcDesign {
 
 // The paper or projected design; settings.design = automatic is made by design_ddfc_auto
 // (ddfc_auto_design.h) and refused here. Throws std::invalid_argument / std::runtime_error
-// with a one-line reason.
+// with a one-line reason. `interrupt` (base/progress.h) is polled before every step the design
+// simulates, here and in the functions below that take one.
 DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,
-                       const DdfcSettings& settings);
+                       const DdfcSettings& settings, const Interrupt& interrupt = {});
 
 // The gain schedule's fast stage of a projected design (d.settings.fast_radius > 0): radial gains
 // to fast_radius on d's orbit and A, B, written into d.fast; nothing when fast_radius = 0. Throws
@@ -125,13 +126,15 @@ void add_fast_stage(DdfcDesign& d);
 // state x = (qpos, qvel) (its qd1; Newton from x's qd2..qdn): orbit, A and B there, radial gains
 // to base.settings.fast_radius. Throws when there is no such orbit or the loop is not Schur.
 DdfcDesign::Fast fast_stage_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
-                               const Section& section, const Eigen::VectorXd& x);
+                               const Section& section, const Eigen::VectorXd& x,
+                               const Interrupt& interrupt = {});
 
 // `base` (projected, its gains, epsilon and fast stage) designed again on the symmetric orbit of
 // the family through the section state x, without a capture stage: what the capture stage hands
 // over to (ddfc_runtime.h). Throws when there is no such orbit or the loop is not Schur.
 DdfcDesign design_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
-                     const Section& section, const Eigen::VectorXd& x);
+                     const Section& section, const Eigen::VectorXd& x,
+                     const Interrupt& interrupt = {});
 
 // eig(A_c) of the law of `d` closing the loop on the Poincare map A, B of a model in the same
 // section coordinates (d.lin.A, d.lin.B: spectrum_section).
@@ -144,7 +147,7 @@ Eigen::VectorXcd spectrum_on(const DdfcDesign& d, const Eigen::MatrixXd& A,
 // eigenvalue 1 says whether the law stabilises the plant's orbit. Written into d.on_plant (orbit,
 // closed_loop_spectrum, spectral_radius, schur), or a note there when the plant has no such orbit.
 void assess_on_plant(DdfcDesign& d, const mjModel* plant, const ChainInfo& chain,
-                     const Section& section);
+                     const Section& section, const Interrupt& interrupt = {});
 
 // The gains a projected design is made with, and the capture radius of its law.
 struct DdfcGainChoice {

@@ -115,10 +115,11 @@ std::shared_ptr<const mjModel> design_model(const ControllerSetup& plant, const 
 // The design on `m` (the plant or the design model), automatic or not.
 DdfcDesign design(const ControllerSetup& setup, const mjModel* m, const ChainInfo& chain,
                   const DdfcSettings& s) {
-  if (s.design != DdfcDesignKind::automatic) return design_ddfc(m, chain, setup.section, s);
+  if (s.design != DdfcDesignKind::automatic)
+    return design_ddfc(m, chain, setup.section, s, setup.interrupt);
   // the candidates are tried on the model designed on: a design knows only its model
   const DdfcTrial trial{setup.qpos0, setup.qvel0};
-  return design_ddfc_auto(m, chain, setup.section, s, trial, setup.notify);
+  return design_ddfc_auto(m, chain, setup.section, s, trial, setup.notify, setup.interrupt);
 }
 
 Controller make_ddfc(const ControllerSetup& setup) {
@@ -137,7 +138,7 @@ Controller make_ddfc(const ControllerSetup& setup) {
     d.u_lower = setup.chain.u_lower;
     d.u_upper = setup.chain.u_upper;
     d.model = other_path;
-    assess_on_plant(d, setup.model, setup.chain, setup.section);
+    assess_on_plant(d, setup.model, setup.chain, setup.section, setup.interrupt);
   }
   if (!d.schur && !s.force) {
     throw std::runtime_error(
@@ -148,14 +149,16 @@ Controller make_ddfc(const ControllerSetup& setup) {
   FastRedesign redesign;
   if (d.fast && s.fast_redesign) {
     // on the model designed on, which the law keeps alive (the plant outlives its run)
-    redesign = [other, m, chain, section = setup.section, base = d](const Eigen::VectorXd& x) {
-      return fast_stage_at(base, m, chain, section, x);
+    redesign = [other, m, chain, section = setup.section, base = d,
+                interrupt = setup.interrupt](const Eigen::VectorXd& x) {
+      return fast_stage_at(base, m, chain, section, x, interrupt);
     };
   }
   LawRedesign handover;
   if (d.capture) {
-    handover = [other, m, chain, section = setup.section, base = d](const Eigen::VectorXd& x) {
-      return design_at(base, m, chain, section, x);
+    handover = [other, m, chain, section = setup.section, base = d,
+                interrupt = setup.interrupt](const Eigen::VectorXd& x) {
+      return design_at(base, m, chain, section, x, interrupt);
     };
   }
   auto law = std::make_unique<DdfcSectionLaw>(d, std::move(redesign), std::move(handover));
