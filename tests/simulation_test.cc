@@ -2,9 +2,11 @@
 // periodic orbits, section location, shooting.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "plugins/analysis/periodic_orbit.h"
+#include "plugins/mujoco/mujoco_handles.h"
 #include "plugins/scenario/scenario.h"
 #include "plugins/sim/poincare_map.h"
 #include "plugins/sim/simulator.h"
@@ -209,6 +211,48 @@ TEST(Simulation, BegunStepEqualsPlainStep) {
       }
     }
     EXPECT_GE(crossings, 3);  // the crossings' re-integrations were exercised
+  }
+}
+
+// set_state leaves MuJoCo's state as mj_resetData does, without clearing the arena, which
+// mj_step never reads: a simulator that has run before, set to a state, steps on bit-identical
+// to a fresh mjData after mj_resetData and plain mj_step, under each integrator, with and
+// without a joint limit that acts from the first step (the constraint solver runs)
+TEST(Simulation, SetStateStepsAsAResetData) {
+  for (const int integrator : {int(mjINT_RK4), int(mjINT_EULER), int(mjINT_IMPLICIT)}) {
+    for (const bool limited : {false, true}) {
+      const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
+      ModelPtr model = copy_model(robot.model.get());
+      model->opt.integrator = integrator;
+      if (limited) {  // q3 within +-0.3 rad
+        model->jnt_limited[2] = 1;
+        model->jnt_range[4] = -0.3;
+        model->jnt_range[5] = 0.3;
+      }
+      Section none;
+      none.enabled = false;
+      Simulator sim(model.get(), none);
+      sim.set_state(0, vec({0.5, -0.2, 0.25}), vec({1, 2, 3}));
+      for (int i = 0; i < 500; ++i) ASSERT_NE(sim.step(), StepStatus::diverged);
+      // q3 on the limit, moving out: the constraint acts from the first step
+      const Eigen::VectorXd q = vec({-M_PI, 0.1, 0.3}), qd = vec({6.683, 0.222, 3.183});
+      sim.set_state(0, q, qd);
+      DataPtr plain = make_data(model.get());
+      mj_resetData(model.get(), plain.get());
+      Eigen::Map<Eigen::VectorXd>(plain->qpos, 3) = q;
+      Eigen::Map<Eigen::VectorXd>(plain->qvel, 3) = qd;
+      double reach = 0;
+      for (int i = 0; i < 2000; ++i) {
+        ASSERT_NE(sim.step(), StepStatus::diverged);
+        mj_step(model.get(), plain.get());
+        reach = std::max(reach, std::abs(plain->qpos[2]));
+        for (int j = 0; j < 3; ++j) {
+          ASSERT_EQ(sim.qpos()[j], plain->qpos[j]) << integrator << limited << " step " << i;
+          ASSERT_EQ(sim.qvel()[j], plain->qvel[j]) << integrator << limited << " step " << i;
+        }
+      }
+      if (limited) EXPECT_GT(reach, 0.29);  // the limit bound
+    }
   }
 }
 

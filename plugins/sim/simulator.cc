@@ -1,6 +1,7 @@
 #include "plugins/sim/simulator.h"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "plugins/base/field_error.h"
@@ -84,7 +85,7 @@ void Simulator::set_state(double t, const Eigen::VectorXd& qpos, const Eigen::Ve
   if (!std::isfinite(t) || !qpos.allFinite() || !qvel.allFinite()) {
     throw std::invalid_argument("state has a non-finite entry");
   }
-  mj_resetData(m_.get(), d_.get());
+  reset_state();
   begun_ = false;
   d_->time = t;
   Eigen::Map<Eigen::VectorXd>(d_->qpos, m_->nq) = qpos;
@@ -92,6 +93,27 @@ void Simulator::set_state(double t, const Eigen::VectorXd& qpos, const Eigen::Ve
   revolutions_ = 0;
   shift_ = 0;
   divergence_.clear();
+}
+
+void Simulator::reset_state() {
+  mjData* d = d_.get();
+  const mjModel* m = m_.get();
+  std::memset(d->warning, 0, sizeof d->warning);
+  d->time = 0;
+  mju_copy(d->qpos, m->qpos0, m->nq);
+  mju_zero(d->qvel, m->nv);
+  mju_zero(d->act, m->na);
+  mju_zero(d->ctrl, m->nu);
+  mju_zero(d->qacc_warmstart, m->nv);
+  mju_zero(d->qfrc_applied, m->nv);
+  mju_zero(d->xfrc_applied, 6 * m->nbody);
+  mju_zero(d->userdata, m->nuserdata);
+  for (int b = 0; b < m->nbody; ++b) {
+    const int id = m->body_mocapid[b];
+    if (id < 0) continue;
+    mju_copy3(d->mocap_pos + 3 * id, m->body_pos + 3 * b);
+    mju_copy4(d->mocap_quat + 4 * id, m->body_quat + 4 * b);
+  }
 }
 
 void Simulator::set_torque(const Eigen::VectorXd& tau) {

@@ -3,6 +3,7 @@
 Run by ctest (Python.Module) with PYTHONPATH=build/python and GYMSIM=build/tools/gymsim.
 """
 import csv
+import ctypes
 import json
 import math
 import os
@@ -406,24 +407,33 @@ def test_keyboard_interrupt_stops_designs_and_shooting():
     interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.shoot(CHAIN4, 7.5))
 
 
-def rss_kib():
-    with open("/proc/self/status") as f:
-        return int(re.search(r"VmRSS:\s+(\d+)", f.read()).group(1))
+class MallInfo2(ctypes.Structure):
+    """glibc's struct mallinfo2: what malloc holds, over all its arenas [bytes]"""
+    _fields_ = [(name, ctypes.c_size_t) for name in (
+        "arena", "ordblks", "smblks", "hblks", "hblkhd", "usmblks", "fsmblks", "uordblks",
+        "fordblks", "keepcost")]
+
+
+def malloc_in_use_kib():
+    """the heap blocks allocated and not freed (mmapped ones included) [KiB]"""
+    libc = ctypes.CDLL(None)
+    libc.mallinfo2.restype = MallInfo2
+    info = libc.mallinfo2()
+    return (info.uordblks + info.hblkhd) // 1024
 
 
 def test_no_leak_over_a_thousand_short_runs():
     law = lambda t, q, qd: np.zeros(2)  # noqa: E731
-    rss = []
+    in_use = []
     for _ in range(1200):
         gymsim.run(FREE, duration=0.02, controller=law)
-        rss.append(rss_kib())
-    # the resident set swings by up to ~16 MiB as the allocator takes and returns mjData's
-    # blocks, so its peaks may rise by a few MiB with no leak (a CI run once: 6 MiB, where 2400
-    # runs on their own grow it by 44 KiB); its median does not: a leak of one model (~50 KiB)
-    # or one run's arrays a run would raise the median of the last 200 runs over that of runs
-    # 200-400 by 30 MB or more
-    grown = statistics.median(rss[1000:]) - statistics.median(rss[200:400])
-    assert grown < 4 * 1024, f"the median RSS grew by {grown} KiB over 800 runs"
+        in_use.append(malloc_in_use_kib())
+    # what malloc has handed out and not taken back, not the resident set (which swings by a
+    # whole 10 MB mjData as glibc keeps or returns freed blocks): measured, the median of runs
+    # 1000-1200 is 6 KiB above that of runs 200-400, within a 34 KiB swing; keeping each run's
+    # result alive (2 KiB of arrays) raises it by 1.6 MiB, a model per run (~50 KiB) by 40 MB
+    grown = statistics.median(in_use[1000:]) - statistics.median(in_use[200:400])
+    assert grown < 512, f"malloc's blocks in use grew by {grown} KiB over 800 runs"
 
 
 # --- help ------------------------------------------------------------------------------------

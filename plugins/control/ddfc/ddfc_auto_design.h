@@ -29,9 +29,10 @@
 // Why these numbers (measured, docs/ddfc.md): in 96 runs of 200 s (every candidate, both
 // starts, the three shipped cases and a genmodel robot) each of the 77 captured at 1e-4 stayed
 // below it and went on to 1e-8; a trial captured from 0.01 off never missed more than one
-// crossing; the winners are captured by 24-31 s, hence the 40 s default horizon. GRM-I case I
-// took 29 s to design on one thread with trials as long as its 200 s run, and takes about 2 s
-// now (2 cores shared with other jobs; a genmodel robot 21 s before, 1.2-2.4 s now).
+// crossing; the winners are captured by 24-31 s, hence the 40 s default horizon. What it costs
+// is measured in docs/ddfc.md; most of it, since the capture stage, is the handovers in the
+// trials, each a redesign on the orbit through the state (Newton and A, B: ~0.2 s; GRM-I case
+// I: 54 in its 13 trials, at 42 states, the repeats from the orbit cache of ddfc_design.h).
 #pragma once
 
 #include <mujoco/mujoco.h>

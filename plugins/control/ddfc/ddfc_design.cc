@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <stdexcept>
 
@@ -229,10 +230,19 @@ PeriodicOrbit straight_orbit_near(const mjModel* m, const ChainInfo& chain, doub
   return *own;
 }
 
-// the design orbit and A, B there; an error about the shooting's or the linearization's
-// fields names the DdfcSettings field that filled it
+// the design orbit and A, B there (from d.orbits when a design with the same qd1 and guess found
+// them); an error about the shooting's or the linearization's fields names the DdfcSettings
+// field that filled it
 void orbit_and_jacobians(DdfcDesign& d, const mjModel* m, const ChainInfo& chain,
                          const Section& section, bool along_family, const Interrupt& interrupt) {
+  const std::optional<Eigen::VectorXd>& guess = d.settings.orbit_guess;
+  if (guess && !along_family) {
+    if (std::optional<DdfcOrbitCache::Entry> known = d.orbits->find(d.settings.orbit_qd1, *guess)) {
+      d.orbit = std::move(known->orbit);
+      d.lin = std::move(known->lin);
+      return;
+    }
+  }
   ShootOptions shoot;
   shoot.guess = d.settings.orbit_guess;
   shoot.interrupt = interrupt;
@@ -248,6 +258,7 @@ void orbit_and_jacobians(DdfcDesign& d, const mjModel* m, const ChainInfo& chain
       d.orbit = find_symmetric_orbit(m, chain, d.settings.orbit_qd1, shoot);
     }
     d.lin = linearize_poincare_map(m, section, d.orbit.x0, lo);
+    if (guess && !along_family) d.orbits->add(d.settings.orbit_qd1, *guess, {d.orbit, d.lin});
   } catch (const FieldError& e) {
     static const std::map<std::string, std::string> fields = {{"qd1", "orbit_qd1"},
                                                               {"guess", "orbit_guess"}};
@@ -258,6 +269,31 @@ void orbit_and_jacobians(DdfcDesign& d, const mjModel* m, const ChainInfo& chain
 }
 
 }  // namespace
+
+std::vector<std::uint64_t> DdfcOrbitCache::key(double qd1, const Eigen::VectorXd& guess) {
+  std::vector<std::uint64_t> k(static_cast<size_t>(guess.size()) + 1);
+  std::memcpy(k.data(), &qd1, sizeof qd1);
+  std::memcpy(k.data() + 1, guess.data(), sizeof(double) * static_cast<size_t>(guess.size()));
+  return k;
+}
+
+std::optional<DdfcOrbitCache::Entry> DdfcOrbitCache::find(double qd1,
+                                                          const Eigen::VectorXd& guess) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto e = entries_.find(key(qd1, guess));
+  if (e == entries_.end()) return std::nullopt;
+  return e->second;
+}
+
+void DdfcOrbitCache::add(double qd1, const Eigen::VectorXd& guess, const Entry& entry) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  entries_.emplace(key(qd1, guess), entry);
+}
+
+long DdfcOrbitCache::size() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<long>(entries_.size());
+}
 
 nlohmann::json DdfcDesign::to_json() const {
   nlohmann::json j;
@@ -344,14 +380,15 @@ DdfcDesign::Fast fast_stage_at(const DdfcDesign& base, const mjModel* m, const C
   s.gains = DdfcGains::radial;
   s.radius = s.fast_radius;
   s.fast_radius = 0;
-  const DdfcDesign f = design_ddfc(m, chain, section, s, interrupt);
+  const DdfcDesign f = design_ddfc(m, chain, section, s, interrupt, base.orbits);
   if (!f.schur) throw std::runtime_error("the fast stage's loop there is not Schur");
   return {f.K, f.compensator, f.projection, s.orbit_qd1, f.spectrum, f.spectral_radius};
 }
 
 DdfcDesign design_at(const DdfcDesign& base, const mjModel* m, const ChainInfo& chain,
                      const Section& section, const Eigen::VectorXd& x, const Interrupt& interrupt) {
-  const DdfcDesign d = design_ddfc(m, chain, section, settings_at(base, chain.n, x), interrupt);
+  const DdfcDesign d =
+      design_ddfc(m, chain, section, settings_at(base, chain.n, x), interrupt, base.orbits);
   if (!d.schur) throw std::runtime_error("the delayed-feedback loop there is not Schur");
   return d;
 }
@@ -405,7 +442,8 @@ void assess_on_plant(DdfcDesign& d, const mjModel* plant, const ChainInfo& chain
 }
 
 DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,
-                       const DdfcSettings& s, const Interrupt& interrupt) {
+                       const DdfcSettings& s, const Interrupt& interrupt,
+                       std::shared_ptr<DdfcOrbitCache> orbits) {
   if (s.design == DdfcDesignKind::automatic)
     throw std::logic_error("design_ddfc: an automatic design is made by design_ddfc_auto");
   if (std::abs(s.mu) != 1) throw FieldError("mu", "must be 1 or -1");
@@ -422,6 +460,7 @@ DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& 
   const auto start = std::chrono::steady_clock::now();
   DdfcDesign d;
   d.settings = s;
+  if (orbits) d.orbits = std::move(orbits);
   d.u_lower = chain.u_lower;
   d.u_upper = chain.u_upper;
   orbit_and_jacobians(d, m, chain, section, s.orbit_qd1_from_start, interrupt);

@@ -20,7 +20,10 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -75,6 +78,30 @@ struct DdfcSettings {
   double capture_below = 0.05, capture_near = 0.5;  // its handover [rad, rad/s]
 };
 
+// The orbits and Poincare-map Jacobians that redesigns at a section state found (design_at,
+// fast_stage_at: Newton from the state's qd2..qdn at its qd1, A and B there), kept by that qd1
+// and start bit for bit. They are the costly part of a redesign, and they repeat: the automatic
+// design's candidates share the capture stage, so their trials hand over at the same states
+// (GRM-I case I: 54 handovers at 12 states), and the run that follows at the states of its
+// winner's trial. An entry is a function of its key only (the design's model, section and tau
+// are fixed), so what is found does not depend on which thread found it first. Thread-safe.
+class DdfcOrbitCache {
+ public:
+  struct Entry {
+    PeriodicOrbit orbit;
+    PoincareLinearization lin;
+  };
+  // the entry for the orbit at qd1 found from `guess` (qd2..qdn), if there is one
+  std::optional<Entry> find(double qd1, const Eigen::VectorXd& guess) const;
+  void add(double qd1, const Eigen::VectorXd& guess, const Entry& entry);
+  long size() const;
+
+ private:
+  static std::vector<std::uint64_t> key(double qd1, const Eigen::VectorXd& guess);
+  mutable std::mutex mutex_;
+  std::map<std::vector<std::uint64_t>, Entry> entries_;
+};
+
 struct DdfcDesign {
   DdfcSettings settings;
   PeriodicOrbit orbit;
@@ -105,6 +132,8 @@ struct DdfcDesign {
   std::string model;                 // the file of the model designed on ("": the plant)
   nlohmann::json on_plant;           // assess_on_plant's findings (null: designed on the plant)
   double design_seconds = 0;         // wall time the design took, orbit and trials included [s]
+  // what its redesigns found, shared by every design made from it (with_gains, design_at)
+  std::shared_ptr<DdfcOrbitCache> orbits = std::make_shared<DdfcOrbitCache>();
 
   nlohmann::json to_json() const;
 };
@@ -112,9 +141,11 @@ struct DdfcDesign {
 // The paper or projected design; settings.design = automatic is made by design_ddfc_auto
 // (ddfc_auto_design.h) and refused here. Throws std::invalid_argument / std::runtime_error
 // with a one-line reason. `interrupt` (base/progress.h) is polled before every step the design
-// simulates, here and in the functions below that take one.
+// simulates, here and in the functions below that take one. `orbits`: the cache the design keeps
+// its orbit and A, B in (and finds them in, with an orbit_guess), a new one if empty.
 DdfcDesign design_ddfc(const mjModel* m, const ChainInfo& chain, const Section& section,
-                       const DdfcSettings& settings, const Interrupt& interrupt = {});
+                       const DdfcSettings& settings, const Interrupt& interrupt = {},
+                       std::shared_ptr<DdfcOrbitCache> orbits = nullptr);
 
 // The gain schedule's fast stage of a projected design (d.settings.fast_radius > 0): radial gains
 // to fast_radius on d's orbit and A, B, written into d.fast; nothing when fast_radius = 0. Throws
