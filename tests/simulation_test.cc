@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "plugins/analysis/periodic_orbit.h"
 #include "plugins/mujoco/mujoco_handles.h"
@@ -217,14 +218,19 @@ TEST(Simulation, BegunStepEqualsPlainStep) {
 // set_state leaves MuJoCo's state as mj_resetData does, without clearing the arena, which
 // mj_step never reads: a simulator that has run before, set to a state, steps on bit-identical
 // to a fresh mjData after mj_resetData and plain mj_step, under each integrator, with and
-// without a joint limit that acts from the first step (the constraint solver runs)
+// without a joint limit that acts from the first step (the constraint solver runs: Newton, and
+// PGS, whose warm start reads the last step's constraint forces)
 TEST(Simulation, SetStateStepsAsAResetData) {
   for (const int integrator : {int(mjINT_RK4), int(mjINT_EULER), int(mjINT_IMPLICIT)}) {
-    for (const bool limited : {false, true}) {
+    // no limit, or a limit on q3 solved by Newton or by PGS
+    for (const std::optional<int> solver :
+         {std::optional<int>(), std::optional<int>(mjSOL_NEWTON), std::optional<int>(mjSOL_PGS)}) {
+      const bool limited = solver.has_value();
       const Scenario robot = load_robot(model_path("gymnast-grm1.xml"));
       ModelPtr model = copy_model(robot.model.get());
       model->opt.integrator = integrator;
       if (limited) {  // q3 within +-0.3 rad
+        model->opt.solver = *solver;
         model->jnt_limited[2] = 1;
         model->jnt_range[4] = -0.3;
         model->jnt_range[5] = 0.3;
@@ -232,8 +238,9 @@ TEST(Simulation, SetStateStepsAsAResetData) {
       Section none;
       none.enabled = false;
       Simulator sim(model.get(), none);
-      sim.set_state(0, vec({0.5, -0.2, 0.25}), vec({1, 2, 3}));
-      for (int i = 0; i < 500; ++i) ASSERT_NE(sim.step(), StepStatus::diverged);
+      // a run before, its last steps pressing on the limit (constraint forces left behind)
+      sim.set_state(0, vec({0.5, -0.2, 0.3}), vec({1, 2, 3}));
+      for (int i = 0; i < 5; ++i) ASSERT_NE(sim.step(), StepStatus::diverged);
       // q3 on the limit, moving out: the constraint acts from the first step
       const Eigen::VectorXd q = vec({-M_PI, 0.1, 0.3}), qd = vec({6.683, 0.222, 3.183});
       sim.set_state(0, q, qd);
@@ -247,8 +254,10 @@ TEST(Simulation, SetStateStepsAsAResetData) {
         mj_step(model.get(), plain.get());
         reach = std::max(reach, std::abs(plain->qpos[2]));
         for (int j = 0; j < 3; ++j) {
-          ASSERT_EQ(sim.qpos()[j], plain->qpos[j]) << integrator << limited << " step " << i;
-          ASSERT_EQ(sim.qvel()[j], plain->qvel[j]) << integrator << limited << " step " << i;
+          ASSERT_EQ(sim.qpos()[j], plain->qpos[j])
+              << integrator << " " << solver.value_or(-1) << " step " << i;
+          ASSERT_EQ(sim.qvel()[j], plain->qvel[j])
+              << integrator << " " << solver.value_or(-1) << " step " << i;
         }
       }
       if (limited) EXPECT_GT(reach, 0.29);  // the limit bound

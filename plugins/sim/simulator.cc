@@ -99,12 +99,14 @@ void Simulator::reset_state() {
   mjData* d = d_.get();
   const mjModel* m = m_.get();
   std::memset(d->warning, 0, sizeof d->warning);
+  d->pstack = 0;  // a MuJoCo error inside mj_step1 or mj_forward may have left it raised
   d->time = 0;
   mju_copy(d->qpos, m->qpos0, m->nq);
   mju_zero(d->qvel, m->nv);
   mju_zero(d->act, m->na);
   mju_zero(d->ctrl, m->nu);
   mju_zero(d->qacc_warmstart, m->nv);
+  mju_zero(d->efc_force, m->njmax);  // the PGS solver's warm start reads the last step's
   mju_zero(d->qfrc_applied, m->nv);
   mju_zero(d->xfrc_applied, 6 * m->nbody);
   mju_zero(d->userdata, m->nuserdata);

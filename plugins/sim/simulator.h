@@ -142,8 +142,9 @@ class Simulator {
     long shift = 0;
     double h = 0;  // length of the step that produced this state
   };
-  // MuJoCo's state as mj_resetData leaves it (time, qpos0, zero qvel, act, ctrl, warm start,
-  // applied forces and userdata, mocap bodies at their places, no warnings) without its clearing
+  // MuJoCo's state as mj_resetData leaves it (time, qpos0, zero qvel, act, ctrl, the warm starts
+  // of qacc and of PGS's constraint forces, applied forces and userdata, mocap bodies at their
+  // places, no warnings, an empty stack) without its clearing
   // of the whole arena, 10 MB for a 3-link chain (72 us, four RK4 steps, where a transverse
   // linearization sets a state before each of its steps): mj_step reads nothing else, so what
   // follows is the same to the bit (tests/simulation_test.cc)

@@ -76,7 +76,7 @@ std::vector<CenterTrial> center_trials(const ControllerSetup& setup, const Compo
     try {
       CompositeStepLaw law(setup.model, one);
       HRatioWatch watch(law);
-      RunSpec spec{setup.model, setup.section, setup.qpos0, setup.qvel0, {}, {}};
+      RunSpec spec{setup.model, setup.section, setup.qpos0, setup.qvel0, {}, setup.interrupt};
       spec.settings.duration = kTrial;
       spec.settings.log_dt = kTrial;
       const RunResult r = run_closed_loop(spec, &law, {&watch});
