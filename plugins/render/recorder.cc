@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 #include "plugins/base/atomic_file.h"
@@ -19,6 +18,7 @@
 #include "plugins/render/overlay.h"
 #include "plugins/render/png_file.h"
 #include "plugins/render/stick_figure.h"
+#include "plugins/sim/parallel.h"
 
 namespace gymsim {
 namespace {
@@ -293,8 +293,7 @@ EncoderSettings RecordSettings::video_encoder() const {
   // told. Its own choice (1.5 frame threads per core) spends a third more CPU per frame waiting
   // on itself: on 2 cores 11.2 ms per frame against 12.6-17.0 ms (tools/bench_render.cc). The
   // stick figure's drawing is cheap: there the codec chooses.
-  if (es.threads == 0 && style != "stick")
-    es.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency() / 2));
+  if (es.threads == 0 && style != "stick") es.threads = std::max(1, resolve_threads(0) / 2);
   return es;
 }
 
