@@ -20,7 +20,8 @@ add_library(gymsim_warnings INTERFACE)
 target_compile_options(gymsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion)
 
-find_package(mujoco 2.2.2 REQUIRED)
+set(GYMSIM_MUJOCO_VERSION 2.2.2)
+find_package(mujoco ${GYMSIM_MUJOCO_VERSION} REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -50,6 +51,32 @@ add_subdirectory(tools)
 if(GYMSIM_PYTHON)
   add_subdirectory(python)
 endif()
+
+# cmake --install build --prefix P: bin/gymsim, lib/libgymsim.so, include/gymsim/,
+# lib/cmake/gymsim/ (the package gymsim, target gymsim::gymsim), share/gymsim/ (models, the
+# figure scripts the command line runs)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(GYMSIM_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/gymsim)
+set(GYMSIM_INSTALL_MODELSDIR ${CMAKE_INSTALL_DATADIR}/gymsim/models)
+install(TARGETS gymsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS gymsim_library EXPORT gymsimTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/gymsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY models/ DESTINATION ${GYMSIM_INSTALL_MODELSDIR})
+install(FILES tools/plot.py tools/plot_analysis.py tools/figure_support.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/gymsim/tools)
+install(EXPORT gymsimTargets NAMESPACE gymsim:: DESTINATION ${GYMSIM_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/gymsimConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/gymsimConfig.cmake
+                              INSTALL_DESTINATION ${GYMSIM_INSTALL_CMAKEDIR}
+                              PATH_VARS GYMSIM_INSTALL_MODELSDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/gymsimConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gymsimConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/gymsimConfigVersion.cmake
+        DESTINATION ${GYMSIM_INSTALL_CMAKEDIR})
 
 if(GYMSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)

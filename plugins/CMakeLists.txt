@@ -9,13 +9,16 @@
 #   control    the controllers, a folder each (control/<name>/) with its module,
 #              and their registry
 #   scenario   the parameter table, scenario files, a scenario's controller and run, summaries
+#   embed      a scenario's controller in a program's own mj_step loop: the shared library
+#              libgymsim (target gymsim_library, gymsim::gymsim; include/gymsim/embed.h)
 #   batch      sweeps over parameters, on threads and MPI ranks
 #   render     off-screen pictures: renderer, encoder, video recorder, stick diagrams and videos
 #
 # A file may include headers of its own folder, of folders earlier in this list and of
 # controllers/ (Eigen-only control mathematics); never of a later folder, of tools/ or of
 # tests/. tests/layout_test.py checks this on every #include line (the list below is its input).
-set(GYMSIM_PLUGIN_FOLDERS base mujoco sim analysis control scenario batch render PARENT_SCOPE)
+set(GYMSIM_PLUGIN_FOLDERS base mujoco sim analysis control scenario embed batch render
+    PARENT_SCOPE)
 
 # gymsim_<folder> links the folder before it (and so all below it), the libraries of what it may
 # include.
@@ -76,6 +79,20 @@ gymsim_plugin(scenario gymsim_control
   scenario/scenario.cc
   scenario/scenario_run.cc
 )
+# The installed library: its interface is include/gymsim/embed.h alone (MuJoCo's headers and
+# the standard library's), so a program links it without Eigen, SLICOT or FFmpeg; the static
+# libraries inside it keep their symbols to themselves (--exclude-libs).
+add_library(gymsim_library SHARED embed/embedded_controller.cc)
+add_library(gymsim::gymsim ALIAS gymsim_library)
+target_include_directories(gymsim_library PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                         $<INSTALL_INTERFACE:include>)
+target_link_libraries(gymsim_library PUBLIC mujoco::mujoco PRIVATE gymsim_scenario gymsim_warnings)
+target_link_options(gymsim_library PRIVATE -Wl,--exclude-libs,ALL)
+target_compile_definitions(gymsim_library PRIVATE GYMSIM_VERSION="${PROJECT_VERSION}")
+set_target_properties(gymsim_library PROPERTIES
+  OUTPUT_NAME gymsim EXPORT_NAME gymsim VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+
 gymsim_plugin(batch gymsim_scenario
   batch/mpi_sweep.cc
   batch/sweep.cc

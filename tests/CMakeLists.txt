@@ -25,6 +25,19 @@ target_compile_definitions(plot_reliability_test PRIVATE GYMSIM_PYTHON="${GYMSIM
 # --version prints the project's version
 target_compile_definitions(bad_input_cli_test PRIVATE GYMSIM_VERSION="${PROJECT_VERSION}")
 
+# the installed interface (include/gymsim/embed.h) linked as a program links it: libgymsim alone
+add_executable(embed_test embed/embed_test.cc)
+target_link_libraries(embed_test PRIVATE gymsim::gymsim nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(embed_test PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}"
+                                              GYMSIM_EXE="$<TARGET_FILE:gymsim>"
+                                              GYMSIM_VERSION="${PROJECT_VERSION}")
+gtest_discover_tests(embed_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# cmake --install into a temporary prefix, examples/embed built and run against it
+add_test(NAME Install.TheExampleBuildsAndRunsAgainstTheInstalledPackage
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.TheExampleBuildsAndRunsAgainstTheInstalledPackage PROPERTIES TIMEOUT 600)
+
 # sweeps across 2 MPI ranks against one process (needs OpenMPI's mpiexec)
 if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   add_test(NAME Sweep.MpiTwoRanksMatchOneProcess

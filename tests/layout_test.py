@@ -8,7 +8,8 @@ Each check prints one line per violation and the script exits 1 if there is any:
   include-order   a file includes a header of a later plugins/ folder, of tools/, python/ or of
                   tests/ (tools/ and python/, the two front ends, may use neither tests/ nor
                   each other: both read the library's command texts, plugins/base/command_doc.h)
-                  (controllers/ may include only controllers/ and no MuJoCo header)
+                  (controllers/ may include only controllers/ and no MuJoCo header; include/, the
+                  installed headers, only include/ and system headers)
   include-cycle   files that include each other in a loop
   no-flags        a library file (plugins/, controllers/) names a command-line flag
   function-size   a C++ function of plugins/, controllers/, tools/ or python/ over 80 lines
@@ -65,7 +66,10 @@ def check_includes(root, order, files, problems):
                 continue
             graph[path].append(name)
             target, target_rank = place(name, order)
-            if kind == 'plugins' and rank is None:
+            if kind == 'include' and target != 'gymsim':
+                problems.append(f'include-order: {path} includes {name} (the public headers, include/, '
+                                f'use only their own and system headers)')
+            elif kind == 'plugins' and rank is None:
                 problems.append(f'include-order: {path} is in no plugins/ folder of the order')
             elif target == 'plugins' and target_rank is None:
                 problems.append(f'include-order: {path} includes {name}, in no plugins/ folder of the order')
@@ -192,7 +196,7 @@ def check_controllers(root, problems):
 def main():
     root, order = sys.argv[1], sys.argv[2:]
     problems = []
-    files = [f for top in ('controllers', 'plugins', 'tools', 'python', 'tests')
+    files = [f for top in ('include', 'controllers', 'plugins', 'tools', 'python', 'tests')
              for f in sources(root, top)]
     graph = check_includes(root, order, files, problems)
     check_cycles(graph, problems)

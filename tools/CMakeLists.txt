@@ -15,7 +15,8 @@ add_library(gymsim_cli STATIC
   cmd_sweep.cc
 )
 target_link_libraries(gymsim_cli PUBLIC gymsim_plugins CLI11::CLI11 PRIVATE gymsim_warnings)
-target_compile_definitions(gymsim_cli PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}")
+# the shipped files (models, figure scripts) are found beside an installed gymsim, else here
+target_compile_definitions(gymsim_cli PRIVATE GYMSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(gymsim gymsim.cc)
 target_link_libraries(gymsim PRIVATE gymsim_cli gymsim_warnings)
 target_compile_definitions(gymsim PRIVATE GYMSIM_VERSION="${PROJECT_VERSION}")
@@ -27,9 +28,7 @@ find_program(GYMSIM_PYTHON3 python3)
 if(NOT GYMSIM_PYTHON3)
   set(GYMSIM_PYTHON3 python3)
 endif()
-target_compile_definitions(gymsim_cli PRIVATE GYMSIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot.py"
-                                          GYMSIM_ANALYSIS_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_analysis.py"
-                                          GYMSIM_PYTHON="${GYMSIM_PYTHON3}")
+target_compile_definitions(gymsim_cli PRIVATE GYMSIM_PYTHON="${GYMSIM_PYTHON3}")
 
 # Render speed: the shipped recorder against a naive one-thread loop (not a test).
 add_executable(bench_render bench_render.cc)

@@ -201,7 +201,7 @@ Command add_bench(CLI::App& app) {
     if (!(*duration >= 1 && *duration <= 3600))
       throw std::invalid_argument(
           fmt::format("--duration = {:g} is outside [1, 3600] [s]", *duration));
-    const std::string models = GYMSIM_MODELS_DIR;
+    const std::string models = shipped_path("models");
     nlohmann::json j;
     bench_loops(models, *duration, j);
     bench_linearize(models, j);

@@ -76,7 +76,7 @@ Command add_lyapunov(CLI::App& app) {
       history->commit();
       j["history"] = args->history;
       if (!args->png.empty()) {
-        run_figure_script(GYMSIM_ANALYSIS_SCRIPT,
+        run_figure_script(shipped_path("tools/plot_analysis.py"),
                           {"lyapunov", args->history, "-o", args->png, "--quiet"});
         j["png"] = args->png;
       }

@@ -207,8 +207,8 @@ Command add_plot(CLI::App& app) {
     if (args->to) argv.insert(argv.end(), {"--to", fmt::format("{}", *args->to)});
     if (args->out) argv.insert(argv.end(), {"--out", *args->out});
     // the script prints the JSON of the figures it wrote, or its one-line error
-    const nlohmann::json j =
-        nlohmann::json::parse(run_figure_script(GYMSIM_PLOT_SCRIPT, argv), nullptr, false);
+    const nlohmann::json j = nlohmann::json::parse(
+        run_figure_script(shipped_path("tools/plot.py"), argv), nullptr, false);
     if (!j.is_object() || !j.contains("figures")) {
       throw std::runtime_error("plot: " + python() +
                                " exited with status 0 without printing the figures' JSON (is it "

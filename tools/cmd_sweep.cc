@@ -123,7 +123,8 @@ int run_sweep_command(const Args& args) {
   out->write(sweep_csv_header(options.axes) + text);
   out->commit();
   if (!args.png.empty())
-    run_figure_script(GYMSIM_ANALYSIS_SCRIPT, {"basin", args.out, "-o", args.png, "--quiet"});
+    run_figure_script(shipped_path("tools/plot_analysis.py"),
+                      {"basin", args.out, "-o", args.png, "--quiet"});
   const long runs = std::count(text.begin(), text.end(), '\n');
   std::printf("{\"runs\": %ld, \"ranks\": %d, \"output\": \"%s\"}\n", runs, mpi.size(),
               args.out.c_str());

@@ -111,4 +111,15 @@ Notify notes_to_stderr() {
   };
 }
 
+std::string shipped_path(const std::string& relative) {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed =
+        exe.parent_path() / ".." / "share" / "gymsim" / relative;
+    if (std::filesystem::exists(installed, ec)) return installed.lexically_normal().string();
+  }
+  return (std::filesystem::path(GYMSIM_SOURCE_DIR) / relative).string();
+}
+
 }  // namespace gymsim::tools

@@ -86,6 +86,10 @@ Progress progress_for(const char* what);
 // else: a log keeps one line per outcome, and the summary or the error line lists them all
 Notify notes_to_stderr();
 
+// A file gymsim ships ("models", "tools/plot.py"): the installed copy beside the executable
+// (BIN/../share/gymsim/RELATIVE) when there is one, else the source tree's.
+std::string shipped_path(const std::string& relative);
+
 // Runs a matplotlib script of tools/ with python3 ($GYMSIM_PYTHON overrides); what it printed on
 // stdout. Throws one line when it did not succeed: the script's own `gymsim: ` line when it
 // wrote just that on stderr, else what went wrong (python3 could not be started, exited non-zero

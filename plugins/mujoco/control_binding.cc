@@ -15,10 +15,14 @@ namespace {
 // thread stepping it. A map element's address survives inserts and erases of
 // other elements, so a law found once may be called without the lock until the
 // registry changes; `generation` counts the changes.
+// `previous` is what mjcb_control was when the trampoline took it (another copy of this code in
+// the same process, say libgymsim beside a program's own static gymsim, or a program's callback):
+// it answers for the mjData this registry does not know.
 struct Registry {
   std::shared_mutex mutex;
   std::unordered_map<const mjData*, ControlCallback> laws;
   std::atomic<std::uint64_t> generation{0};
+  mjfGeneric previous = nullptr;
 };
 
 Registry& registry() {
@@ -36,7 +40,7 @@ struct Cache {
 thread_local Cache cache;
 
 // the trampoline: dispatch to the law registered for d; leave ctrl alone otherwise
-void control_trampoline(const mjModel* /*m*/, mjData* d) {
+void control_trampoline(const mjModel* m, mjData* d) {
   Registry& r = registry();
   const std::uint64_t generation = r.generation.load(std::memory_order_acquire);
   if (cache.d != d || cache.generation != generation) {
@@ -45,7 +49,11 @@ void control_trampoline(const mjModel* /*m*/, mjData* d) {
     cache = {d, it == r.laws.end() ? nullptr : &it->second,
              r.generation.load(std::memory_order_relaxed)};
   }
-  if (cache.law) (*cache.law)(d->time, d->qpos, d->qvel, d->ctrl);
+  if (cache.law) {
+    (*cache.law)(d->time, d->qpos, d->qvel, d->ctrl);
+  } else if (r.previous) {
+    r.previous(m, d);
+  }
 }
 
 }  // namespace
@@ -53,7 +61,10 @@ void control_trampoline(const mjModel* /*m*/, mjData* d) {
 ControlBinding::ControlBinding(const mjData* d, ControlCallback law) : d_(d) {
   if (!law) throw std::invalid_argument("ControlBinding: empty control law");
   static std::once_flag once;
-  std::call_once(once, [] { mjcb_control = control_trampoline; });
+  std::call_once(once, [] {
+    if (mjcb_control != control_trampoline) registry().previous = mjcb_control;
+    mjcb_control = control_trampoline;
+  });
   Registry& r = registry();
   std::unique_lock lock(r.mutex);
   if (!r.laws.emplace(d, std::move(law)).second) {

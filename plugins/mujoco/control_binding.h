@@ -4,7 +4,9 @@
 // at every stage of every step. gymsim installs one trampoline that looks up
 // the law registered for the mjData it is called with, so rollouts on several
 // threads (one mjData each) stay independent. The registry is the one global
-// in gymsim; a shared mutex guards it.
+// in gymsim; a shared mutex guards it. A callback mjcb_control held before the first binding
+// (a program's own, or another copy of gymsim's in the same process) is called for every
+// mjData that has no law here.
 //
 // A law must be a pure function of (time, state, committed controller state):
 // discrete controller updates are committed by the event loop between steps,

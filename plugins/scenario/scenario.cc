@@ -96,6 +96,15 @@ void apply_model_parameters(Scenario& s) {
   s.model_values = std::move(values);
 }
 
+// the parameters that depend on the model, checked against it
+void check_against_model(const Scenario& s) {
+  s.section();  // validates the section parameters against the model
+  // the controllers' checks that need the model (a pulse length against its timestep)
+  for (const ControllerModule* c : controller_modules()) {
+    if (c->check) c->check(s.params, s.model.get());
+  }
+}
+
 }  // namespace
 
 Eigen::VectorXd Scenario::initial_qpos() const {
@@ -164,11 +173,22 @@ void apply_overrides(Scenario& s, const std::vector<std::string>& overrides) {
     s.params.set(o.substr(0, eq), o.substr(eq + 1));
   }
   apply_model_parameters(s);  // first: the section's default comes from the chain
-  s.section();                // validates the section parameters against the model
-  // the controllers' checks that need the model (a pulse length against its timestep)
-  for (const ControllerModule* c : controller_modules()) {
-    if (c->check) c->check(s.params, s.model.get());
-  }
+  check_against_model(s);
+}
+
+void adopt_model(Scenario& s, const mjModel* model) {
+  const mjModel* own = s.model.get();
+  if (model->nq != own->nq || model->nv != own->nv || model->nu != own->nu ||
+      model->njnt != own->njnt)
+    throw std::invalid_argument(fmt::format(
+        "the model has {} joints, nq={} nv={} nu={}; the scenario {}'s robot {}, {} {} {}",
+        model->njnt, model->nq, model->nv, model->nu, s.path, own->njnt, own->nq, own->nv,
+        own->nu));
+  if (!s.model_values.empty())
+    s.notes.push_back("the scenario's model.* parameters are not applied to the program's model");
+  s.chain = chain_of(model, "the program's model");
+  s.model = copy_model(model);
+  check_against_model(s);
 }
 
 Scenario Scenario::copy() const {

@@ -56,6 +56,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 // one is a FieldError of the field "overrides".
 void apply_overrides(Scenario& scenario, const std::vector<std::string>& overrides);
 
+// The scenario for a program's own model of its robot (same joints and actuators: else
+// std::invalid_argument): a copy of `model` is what the scenario's runs and controller use from
+// then on, its parameters checked against it again.
+void adopt_model(Scenario& scenario, const mjModel* model);
+
 // Loads a bare robot file (no parameters needed) and checks it is a chain.
 Scenario load_robot(const std::string& path);
 

@@ -80,6 +80,8 @@ class Simulator {
   // round trip through ctrl (τ / gear · gear) need not give τ back to the last bit
   bool saturates() const { return saturates_; }
   const Actuation& actuation() const { return actuation_; }
+  // the controls (nu) that apply the held input, as the next step's stages will see them in ctrl
+  const Eigen::VectorXd& held_ctrl() const { return ctrl_hold_; }
 
   // One step of min(timestep, t_limit - t); if the trajectory crosses the
   // section within it, the step ends exactly on the crossing (StepStatus::crossed,
