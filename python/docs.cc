@@ -86,7 +86,7 @@ std::string Docs::lyapunov() const {
                    {"transient", "transient", ""},
                    {"history_every", "history_every", ""}},
                   "a dict: spectrum (numpy, per second, largest first), sum, elapsed, status, "
-                  "history_t and history (the estimate over time, as --history writes it).");
+                  "history_t and history (the estimate over time, every history_every seconds).");
 }
 
 std::string Docs::genmodel() const {

@@ -1,12 +1,14 @@
 #include "python/laws.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/numpy.h>
 
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "python/support.h"
 
@@ -19,9 +21,16 @@ Eigen::VectorXd torques_of(const py::handle& answer, int nu, const std::string& 
   Array a = Array::ensure(answer);
   if (!a) PyErr_Clear();
   if (!a || a.ndim() > 1 || a.size() != nu) {
+    std::string had = py::repr(answer).cast<std::string>();
+    if (a) {
+      std::vector<std::string> shape;
+      for (py::ssize_t i = 0; i < a.ndim(); ++i) shape.push_back(std::to_string(a.shape(i)));
+      had = a.ndim() == 1 ? fmt::format("{} values", a.size())
+                          : fmt::format("of shape ({})", fmt::join(shape, ", "));
+    }
     throw py::value_error(fmt::format(
-        "the controller's answer at {} is {}: expected {} joint torques (u2..u{})", where,
-        a ? fmt::format("{} values", a.size()) : py::repr(answer).cast<std::string>(), nu, nu + 1));
+        "the controller's answer at {} is {}: expected {} joint torques (u2..u{}), shape ({},)",
+        where, had, nu, nu + 1, nu));
   }
   const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(a.data(), nu);
   if (!u.allFinite()) {
@@ -75,10 +84,10 @@ class PythonSectionLaw final : public SectionLaw {
     const py::tuple pair = answer.cast<py::tuple>();
     p.u = torques_of(pair[0], nu_, where);
     p.duration = py::float_(pair[1]).cast<double>();
-    if (!(p.duration >= 0)) {
+    if (!(p.duration > 0)) {
       throw py::value_error(
-          fmt::format("the controller's pulse at {} lasts {} s: expected a duration >= 0 (inf: "
-                      "until the next crossing)",
+          fmt::format("the controller's pulse at {} lasts {} s: expected a duration > 0 (inf: "
+                      "until the next crossing; None instead of a pulse for no input)",
                       where, p.duration));
     }
     p.active = true;  // the law answered with a pulse

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "gymsim/embed.h"
 #include "plugins/analysis/linearize.h"
 #include "plugins/analysis/lyapunov.h"
 #include "plugins/analysis/periodic_orbit.h"
@@ -316,6 +317,49 @@ py::object stick(const std::string& path, const std::string& out, std::optional<
   });
 }
 
+// A scenario stepped by mj_step in a loop of its own, with its controller as a program's loop
+// has it (include/gymsim/embed.h): the Python class gymsim.Sim.
+class Sim {
+ public:
+  Sim(const std::string& path, const py::object& set)
+      : model_(load_model(path)),
+        data_(make_data(model_.get())),
+        controller_(EmbeddedController::from_scenario(path, model_.get(), overrides_of(set))) {
+    controller_.set_initial_state(model_.get(), data_.get());
+  }
+
+  void step(long n) {
+    if (n < 0) throw py::value_error(fmt::format("step: n = {} must be >= 0", n));
+    SignalWatch watch;
+    const Interrupt interrupt = watch.interrupt();
+    without_gil(watch, [&] {
+      const int bad = data_->warning[mjWARN_BADQACC].number;
+      for (long i = 0; i < n; ++i) {
+        interrupt();
+        controller_.control(model_.get(), data_.get());
+        mj_step(model_.get(), data_.get());
+        if (data_->warning[mjWARN_BADQACC].number != bad)
+          throw std::runtime_error(
+              fmt::format("the motion diverged at t = {:g} s (MuJoCo reset "
+                          "the data)",
+                          data_->time));
+      }
+    });
+  }
+
+  double t() const { return data_->time; }
+  py::array_t<double> qpos() const { return py::array_t<double>(model_->nq, data_->qpos); }
+  py::array_t<double> qvel() const { return py::array_t<double>(model_->nv, data_->qvel); }
+  py::array_t<double> ctrl() const { return py::array_t<double>(model_->nu, data_->ctrl); }
+  double timestep() const { return model_->opt.timestep; }
+  const EmbeddedController& controller() const { return controller_; }
+
+ private:
+  ModelPtr model_;
+  DataPtr data_;
+  EmbeddedController controller_;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_gymsim, m) {
@@ -377,6 +421,26 @@ PYBIND11_MODULE(_gymsim, m) {
         py::arg("set") = py::none(), py::arg("controller") = py::none(),
         py::arg("progress") = false);
   m.def("max_threads", &max_threads, "The most worker threads a job may ask for.");
+  m.attr("_source_models_dir") = GYMSIM_MODELS_DIR;
+  py::class_<Sim>(m, "Sim", "A scenario stepped with its controller in a loop of its own.")
+      .def(py::init([](const std::string& path, const py::object& set) {
+             return translated({{"overrides", "set"}},
+                               [&] { return std::make_unique<Sim>(path, set); });
+           }),
+           py::arg("scenario"), py::arg("set") = py::none())
+      .def(
+          "step", [](Sim& s, long n) { translated({}, [&] { s.step(n); }); }, py::arg("n") = 1)
+      .def_property_readonly("t", &Sim::t)
+      .def_property_readonly("qpos", &Sim::qpos)
+      .def_property_readonly("qvel", &Sim::qvel)
+      .def_property_readonly("ctrl", &Sim::ctrl)
+      .def_property_readonly("timestep", &Sim::timestep)
+      .def_property_readonly("converged", [](const Sim& s) { return s.controller().converged(); })
+      .def_property_readonly("step_norm", [](const Sim& s) { return s.controller().step_norm(); })
+      .def_property_readonly("sections", [](const Sim& s) { return s.controller().sections(); })
+      .def("summary", [](const Sim& s) {
+        return python_of(nlohmann::json::parse(s.controller().summary_json()));
+      });
 }
 
 }  // namespace gymsim::python

@@ -77,9 +77,10 @@ std::string override_value(const std::string& name, const py::handle& value) {
     }
   } catch (const py::error_already_set&) {
     throw py::value_error(
-        fmt::format("set[{!r}]: expected a number, a string or a sequence of "
-                    "numbers, got {}",
-                    name, py::repr(value).cast<std::string>()));
+        fmt::format("set['{}']: a {} ({}): expected a number, a bool, a string or a sequence "
+                    "of numbers",
+                    name, py::type::of(value).attr("__name__").cast<std::string>(),
+                    py::repr(value).cast<std::string>()));
   }
   return text;
 }

@@ -11,6 +11,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   libgtest-dev libbenchmark-dev
   python3-dev python3-numpy pybind11-dev python3-pytest
+  python3-venv python3-pip python3-setuptools python3-wheel
   python3-matplotlib clang-format
 )
 sudo=""

@@ -67,6 +67,12 @@ add_test(NAME Layout.ClangFormat
 
 # The Python module (pytest), with the python3 it is built for (Debian's)
 if(TARGET _gymsim)
+  # pip install of a copy of the checkout into a venv, checked from outside it (RUN_SERIAL: it
+  # asks this build tree for the module, up to date by then)
+  add_test(NAME Python.PipInstallsThePackage
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${GYMSIM_PYTHON_EXE})
+  set_tests_properties(Python.PipInstallsThePackage PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
   add_test(NAME Python.Module
            COMMAND ${GYMSIM_PYTHON_EXE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 ENVIRONMENT

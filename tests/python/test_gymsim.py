@@ -470,3 +470,111 @@ def test_help_says_what_the_command_lines_help_says(name, options):
         text = re.sub(r"(, comma-separated| *; as m,I,l,a|, as (name=value|WxH|I/N)|: NAME=LO:HI).*$",
                       "", text)
         assert text and text in doc, (name, o, text)
+
+
+# --- Python that fits Python: paths, MJCF text, numpy values, messages, signatures, columns ---
+
+def test_a_scenario_is_a_str_bytes_pathlike_or_mjcf_text(tmp_path, monkeypatch):
+    import pathlib
+    expected = gymsim.run(ACROBOT, duration=0.2).summary["final_state"]
+    for given in (pathlib.Path(ACROBOT), ACROBOT.encode()):
+        assert gymsim.run(given, duration=0.2).summary["final_state"] == expected
+    # genmodel's text runs as it is; the text's includes resolve from the working directory
+    text = gymsim.genmodel([[1, 0.1, 0.5, 0.25], [1, 0.1, 0.5, 0.25]], convention="chain")
+    assert gymsim.run(text, duration=0.2).summary["status"] == "ok"
+    monkeypatch.chdir(os.path.join(ROOT, "models", "scenarios"))
+    with open(ACROBOT, encoding="utf-8") as f:
+        including = f.read()  # <include file="../acrobot.xml"/>
+    assert gymsim.run(including, duration=0.2).summary["final_state"] == expected
+    assert not [f for f in os.listdir(".") if f.startswith(".gymsim-text-")]  # removed after
+    assert gymsim.shoot(pathlib.Path(GRM1), 7.5)["period"] > 0
+    with pytest.raises(TypeError, match="scenario must be a path"):
+        gymsim.run(12)
+    assert gymsim.models_dir().is_dir() and (gymsim.models_dir() / "gymnast-grm1.xml").exists()
+
+
+def test_set_takes_numpy_values_and_names_the_key_of_a_wrong_one():
+    plain = gymsim.run(FREE, duration=0.2, set={"initial.qvel.0": 7.0, "run.log_dt": 0.01})
+    for value in (np.int64(7), np.float32(7), np.array(7.0), np.array(7)):
+        r = gymsim.run(FREE, duration=0.2, set={"initial.qvel.0": value, "run.log_dt": 0.01})
+        assert r.summary["final_state"] == plain.summary["final_state"]
+    qvel = np.array(plain.summary["settings"]["initial.qvel"])
+    v = gymsim.run(FREE, duration=0.2, set={"initial.qvel": qvel, "run.log_dt": 0.01})
+    assert v.summary["final_state"] == plain.summary["final_state"]
+    with pytest.raises(TypeError, match=r"set\['initial.qvel.0'\].*complex"):
+        gymsim.run(FREE, duration=0.1, set={"initial.qvel.0": 1 + 2j})
+    with pytest.raises(TypeError, match=r"set\['initial.qvel'\].*object"):
+        gymsim.run(FREE, duration=0.1, set={"initial.qvel": [1, object(), 2]})
+    with pytest.raises(ValueError, match=r"set\['initial.qvel'\].*shape \(2, 2\)"):
+        gymsim.run(FREE, duration=0.1, set={"initial.qvel": np.zeros((2, 2))})
+    with pytest.raises(TypeError, match="the key 3 is a int"):
+        gymsim.run(FREE, duration=0.1, set={3: 1})
+    with pytest.raises(TypeError, match="set must be a dict"):
+        gymsim.run(FREE, duration=0.1, set=[("a", 1)])
+
+
+def test_a_laws_wrong_answer_is_named_by_its_shape_and_a_pulse_needs_a_duration():
+    with pytest.raises(ValueError, match=r"at step 0 .* of shape \(1, 2\).*shape \(2,\)"):
+        gymsim.run(FREE, duration=0.1, controller=lambda t, q, qd: np.zeros((1, 2)))
+
+    class Pulses:
+        def __init__(self, duration):
+            self.duration = duration
+
+        def section(self, k, t, qpos, qvel):
+            return np.ones(2), self.duration
+
+    for duration in (0.0, -1.0):
+        with pytest.raises(ValueError, match=r"pulse at section crossing 1 .* lasts .* > 0"):
+            gymsim.run(FREE, duration=3, controller=Pulses(duration))
+
+
+def test_every_function_has_a_signature_and_python_docs():
+    import inspect
+    for name in ("run", "shoot", "linearize", "lyapunov", "genmodel", "sweep", "render", "stick"):
+        f = getattr(gymsim, name)
+        signature = inspect.signature(f)
+        assert list(signature.parameters)[0] in ("scenario", "model", "links"), name
+        assert re.search(r"(?<![\w-])--[a-z]", f.__doc__) is None, (name, f.__doc__)
+        assert "comma-separated" not in f.__doc__ and "(repeatable)" not in f.__doc__, name
+    assert inspect.signature(gymsim.run).parameters["unwrap"].default is False
+    assert inspect.signature(gymsim.Sim).parameters["set"].kind == inspect.Parameter.KEYWORD_ONLY
+    with pytest.raises(TypeError, match="unexpected keyword argument 'nope'"):
+        gymsim.run(FREE, nope=1)
+
+
+def test_the_trajectory_has_the_csvs_named_columns_and_unwraps(tmp_path):
+    out = str(tmp_path / "run")
+    cli("run", DDFC, "--duration", "3", "--out", out)
+    csv_columns = read_csv(os.path.join(out, "trajectory.csv"))
+    r = gymsim.run(DDFC, duration=3)
+    for name, column in csv_columns.items():
+        assert np.allclose(r.trajectory[name], column, rtol=0, atol=1e-12), name
+    assert r.trajectory["revolutions"][-1] >= 2  # the giant swing turned over
+    u = gymsim.run(DDFC, duration=3, unwrap=True)
+    turned = u.trajectory["q1"] - r.trajectory["q1"]
+    assert np.allclose(turned, 2 * math.pi * r.trajectory["revolutions"], rtol=0, atol=1e-12)
+    assert np.all(np.diff(u.trajectory["q1"]) > 0)  # a giant swing's q1 only grows
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError):
+            r.to_pandas()
+    else:
+        assert list(r.to_pandas().columns)[:2] == ["t", "revolutions"] or "q1" in r.to_pandas()
+
+
+def test_sim_steps_a_scenario_with_its_controller_as_run_does():
+    s = gymsim.Sim(ACROBOT)
+    assert s.timestep == 0.001
+    s.step(20000)
+    run = gymsim.run(ACROBOT, duration=20)
+    assert np.allclose(np.concatenate([s.qpos, s.qvel]), run.summary["final_state"], rtol=0,
+                       atol=1e-9)
+    assert s.summary()["steps"] == run.summary["steps"]
+    d = gymsim.Sim(os.path.join(ROOT, "models", "scenarios", "ddfc-grm2-fast.xml"))
+    while not d.converged and d.t < 120:
+        d.step(500)
+    assert d.converged and d.step_norm < 1e-6 and d.sections > 10
+    with pytest.raises(ValueError, match="controller"):
+        gymsim.Sim(ACROBOT, set={"controller": "nope"})
