@@ -13,8 +13,8 @@ instead of files.
         return -50 * qpos[1:] - 5 * qvel[1:]
     gymsim.run(scenario, duration=5, controller=pd)
 
-    sim = gymsim.Sim(gymsim.models_dir() / "scenarios" / "composite-chain4.xml")
-    while not sim.converged and sim.t < 60:    # your own loop, the scenario's controller
+    sim = gymsim.Sim(scenario)                # your own loop, the scenario's controller
+    while not sim.converged and sim.t < 60:
         sim.step(100)
 
 A model or scenario is a path (str, bytes, os.PathLike) or MJCF text (a string
