@@ -54,6 +54,21 @@ std::string Docs::run() const {
                       kRaises);
 }
 
+std::string Docs::design() const {
+  return fmt::format(
+      "design the scenario's controller without running it: its design as arrays\n\n"
+      "Arguments:\n"
+      "  {:<13} {}\n  {:<13} {}; {}\n  {:<13} {}\n\n"
+      "Returns a dict: controller (its name) and the keys its summary reports (summary.json's "
+      "controller_summary) before a first step, lists of numbers as numpy arrays and spectra as "
+      "complex arrays: the delayed-feedback design's orbit, section coordinates, Poincare-map "
+      "Jacobians (section_A, section_B), design system (A, B, projection), K, compensator and "
+      "closed-loop spectrum; the upright law's targets, gains and poles (docs/python.md lists "
+      "each key).\n{}",
+      "scenario", run_doc()["scenario"], "set", run_doc()["set"], kSet, "progress", kProgress,
+      kRaises);
+}
+
 std::string Docs::shoot() const {
   return describe(shoot_doc(),
                   {{"model", "model", ""},

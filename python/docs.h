@@ -12,6 +12,7 @@ namespace gymsim::python {
 class Docs {
  public:
   std::string run() const;
+  std::string design() const;
   std::string shoot() const;
   std::string linearize() const;
   std::string lyapunov() const;

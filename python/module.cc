@@ -81,6 +81,25 @@ py::object run(const std::string& path, std::optional<double> duration, const py
   });
 }
 
+// the scenario's controller, designed and not run: the keys its summary would report before a
+// first step, which are its design (orbit, Jacobians, gains, compensator, spectra; targets,
+// gains, poles)
+py::object design(const std::string& path, const py::object& set, bool progress) {
+  return translated({{"overrides", "set"}}, [&]() -> py::object {
+    const Scenario scenario = load_scenario(path, overrides_of(set));
+    SignalWatch watch;
+    Controller controller = controller_for(scenario, py::none(), progress, watch);
+    RunResult r;
+    r.final_state.resize(2 * scenario.chain.n);
+    r.final_state << scenario.initial_qpos(), scenario.initial_qvel();
+    r.controller_name = controller.name();
+    if (RunObserver* summary = controller.summary()) summary->end(r);
+    nlohmann::json j = r.controller.is_object() ? r.controller : nlohmann::json::object();
+    j["controller"] = controller.name();
+    return python_of(j);
+  });
+}
+
 py::object shoot(const std::string& model, double qd1, const py::object& guess, double tol) {
   return translated({{"return_tol", "tol"}}, [&] {
     const Scenario robot = load_robot(model);
@@ -362,6 +381,9 @@ class Sim {
 
 }  // namespace
 
+// gymsim.Sim's binding (after the module's functions)
+void bind_sim(py::module_& m);
+
 PYBIND11_MODULE(_gymsim, m) {
   m.doc() = "gymsim: simulation and control of underactuated link chains on MuJoCo 2.2";
   m.attr("__version__") = GYMSIM_VERSION;
@@ -383,6 +405,8 @@ PYBIND11_MODULE(_gymsim, m) {
   const Docs docs;
   m.def("run", &run, docs.run().c_str(), py::arg("scenario"), py::arg("duration") = py::none(),
         py::arg("set") = py::none(), py::arg("controller") = py::none(),
+        py::arg("progress") = false);
+  m.def("design", &design, docs.design().c_str(), py::arg("scenario"), py::arg("set") = py::none(),
         py::arg("progress") = false);
   m.def("shoot", &shoot, docs.shoot().c_str(), py::arg("model"), py::arg("qd1"),
         py::arg("guess") = py::none(), py::arg("tol") = 1e-6);
@@ -422,6 +446,10 @@ PYBIND11_MODULE(_gymsim, m) {
         py::arg("progress") = false);
   m.def("max_threads", &max_threads, "The most worker threads a job may ask for.");
   m.attr("_source_models_dir") = GYMSIM_MODELS_DIR;
+  bind_sim(m);
+}
+
+void bind_sim(py::module_& m) {
   py::class_<Sim>(m, "Sim", "A scenario stepped with its controller in a loop of its own.")
       .def(py::init([](const std::string& path, const py::object& set) {
              return translated({{"overrides", "set"}},

@@ -43,7 +43,7 @@ from ._gymsim import Diverged, Escaped, RunError, Stopped, max_threads  # noqa: 
 
 __version__: str = _gymsim.__version__
 
-__all__ = ["run", "shoot", "linearize", "lyapunov", "genmodel", "sweep", "render", "stick",
+__all__ = ["run", "design", "shoot", "linearize", "lyapunov", "genmodel", "sweep", "render", "stick",
            "Sim", "models_dir", "max_threads", "RunError", "Diverged", "Stopped", "Escaped",
            "__version__"]
 
@@ -200,7 +200,7 @@ _ANNOTATIONS = {"scenario": "Source", "model": "Source", "compare": "Optional[So
                 "path": "Optional[Union[str, os.PathLike]]", "state": "Sequence[float]",
                 "guess": "Optional[Sequence[float]]", "vary": "Mapping[str, tuple]",
                 "links": "Sequence[Sequence[float]]"}
-_RETURNS = {"run": "Result", "shoot": "dict", "linearize": "dict", "lyapunov": "dict",
+_RETURNS = {"run": "Result", "design": "dict", "shoot": "dict", "linearize": "dict", "lyapunov": "dict",
             "render": "dict", "stick": "dict"}
 _SOURCES = ("scenario", "model", "compare")
 _OVERRIDES = ("set", "compare_set")
@@ -239,10 +239,40 @@ def _function(name: str, positional: int, doc_extra: str = ""):
     return call
 
 
+_COMPLEX = ("spectrum", "spectrum_section", "eigenvalues", "poles", "multipliers")
+
+
+def _arrays(value: Any, key: str = "") -> Any:
+    """JSON as arrays: lists of numbers (and of equal rows) as float arrays, the [re, im] pairs
+    of a spectrum (a key ending in one of _COMPLEX) as a complex array."""
+    if isinstance(value, dict):
+        return {k: _arrays(v, k) for k, v in value.items()}
+    if not isinstance(value, list) or not value:
+        return value
+    numbers_only = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+    rows = all(isinstance(v, list) and v and all(isinstance(x, (int, float)) for x in v)
+               for v in value) and len({len(v) for v in value}) == 1
+    if rows and key.endswith(_COMPLEX) and len(value[0]) == 2:
+        return np.array([complex(re, im) for re, im in value])
+    if numbers_only or rows:
+        return np.array(value, dtype=float)
+    return [_arrays(v, key) for v in value]
+
+
+_DESIGN = _signature(_gymsim.design, 1)
+
+
+def design(*args, **kwargs) -> dict:
+    return _arrays(_call("design", _DESIGN, args, kwargs))
+
+
+design.__signature__ = _DESIGN
+design.__doc__ = _doc(_gymsim.design)
+
 shoot = _function("shoot", 2)
 linearize = _function("linearize", 2)
 lyapunov = _function("lyapunov", 2)
-genmodel = _function("genmodel", 1)
+genmodel = _function("genmodel", 2)
 sweep = _function("sweep", 2)
 render = _function("render", 2)
 stick = _function("stick", 2)

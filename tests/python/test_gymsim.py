@@ -578,3 +578,33 @@ def test_sim_steps_a_scenario_with_its_controller_as_run_does():
     assert d.converged and d.step_norm < 1e-6 and d.sections > 10
     with pytest.raises(ValueError, match="controller"):
         gymsim.Sim(ACROBOT, set={"controller": "nope"})
+
+
+def test_the_design_as_arrays_gives_back_its_closed_loop_spectrum():
+    d = gymsim.design(os.path.join(ROOT, "models", "scenarios", "ddfc-grm2.xml"))
+    A, B, c = d["A"], d["B"], d["compensator"]
+    n, m = B.shape
+    assert A.shape == (n, n) and d["K"].shape[0] == m
+    assert d["section_A"].shape == (len(d["coordinates"]),) * 2
+    assert d["projection"].shape == (n, len(d["coordinates"]))
+    # eq. (26) from the arrays alone: the spectrum the design reports, to the solver's accuracy
+    mu, Ah, Bh, Ch, Dh = c["mu"], c["Ahat"], c["Bhat"], c["Chat"], c["Dhat"]
+    nh = Ah.shape[0]
+    Ac = np.block([[A + mu * B @ Dh, -mu * B @ Dh, B @ Ch],
+                   [np.eye(n), np.zeros((n, n)), np.zeros((n, nh))],
+                   [mu * Bh, -mu * Bh, Ah]])
+    ours = np.sort_complex(np.linalg.eigvals(Ac))
+    theirs = np.sort_complex(d["closed_loop_spectrum"])
+    # the eigenvalues at 0 form a Jordan block (the delayed difference's), which double rounding
+    # (|A_c| eps ~ 1e-12) moves by its square root, ~1e-6: they are compared as a cluster, the
+    # others to 1e-8 (measured: 4e-13)
+    zero = 1e-5
+    assert np.sum(abs(ours) < zero) == np.sum(abs(theirs) < zero) > 0
+    assert np.allclose(ours[abs(ours) >= zero], theirs[abs(theirs) >= zero], rtol=0, atol=1e-8)
+    assert max(abs(theirs)) == pytest.approx(d["spectral_radius"], abs=1e-12) and d["schur"]
+    assert d["orbit"]["x0"].shape == (6,) and d["orbit"]["period"] > 0
+    composite = gymsim.design(ACROBOT)
+    assert composite["controller"] == "composite"
+    poles = composite["targets"][0]["linearized_poles"]
+    assert poles.dtype == complex and np.all(poles.real < 0)
+    assert np.array_equal(composite["k"], [200, 6, 12, 8])  # composite-acrobot.xml's

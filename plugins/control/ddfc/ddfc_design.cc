@@ -308,7 +308,21 @@ nlohmann::json DdfcDesign::to_json() const {
       {"x0", vector_json(orbit.x0)}, {"period", orbit.period}, {"residual", orbit.residual}};
   j["coordinates"] = lin.coords.names();
   j["open_loop_eigenvalues"] = eigenvalues_json(lin.A);
+  // eq. (16): the Poincare map's Jacobians in the section coordinates, and the system the gains
+  // are designed on (the projected design's basis maps one to the other: x_design =
+  // projection x, K acts on x_design; the paper's design: projection = I)
+  j["section_A"] = matrix_json(lin.A);
+  j["section_B"] = matrix_json(lin.B);
+  j["A"] = matrix_json(A);
+  j["B"] = matrix_json(B);
+  j["projection"] = matrix_json(projection);
   j["K"] = matrix_json(K);
+  // eq. (24): the dynamic compensator on y = mu projection (x(k) - x(k-1))
+  j["compensator"] = {{"Ahat", matrix_json(compensator.Ahat)},
+                      {"Bhat", matrix_json(compensator.Bhat)},
+                      {"Chat", matrix_json(compensator.Chat)},
+                      {"Dhat", matrix_json(compensator.Dhat)},
+                      {"mu", compensator.mu}};
   j["closed_loop_spectrum"] = spectrum_json(spectrum);
   j["closed_loop_spectrum_section"] = spectrum_json(spectrum_section);
   j["spectral_radius"] = spectral_radius;
