@@ -81,11 +81,14 @@ TEST_F(BadInputCli, ModelFiles) {
   });
 }
 
-// permissions do not bind root, so this case runs only for other users
+// permissions do not bind root: as root (setup and CI), gymsim runs as nobody for this case
 TEST_F(BadInputCli, UnreadableModel) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root reads any file";
+  if (::geteuid() == 0) run_unprivileged();
   const fs::path p = write("secret.xml", slurp(model_path("gymnast-grm1.xml")));
   fs::permissions(p, fs::perms::none);
+  // the unprivileged gymsim runs at all (else the case below would pass for another reason)
+  const Result version = gymsim("--version");
+  ASSERT_EQ(version.code, 0) << version.err;
   expect_one_line_error("shoot " + p.string() + " --qd1 7", "cannot read: Permission denied", {},
                         1);
 }

@@ -43,8 +43,8 @@ class CliTest : public ::testing::Test {
   // runs `gymsim ARGS`, capturing stdout, stderr and the exit status
   Result gymsim(const std::string& args) {
     const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd =
-        std::string(GYMSIM_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const std::string cmd = (exe_.empty() ? std::string(GYMSIM_EXE) : exe_) + " " + args + " >" +
+                            out.string() + " 2>" + err.string();
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
   }
@@ -78,8 +78,21 @@ class CliTest : public ::testing::Test {
     return r;
   }
 
+  // From here on gymsim runs as the unprivileged user nobody (setpriv), a copy of the executable
+  // in the test's folder, which becomes reachable by all (the build tree need not be); for the
+  // tests of what permissions refuse, which bind no root
+  void run_unprivileged() {
+    const fs::path copy = dir_ / "gymsim-unprivileged";
+    fs::copy_file(GYMSIM_EXE, copy, fs::copy_options::overwrite_existing);
+    fs::permissions(copy, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                              fs::perms::others_read | fs::perms::others_exec);
+    fs::permissions(dir_, fs::perms::owner_all | fs::perms::group_exec | fs::perms::others_exec);
+    exe_ = "setpriv --reuid=65534 --regid=65534 --clear-groups " + copy.string();
+  }
+
   std::unique_ptr<TempDir> temp_;
-  fs::path dir_;  // the test's temporary folder
+  fs::path dir_;     // the test's temporary folder
+  std::string exe_;  // how gymsim is run (empty: GYMSIM_EXE)
 };
 
 }  // namespace gymsim::testing
