@@ -94,10 +94,11 @@ TEST(DdfcRun, Grm2ConvergesWithinTwoMinutes) {
   EXPECT_EQ(r.status, RunStatus::ok);
   EXPECT_TRUE(r.converged);
   EXPECT_LT(r.step_norm, 1e-6);
-  // it settles on a member of the design orbit's family, near the paper's (4.530, 8.811, -6.827)
-  EXPECT_NEAR(r.fixed_point[3], 4.53, 0.05);
-  EXPECT_NEAR(r.fixed_point[4], 8.81, 0.1);
-  EXPECT_NEAR(r.fixed_point[5], -6.83, 0.1);
+  // it settles on a member of the design orbit's family (the paper's is (4.530, 8.811, -6.827));
+  // which member, and when, are the documented figures (docs/figures.md), to their digits
+  testing::expect_figure("grm2.time", {r.t_converged});
+  testing::expect_figure("grm2.fixed_point",
+                         {r.fixed_point[3], r.fixed_point[4], r.fixed_point[5]});
 }
 
 TEST(DdfcRun, CaseIFromNearTheOrbitConverges) {
@@ -119,7 +120,9 @@ TEST(DdfcRun, CaseIFromNearTheOrbitConverges) {
 
 TEST(DdfcRun, PaperCasesFromTheirOwnInitialConditionsConverge) {
   // Table 2 cases I and II from their own starts; the scenarios document what differs
-  for (const char* file : {"scenarios/ddfc-grm1-case1.xml", "scenarios/ddfc-grm1-case2.xml"}) {
+  for (const auto& [file, figure] :
+       {std::pair<const char*, const char*>{"scenarios/ddfc-grm1-case1.xml", "case1"},
+        {"scenarios/ddfc-grm1-case2.xml", "case2"}}) {
     const Scenario sc = load_scenario(model_path(file));
     const RunResult r = run_scenario(sc);
     std::printf(
@@ -128,6 +131,13 @@ TEST(DdfcRun, PaperCasesFromTheirOwnInitialConditionsConverge) {
         file, r.step_norm, r.t_converged, r.fixed_point[3], r.fixed_point[4], r.fixed_point[5],
         r.max_abs_u);
     EXPECT_TRUE(r.converged) << file;
+    // the time, the settled state and the peak torque the docs state (docs/figures.md), to
+    // their digits
+    const std::string id = figure;
+    testing::expect_figure(id + ".time", {r.t_converged});
+    testing::expect_figure(id + ".fixed_point",
+                           {r.fixed_point[3], r.fixed_point[4], r.fixed_point[5]});
+    testing::expect_figure(id + ".max_u", {r.max_abs_u});
   }
 }
 
