@@ -99,6 +99,7 @@ TEST(DdfcRun, Grm2ConvergesWithinTwoMinutes) {
   testing::expect_figure("grm2.time", {r.t_converged});
   testing::expect_figure("grm2.fixed_point",
                          {r.fixed_point[3], r.fixed_point[4], r.fixed_point[5]});
+  testing::expect_figure("grm2.max_u", {r.max_abs_u});
 }
 
 TEST(DdfcRun, CaseIFromNearTheOrbitConverges) {
