@@ -495,8 +495,10 @@ TEST(CompositeLaw, LinearisedClosedLoopIsStableForEveryShippedScenario) {
         std::printf("%s %s: slowest pole %.4f, largest |predicted - linearised| %.2g\n", file,
                     theta, eig.real().maxCoeff(), gap);
         EXPECT_LT(eig.real().maxCoeff(), 0) << file << " " << theta;
-        // central differences with step 1e-6 of a field of size ~1e3: ~1e-6 absolute
-        EXPECT_LT(gap, 1e-4 * (1 + predicted.cwiseAbs().maxCoeff())) << file;
+        // central differences with step h = 1e-6 of a field of size |f| ~ 1e3: rounding
+        // eps |f| / h ~ 2e-7 bounds the Jacobian's error, and so the poles' (measured: 1.9e-10
+        // to 2.3e-8 over these scenarios); docs/composite.md says "to 1e-7"
+        EXPECT_LT(gap, 2e-7) << file;
       }
     }
   }

@@ -52,13 +52,26 @@ TEST(Lyapunov, FreeGymnastIsConservative) {
               s[0], s[1], s[2], s[3], s[4], s[5], s.sum());
   // volume is conserved: the sum is log det of the flow over time; RK4's per-step
   // volume error (~(omega h)^5) and the centred differences leave < 1e-3 per second
+  // (measured: |sum| <= 8.2e-4 over T = 30..400 s, 2.4e-4 at 60 s)
   EXPECT_LT(std::abs(s.sum()), 1e-3);
-  // +/- pairs: lambda_i + lambda_(7-i) -> 0 like 1/T; at T = 60 s the estimates
-  // still carry ~0.03 of transient
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(s[i] + s[5 - i], 0.0, 0.05) << i;
-  // chaotic: a positive exponent, clearly above the pair-symmetry noise
-  EXPECT_GT(s[0], 0.02);
+  // What a finite-time estimate can show of the conservative pairing: lambda_i + lambda_(7-i)
+  // and the two exponents of the flow and energy directions (the middle ones) vanish like C / T.
+  // Measured on this start (gymsim lyapunov ... --duration 400 --history): T |pair sum| <= 3.99
+  // and T |middle| <= 3.28 over T = 20..60 s (4.94 over 10..400 s), while the estimates
+  // themselves are up to 0.36 /s; the bound is C = 6. A damping of 0.1 /s (pair sums -> -0.1)
+  // exceeds it by T = 60 s. A 60 s estimate cannot show more: T lambda_1 itself only grows from
+  // 2.6 to 8.8 over 10..400 s (docs/analysis.md), so chaos is not asserted here.
+  constexpr double kC = 6;
   ASSERT_FALSE(r.history.empty());
+  for (size_t k = 0; k < r.history.size(); ++k) {
+    const double T = r.history_t[k];
+    if (T < 20) continue;
+    Eigen::VectorXd h = r.history[k];
+    std::sort(h.data(), h.data() + h.size(), std::greater<>());
+    for (int i = 0; i < 3; ++i)
+      EXPECT_LT(T * std::abs(h[i] + h[5 - i]), kC) << "T = " << T << " " << i;
+    EXPECT_LT(T * std::max(std::abs(h[2]), std::abs(h[3])), kC) << "T = " << T;
+  }
   EXPECT_NEAR(r.history_t.back(), 60, 1e-6);
 }
 

@@ -45,9 +45,10 @@ TEST(Simulation, FreeMotionConservesEnergy) {
     worst = std::max(worst, std::abs(sim.energy() - e0) / std::abs(e0));
   }
   std::printf("relative energy drift over 10 s: %.3g\n", worst);
-  // RK4 at 1 ms: local error ~ (|lambda| dt)^5 with |lambda| ~ 10 /s, accumulated
-  // over 1e4 steps, is ~1e-9; 1e-5 is the bound with a wide margin
-  EXPECT_LT(worst, 1e-5);
+  // RK4 at 1 ms: local error ~ (|lambda| dt)^5 with |lambda| ~ 10 /s, accumulated over 1e4
+  // steps, is ~1e-9. Measured 3.3e-10; the bound is that estimate with a margin of 3 (a
+  // lower-order integrator, a step twice as long or an energy leak in the model exceed it)
+  EXPECT_LT(worst, 3e-9);
 }
 
 struct OrbitCase {
@@ -114,9 +115,10 @@ TEST(Simulation, SectionCrossingIsLocatedToMachinePrecision) {
   for (size_t i = 0; i < coarse_t.size(); ++i) {
     std::printf("crossing %zu: t = %.12f (dt = 1 ms), %.12f (dt = 10 us), diff %.3g s\n", i + 1,
                 coarse_t[i], fine_t[i], coarse_t[i] - fine_t[i]);
-    // RK4's global error at 1 ms over a few seconds of this chaotic motion is
-    // ~1e-9 s in the crossing time; the nearest step would be off by ~5e-4 s
-    EXPECT_NEAR(coarse_t[i], fine_t[i], 1e-6);
+    // RK4's global error at 1 ms over a few seconds of this chaotic motion is ~1e-9 s in the
+    // crossing time (measured: 1.0e-10 to 1.42e-9 s); the bound is 7x the largest. The nearest
+    // step would be off by ~5e-4 s, a located crossing of a first-order root finder by ~1e-7 s
+    EXPECT_NEAR(coarse_t[i], fine_t[i], 1e-8);
   }
 }
 
