@@ -78,6 +78,8 @@ TEST(CompositeRun, Chain4ShippedScenariosConverge) {
                 settle(o.r, "settle_time_1e-2"), settle(o.r, "settle_time_1e-6"), o.r.max_abs_u);
     EXPECT_EQ(o.r.status, RunStatus::ok) << file;
     EXPECT_TRUE(o.r.converged) << file;
+    // pin: 46.39 s (first joint) and 58.81 s (hip) measured at commit e4b0014; the property is
+    // convergence, the limit catches a law that became much slower
     EXPECT_LT(settle(o.r, "settle_time_1e-6"), 60) << file;
   }
 }
@@ -111,6 +113,8 @@ TEST(CompositeRun, Chain4FromPointOneOffInEveryJoint) {
     EXPECT_EQ(first.r.converged, expect) << start;
     converged_q2 += first.r.converged ? 1 : 0;
   }
+  // pin: 6 of the 16 patterns with the first joint as centre, as measured at commit e4b0014
+  // (the expectation above says which six and why)
   EXPECT_EQ(converged_q2, 6);
 }
 
@@ -125,6 +129,8 @@ TEST(CompositeRun, StepLikeTargetsAreEachReachedWithinTheirHold) {
     std::printf("target %zu from %.0f s: within 1e-2 after %.2f s, max |u| %.2f N m\n", i, from,
                 settle(o.r, "settle_time_1e-2", i) - from, t["max_abs_u"].get<double>());
     EXPECT_NEAR(from, 30.0 * static_cast<double>(i), 1e-6);
+    // within the 30 s hold (the property); 25 s is a pin over the measured 17.50, 16.15 and
+    // 21.33 s (commit e4b0014)
     EXPECT_LT(settle(o.r, "settle_time_1e-2", i) - from, 25) << i;
   }
 }

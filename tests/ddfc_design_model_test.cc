@@ -47,15 +47,21 @@ TEST(DdfcDesignModel, TheNominalLawOnAPlantIsAssessedAtThePlantsOrbit) {
   const nlohmann::json torso = design_of(load_scenario(kCase1, {kTorso, kNominal}))["on_plant"];
   const nlohmann::json legs =
       design_of(load_scenario(kCase1, {"model.link3.mass=21.735", kNominal}))["on_plant"];
-  std::printf("nominal law: torso +5 %% radius %.4f, legs +5 %% radius %.4f\n",
-              torso["spectral_radius"].get<double>(), legs["spectral_radius"].get<double>());
+  std::printf(
+      "nominal law: torso +5 %% radius %.6f, legs +5 %% radius %.6f, legs' orbit (%.6f, %.6f)\n",
+      torso["spectral_radius"].get<double>(), legs["spectral_radius"].get<double>(),
+      legs["orbit"]["x0"][4].get<double>(), legs["orbit"]["x0"][5].get<double>());
+  // The property: the torso's loop is Schur, the legs' is not, on an orbit far from the
+  // nominal (-0.278, 4.383). The numbers are pins (measured 0.808717, 1.185668 and
+  // (-1.888849, 9.623573) at commit e4b0014, this test's print), to 1e-4: the shooting's
+  // return tolerance (1e-6) and the finite-difference Jacobians' error (~1e-6 in a multiplier)
+  // lie below it, a change of the assessment (another orbit, another A) far above.
   EXPECT_TRUE(torso["schur"].get<bool>());
-  EXPECT_NEAR(torso["spectral_radius"].get<double>(), 0.809, 0.005);
+  EXPECT_NEAR(torso["spectral_radius"].get<double>(), 0.808717, 1e-4);
   EXPECT_FALSE(legs["schur"].get<bool>());
-  EXPECT_NEAR(legs["spectral_radius"].get<double>(), 1.186, 0.005);
-  // the plants' orbits at qd1 = 7.483 lie far from the nominal (-0.278, 4.383)
-  EXPECT_NEAR(legs["orbit"]["x0"][4].get<double>(), -1.889, 0.01);
-  EXPECT_NEAR(legs["orbit"]["x0"][5].get<double>(), 9.624, 0.01);
+  EXPECT_NEAR(legs["spectral_radius"].get<double>(), 1.185668, 1e-4);
+  EXPECT_NEAR(legs["orbit"]["x0"][4].get<double>(), -1.888849, 1e-4);
+  EXPECT_NEAR(legs["orbit"]["x0"][5].get<double>(), 9.623573, 1e-4);
 }
 
 // Table 2 case I's start, the torso 5 % heavier than the design's: converges
