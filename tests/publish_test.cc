@@ -240,18 +240,36 @@ TEST_F(Publish, AFullDiskLeavesThePreviousResultsAsTheyWere) {
 }
 
 // kill -9 at any moment: the old run stays whole, and the next run removes what the killed
-// one left
+// one left. One kill lands at once (the run still loading, nothing written); the others once
+// its files exist, 0, 0.2 and 0.6 s later, so that each lands while the run writes: its files
+// were there, in their temporary (*.partial) folder, at the moment of the kill (listed just
+// before it), and the run had not ended by itself (killed: exit status 137).
 TEST_F(Publish, AKilledRunLeavesTheOldRunAndTheNextCleansUp) {
   const fs::path out = dir_ / "run";
+  const fs::path listing = dir_ / "at-the-kill";
   ASSERT_EQ(gymsim("run " + kFree + " --duration 2 --out " + out.string()).code, 0);
   const auto before = contents(out);
-  for (const char* delay : {"0.05", "0.2", "0.5", "1.0"}) {
+  const std::string writing = "find " + dir_.string() + " -name \"trajectory.csv.*.partial\"";
+  for (const char* delay : {"", "0", "0.2", "0.6"}) {
+    const bool mid_write = *delay != '\0';
+    // waits (at most 20 s) for the run's files to appear, then the delay
+    const std::string wait_for_write = mid_write ? "for i in $(seq 2000); do [ -n \"$(" + writing +
+                                                       ")\" ] && break; sleep 0.01; "
+                                                       "done; sleep " +
+                                                       std::string(delay) + "; "
+                                                 : "";
     const std::string script = gymsim_exe() + " run " + kFree + " --duration 1000 --out " +
-                               out.string() + " 2>/dev/null & p=$!; sleep " + delay +
-                               "; kill -9 $p; wait $p";
-    EXPECT_NE(std::system(("bash -c '" + script + "'").c_str()), -1);
+                               out.string() + " 2>/dev/null & p=$!; " + wait_for_write + writing +
+                               " > " + listing.string() + "; kill -9 $p; wait $p; exit $?";
+    const int status = std::system(("bash -c '" + script + "'").c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << delay;
+    EXPECT_EQ(WEXITSTATUS(status), 128 + 9) << delay << ": the run was not killed";
+    if (mid_write)
+      EXPECT_NE(slurp(listing).find("trajectory.csv"), std::string::npos)
+          << delay << ": no run was being written at the kill";
     EXPECT_EQ(contents(out), before) << delay;
   }
+  fs::remove(listing);
   ASSERT_EQ(gymsim("run " + kFree + " --duration 3 --out " + out.string()).code, 0);
   expect_one_run(out);
   EXPECT_TRUE(temporaries().empty());
