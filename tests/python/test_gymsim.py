@@ -117,14 +117,18 @@ def test_sweep_equals_the_command_line(tmp_path):
 
 
 def test_random_sweep_equals_the_command_line(tmp_path):
+    # DDFC, so that the rows' results differ from each other (free motion's are all NaN and 0)
     out = str(tmp_path / "s.csv")
-    cli("sweep", FREE, "--samples", "4", "--seed", "3", "--vary", "initial.qvel.1=-1:1",
-        "--vary", "initial.qvel.2=2:3", "--duration", "2", "-o", out)
-    s = gymsim.sweep(FREE, vary={"initial.qvel.1": (-1, 1), "initial.qvel.2": (2, 3)}, samples=4,
-                     seed=3, duration=2)
+    cli("sweep", DDFC, "--samples", "4", "--seed", "3", "--vary", "initial.qvel.1=-1:1",
+        "--vary", "initial.qvel.2=2:3", "--duration", "6", "--threads", "2", "-o", out)
+    s = gymsim.sweep(DDFC, vary={"initial.qvel.1": (-1, 1), "initial.qvel.2": (2, 3)}, samples=4,
+                     seed=3, duration=6, threads=2)
     c = read_csv(out)
-    assert same(s["initial.qvel.1"], c["initial.qvel.1"])
-    assert same(s["initial.qvel.2"], c["initial.qvel.2"])
+    for key in ("index", "initial.qvel.1", "initial.qvel.2", "time_to_converge", "max_abs_u"):
+        assert same(s[key], c[key]), key
+    assert list(s["status"]) == list(c["status"])
+    assert same(s["converged"], c["converged"]) and same(s["singular"], c["singular"])
+    assert len(set(s["max_abs_u"])) == 4  # four different runs, compared result by result
 
 
 def test_shoot_linearize_lyapunov_equal_the_command_line():
