@@ -66,6 +66,11 @@ TEST(CompositeRun, AcrobotFig7ConvergesForEachTheta) {
       // 3.0, 3.2, so 1e-6 takes about 35, 48 and 63 s; Theta = 3.2 misses 1e-6 at 60 s
       EXPECT_LT(o.err, theta < 3.1 ? 1e-6 : 1e-5);
       EXPECT_LT(o.r.max_abs_u, 200);
+      if (std::string(start) == "initial.qpos=0.4,2.0" && theta == 3.0) {
+        // the shipped scenario's run, as the README states it (docs/figures.md)
+        testing::expect_figure("acrobot.time", {settle(o.r, "settle_time_1e-2")});
+        testing::expect_figure("acrobot.max_u", {o.r.max_abs_u});
+      }
     }
   }
 }

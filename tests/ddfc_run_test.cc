@@ -113,6 +113,7 @@ TEST(DdfcRun, CaseIFromNearTheOrbitConverges) {
   std::printf("case I from 0.01 off: step_norm %.3g, below 1e-6 from %.1f s, max |u| %.1f N m\n",
               r.step_norm, r.t_converged, r.max_abs_u);
   EXPECT_TRUE(r.converged);
+  testing::expect_figure("case1.off.time", {r.t_converged});
   // the law acted at every crossing after the first (the start is inside epsilon)
   ASSERT_GT(log.sections.size(), 10u);
   EXPECT_FALSE(log.sections[0].active);
@@ -295,8 +296,10 @@ TEST(DdfcRun, AutoDesignIsTheSameOnAnyNumberOfThreads) {
 // A scenario made to capture within 100 N m (docs/ddfc.md, "Fast capture within 100 N m"),
 // from its own start: it converges before t_max with no pulse beyond 100 N m, and the capture
 // stage's and the schedule's fast stage's closed loops have the spectral radii designed.
-void expect_capture_within_100(const char* file, double t_max, double capture, double fast) {
+void expect_capture_within_100(const char* file, const char* figure, double t_max, double capture,
+                               double fast) {
   const RunResult r = run_scenario(load_scenario(model_path(file)));
+  testing::expect_figure(figure, {r.t_converged});  // the time docs/figures.md states
   std::printf("%s: below 1e-6 at %.2f s, max |u| %.1f N m\n", file, r.t_converged, r.max_abs_u);
   ASSERT_EQ(r.status, RunStatus::ok) << r.message;
   EXPECT_TRUE(r.converged) << file;
@@ -311,21 +314,24 @@ void expect_capture_within_100(const char* file, double t_max, double capture, d
 // The time limits of these three are pins: the time measured at commit e4b0014 (printed by
 // each test) plus 13-20 %, so that a slower capture shows.
 TEST(DdfcRun, FastCaptureWithinAHundredNewtonMetres) {
-  expect_capture_within_100("scenarios/ddfc-grm1-case1-fast.xml", 33, 0.6, 0.1);  // pin: 27.49 s
+  expect_capture_within_100("scenarios/ddfc-grm1-case1-fast.xml", "fast.case1.own", 33, 0.6,
+                            0.1);  // pin: 27.49 s
 }
 
 // GRM-II: Table 4's small rotation per revolution with a faster decay (poles 0.7 +- 0.1i,
 // 0.72 +- 0.1i: spectral radius |0.72 + 0.1i|), the fast stage's 0.6; from Table 4's start well
 // before the shipped ddfc-grm2.xml with the same torque limit (81.6 s from this start).
 TEST(DdfcRun, Grm2FastCapturesWithinAHundredNewtonMetres) {
-  expect_capture_within_100("scenarios/ddfc-grm2-fast.xml", 55, std::abs(std::complex(0.72, 0.1)),
+  expect_capture_within_100("scenarios/ddfc-grm2-fast.xml", "fast.grm2.own", 55,
+                            std::abs(std::complex(0.72, 0.1)),
                             0.6);  // pin: 48.69 s
 }
 
 // Case II: 10 ms pulses, epsilon 2 and the schedule to 0.8 below 0.003 converge from Table 2
 // case II's start (the shipped ddfc-grm1-case2.xml with u_max = 100: 163.0 s).
 TEST(DdfcRun, Case2FastConvergesWithinAHundredNewtonMetres) {
-  expect_capture_within_100("scenarios/ddfc-grm1-case2-fast.xml", 130, 0.9, 0.8);  // pin: 114.84 s
+  expect_capture_within_100("scenarios/ddfc-grm1-case2-fast.xml", "fast.case2.own", 130, 0.9,
+                            0.8);  // pin: 114.84 s
 }
 
 // A start that settles on another member of the family (qd1 6.23 against the design's 6.7): the

@@ -143,6 +143,7 @@ TEST(Shooting, FindsThePaperOrbitCaseI) {
   EXPECT_NEAR(orbit.x0[5], 4.383, 5e-4);
   EXPECT_LT(orbit.residual, 1e-6);
   EXPECT_NEAR(orbit.period, 0.700, 1e-3);
+  testing::expect_figure("grm1.period", {orbit.period});  // the README's 0.700033 s
   // the reported orbit really is periodic: ten revolutions stay on it
   Simulator sim(robot.model.get(), Section{0, -M_PI, 1});
   Eigen::VectorXd q = orbit.x0.head(3), qd = orbit.x0.tail(3);
