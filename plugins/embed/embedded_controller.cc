@@ -206,18 +206,10 @@ bool EmbeddedController::Impl::crossed_since_last(double q_now) const {
 // its pulse held from the next step for its length in whole steps
 void EmbeddedController::Impl::at_crossing(const Crossing& x, double q_now) {
   shift = std::lround((q_now - section.level) / kTwoPi);
-  SectionRecord rec;
-  rec.k = ++tally.sections;
-  rec.t = x.t;
-  rec.qpos = x.qpos;
-  rec.qvel = x.qvel;
-  Eigen::VectorXd state(x.qpos.size() + x.qvel.size());
-  state << x.qpos, x.qvel;
-  rec.step_norm = previous_section.size() ? (state - previous_section).norm() : kNaN;
-  previous_section = state;
+  SectionRecord rec = section_record(++tally.sections, x, previous_section);
   tally.revolutions = shift;
   tally.step_norm = rec.step_norm;
-  tally.fixed_point = state;
+  tally.fixed_point = previous_section;
   settle.sample(rec.t, rec.step_norm);
   tally.t_converged = settle.settled() ? settle.since : -1;
   pulse_steps = 0;

@@ -214,15 +214,7 @@ Pulse Loop::at_crossing() {
 
 bool Loop::cross(Pulse pulse) {
   const Crossing& x = sim_.last_crossing();
-  SectionRecord rec;
-  rec.k = ++r_.sections;
-  rec.t = x.t;
-  rec.qpos = x.qpos;
-  rec.qvel = x.qvel;
-  Eigen::VectorXd state(x.qpos.size() + x.qvel.size());
-  state << x.qpos, x.qvel;
-  rec.step_norm = previous_.size() ? (state - previous_).norm() : kNaN;
-  previous_ = state;
+  SectionRecord rec = section_record(++r_.sections, x, previous_);
   // the pulse held from the crossing (at_crossing); one of no duration holds nothing
   const bool section_law = std::holds_alternative<SectionLaw*>(law_);
   hold(pulse.duration > 0 ? pulse.u : Eigen::VectorXd::Zero(u_.size()));
@@ -240,7 +232,7 @@ bool Loop::cross(Pulse pulse) {
   r_.step_norm = rec.step_norm;
   converged_.sample(rec.t, rec.step_norm);
   r_.t_converged = converged_.settled() ? converged_.since : -1;
-  r_.fixed_point = state;
+  r_.fixed_point = previous_;
   for (RunObserver* o : observers_) o->section(rec);
   log_sample(sim_.time() == x.t);  // a step split at the crossing: its state is sampled
   return stop_at(rec);
@@ -283,6 +275,19 @@ void Loop::finish() {
 }
 
 }  // namespace
+
+SectionRecord section_record(long k, const Crossing& x, Eigen::VectorXd& previous) {
+  SectionRecord rec;
+  rec.k = k;
+  rec.t = x.t;
+  rec.qpos = x.qpos;
+  rec.qvel = x.qvel;
+  Eigen::VectorXd state(x.qpos.size() + x.qvel.size());
+  state << x.qpos, x.qvel;
+  rec.step_norm = previous.size() ? (state - previous).norm() : kNaN;
+  previous = std::move(state);
+  return rec;
+}
 
 RunResult run_closed_loop(const RunSpec& spec, ControlLaw law, const Observers& observers,
                           const Progress& progress) {

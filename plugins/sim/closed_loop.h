@@ -38,6 +38,11 @@ struct SectionRecord {
   Eigen::VectorXd log;         // the section law's extra columns (SectionLaw::log_names())
 };
 
+// Crossing k's record (k, t, the located state) and its step_norm against `previous`, the last
+// section state (q, qd; empty before the first crossing), which then becomes this one's. The
+// closed loop and a program's own loop (embed/) keep their crossings so.
+SectionRecord section_record(long k, const Crossing& x, Eigen::VectorXd& previous);
+
 // One step of the loop, for observers that watch every step (the pictures).
 struct MotionStep {
   double t0 = 0, t1 = 0;                    // start and end of the step [s]
