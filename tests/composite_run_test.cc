@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "plugins/scenario/scenario_run.h"
+#include "tests/support/pins.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 
@@ -83,9 +84,8 @@ TEST(CompositeRun, Chain4ShippedScenariosConverge) {
                 settle(o.r, "settle_time_1e-2"), settle(o.r, "settle_time_1e-6"), o.r.max_abs_u);
     EXPECT_EQ(o.r.status, RunStatus::ok) << file;
     EXPECT_TRUE(o.r.converged) << file;
-    // pin: 46.39 s (first joint) and 58.81 s (hip) measured at commit e4b0014; the property is
-    // convergence, the limit catches a law that became much slower
-    EXPECT_LT(settle(o.r, "settle_time_1e-6"), 60) << file;
+    // the property is convergence; the limit is a pin (tests/support/pins.h)
+    EXPECT_LT(settle(o.r, "settle_time_1e-6"), testing::pins::kChain4Settle) << file;
   }
 }
 
@@ -118,9 +118,8 @@ TEST(CompositeRun, Chain4FromPointOneOffInEveryJoint) {
     EXPECT_EQ(first.r.converged, expect) << start;
     converged_q2 += first.r.converged ? 1 : 0;
   }
-  // pin: 6 of the 16 patterns with the first joint as centre, as measured at commit e4b0014
-  // (the expectation above says which six and why)
-  EXPECT_EQ(converged_q2, 6);
+  // a pin (tests/support/pins.h); the expectation above says which six and why
+  EXPECT_EQ(converged_q2, testing::pins::kChain4FirstJointConverged);
 }
 
 TEST(CompositeRun, StepLikeTargetsAreEachReachedWithinTheirHold) {
@@ -134,9 +133,8 @@ TEST(CompositeRun, StepLikeTargetsAreEachReachedWithinTheirHold) {
     std::printf("target %zu from %.0f s: within 1e-2 after %.2f s, max |u| %.2f N m\n", i, from,
                 settle(o.r, "settle_time_1e-2", i) - from, t["max_abs_u"].get<double>());
     EXPECT_NEAR(from, 30.0 * static_cast<double>(i), 1e-6);
-    // within the 30 s hold (the property); 25 s is a pin over the measured 17.50, 16.15 and
-    // 21.33 s (commit e4b0014)
-    EXPECT_LT(settle(o.r, "settle_time_1e-2", i) - from, 25) << i;
+    // within the 30 s hold (the property), and within a pin of it (tests/support/pins.h)
+    EXPECT_LT(settle(o.r, "settle_time_1e-2", i) - from, testing::pins::kStepLikeSettle) << i;
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include "plugins/scenario/scenario_run.h"
 #include "tests/support/cli_support.h"
+#include "tests/support/pins.h"
 #include "tests/support/test_support.h"
 
 namespace gymsim {
@@ -52,16 +53,14 @@ TEST(DdfcDesignModel, TheNominalLawOnAPlantIsAssessedAtThePlantsOrbit) {
       torso["spectral_radius"].get<double>(), legs["spectral_radius"].get<double>(),
       legs["orbit"]["x0"][4].get<double>(), legs["orbit"]["x0"][5].get<double>());
   // The property: the torso's loop is Schur, the legs' is not, on an orbit far from the
-  // nominal (-0.278, 4.383). The numbers are pins (measured 0.808717, 1.185668 and
-  // (-1.888849, 9.623573) at commit e4b0014, this test's print), to 1e-4: the shooting's
-  // return tolerance (1e-6) and the finite-difference Jacobians' error (~1e-6 in a multiplier)
-  // lie below it, a change of the assessment (another orbit, another A) far above.
+  // nominal (-0.278, 4.383). The numbers are pins (tests/support/pins.h).
+  namespace pins = testing::pins;
   EXPECT_TRUE(torso["schur"].get<bool>());
-  EXPECT_NEAR(torso["spectral_radius"].get<double>(), 0.808717, 1e-4);
+  EXPECT_NEAR(torso["spectral_radius"].get<double>(), pins::kTorsoRadius, pins::kAssessmentTol);
   EXPECT_FALSE(legs["schur"].get<bool>());
-  EXPECT_NEAR(legs["spectral_radius"].get<double>(), 1.185668, 1e-4);
-  EXPECT_NEAR(legs["orbit"]["x0"][4].get<double>(), -1.888849, 1e-4);
-  EXPECT_NEAR(legs["orbit"]["x0"][5].get<double>(), 9.623573, 1e-4);
+  EXPECT_NEAR(legs["spectral_radius"].get<double>(), pins::kLegsRadius, pins::kAssessmentTol);
+  EXPECT_NEAR(legs["orbit"]["x0"][4].get<double>(), pins::kLegsOrbitQd2, pins::kAssessmentTol);
+  EXPECT_NEAR(legs["orbit"]["x0"][5].get<double>(), pins::kLegsOrbitQd3, pins::kAssessmentTol);
 }
 
 // Table 2 case I's start, the torso 5 % heavier than the design's: converges

@@ -21,6 +21,7 @@
 #include "plugins/mujoco/model_builder.h"
 #include "plugins/scenario/parameter_table.h"
 #include "plugins/scenario/scenario_run.h"
+#include "tests/support/pins.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 
@@ -311,27 +312,25 @@ void expect_capture_within_100(const char* file, const char* figure, double t_ma
 
 // Case I: multipliers at 0.6, the fast stage's 0.1; from Table 2 case I's start in well under
 // half the time of ddfc-grm1-case1.xml (86.6 s from this start without a torque limit).
-// The time limits of these three are pins: the time measured at commit e4b0014 (printed by
-// each test) plus 13-20 %, so that a slower capture shows.
+// The time limits of these three are pins (tests/support/pins.h).
 TEST(DdfcRun, FastCaptureWithinAHundredNewtonMetres) {
-  expect_capture_within_100("scenarios/ddfc-grm1-case1-fast.xml", "fast.case1.own", 33, 0.6,
-                            0.1);  // pin: 27.49 s
+  expect_capture_within_100("scenarios/ddfc-grm1-case1-fast.xml", "fast.case1.own",
+                            testing::pins::kFastCase1Limit, 0.6, 0.1);
 }
 
 // GRM-II: Table 4's small rotation per revolution with a faster decay (poles 0.7 +- 0.1i,
 // 0.72 +- 0.1i: spectral radius |0.72 + 0.1i|), the fast stage's 0.6; from Table 4's start well
 // before the shipped ddfc-grm2.xml with the same torque limit (81.6 s from this start).
 TEST(DdfcRun, Grm2FastCapturesWithinAHundredNewtonMetres) {
-  expect_capture_within_100("scenarios/ddfc-grm2-fast.xml", "fast.grm2.own", 55,
-                            std::abs(std::complex(0.72, 0.1)),
-                            0.6);  // pin: 48.69 s
+  expect_capture_within_100("scenarios/ddfc-grm2-fast.xml", "fast.grm2.own",
+                            testing::pins::kFastGrm2Limit, std::abs(std::complex(0.72, 0.1)), 0.6);
 }
 
 // Case II: 10 ms pulses, epsilon 2 and the schedule to 0.8 below 0.003 converge from Table 2
 // case II's start (the shipped ddfc-grm1-case2.xml with u_max = 100: 163.0 s).
 TEST(DdfcRun, Case2FastConvergesWithinAHundredNewtonMetres) {
-  expect_capture_within_100("scenarios/ddfc-grm1-case2-fast.xml", "fast.case2.own", 130, 0.9,
-                            0.8);  // pin: 114.84 s
+  expect_capture_within_100("scenarios/ddfc-grm1-case2-fast.xml", "fast.case2.own",
+                            testing::pins::kFastCase2Limit, 0.9, 0.8);
 }
 
 // A start that settles on another member of the family (qd1 6.23 against the design's 6.7): the
