@@ -17,8 +17,10 @@ cmake --build "$prefix/example" > /dev/null
 # the default scenario is the installed one; the source tree is not needed from here
 out=$(cd "$prefix" && "$prefix/example/embed_example" \
       "$prefix/usr/share/gymsim/models/scenarios/ddfc-grm2-fast.xml" 120)
-echo "$out" | head -1
-echo "$out" | head -1 | grep -q "converged after" || { echo "install_test: no convergence" >&2; exit 1; }
+# the first line, without a pipe (head closing it early is a SIGPIPE under pipefail)
+first=${out%%$'\n'*}
+echo "$first"
+[[ $first == *"converged after"* ]] || { echo "install_test: no convergence" >&2; exit 1; }
 "$prefix/usr/bin/gymsim" --version
 (cd "$prefix" && "$prefix/usr/bin/gymsim" run usr/share/gymsim/models/scenarios/composite-acrobot.xml \
    --duration 1 --out run > /dev/null)
