@@ -486,9 +486,13 @@ def test_a_scenario_is_a_str_bytes_pathlike_or_mjcf_text(tmp_path, monkeypatch):
     # genmodel's text runs as it is; the text's includes resolve from the working directory
     text = gymsim.genmodel([[1, 0.1, 0.5, 0.25], [1, 0.1, 0.5, 0.25]], convention="chain")
     assert gymsim.run(text, duration=0.2).summary["status"] == "ok"
-    monkeypatch.chdir(os.path.join(ROOT, "models", "scenarios"))
+    # a scenario's text with its include (<include file="../acrobot.xml"/>), run from a folder
+    # where that include resolves: a copy of models/ in the test's own folder
+    import shutil
+    shutil.copytree(os.path.join(ROOT, "models"), tmp_path / "models")
+    monkeypatch.chdir(tmp_path / "models" / "scenarios")
     with open(ACROBOT, encoding="utf-8") as f:
-        including = f.read()  # <include file="../acrobot.xml"/>
+        including = f.read()
     assert gymsim.run(including, duration=0.2).summary["final_state"] == expected
     assert not [f for f in os.listdir(".") if f.startswith(".gymsim-text-")]  # removed after
     assert gymsim.shoot(pathlib.Path(GRM1), 7.5)["period"] > 0
