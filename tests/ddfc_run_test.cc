@@ -85,7 +85,8 @@ TEST(DdfcRun, EveryShippedScenarioIsSchur) {
 TEST(DdfcRun, Grm2ConvergesWithinTwoMinutes) {
   // paper 1, Table 4 with the paper's poles, mu, epsilon and tau
   const Scenario sc = load_scenario(model_path("scenarios/ddfc-grm2.xml"), {"run.duration=120"});
-  const RunResult r = run_scenario(sc);
+  InputLog log;
+  const RunResult r = run_scenario(sc, {&log});
   std::printf(
       "GRM-II: step_norm %.3g at t = %.1f s, first below 1e-6 at %.1f s, fixed point qd = (%.4f, "
       "%.4f, %.4f), "
@@ -101,6 +102,14 @@ TEST(DdfcRun, Grm2ConvergesWithinTwoMinutes) {
   testing::expect_figure("grm2.fixed_point",
                          {r.fixed_point[3], r.fixed_point[4], r.fixed_point[5]});
   testing::expect_figure("grm2.max_u", {r.max_abs_u});
+  // the step_norm the comparison video shows at its crossing at 50.05 s
+  const auto at_50 = std::min_element(log.sections.begin(), log.sections.end(),
+                                      [](const SectionRecord& a, const SectionRecord& b) {
+                                        return std::abs(a.t - 50.05) < std::abs(b.t - 50.05);
+                                      });
+  ASSERT_NE(at_50, log.sections.end());
+  EXPECT_NEAR(at_50->t, 50.05, 0.01);
+  testing::expect_figure("grm2.step_norm_50", {at_50->step_norm});
 }
 
 TEST(DdfcRun, CaseIFromNearTheOrbitConverges) {

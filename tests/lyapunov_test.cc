@@ -42,25 +42,25 @@ TEST(Lyapunov, RotationHasZeroExponents) {
 TEST(Lyapunov, FreeGymnastIsConservative) {
   const Scenario robot = load_robot(testing::model_path("gymnast-grm1.xml"));
   LyapunovOptions o;
-  o.duration = 60;
+  o.duration = 100;
   const LyapunovResult r = lyapunov_spectrum(robot.model.get(), testing::vec({-M_PI, 0.1, 0.2}),
                                              testing::vec({6.683, 0.222, 3.183}), o);
   ASSERT_EQ(r.status, RunStatus::ok);
   Eigen::VectorXd s = r.spectrum;
   std::sort(s.data(), s.data() + s.size(), std::greater<>());
-  std::printf("free GRM-I (Table 2 case I start), 60 s: %.4f %.4f %.4f %.4f %.4f %.4f, sum %.2e\n",
+  std::printf("free GRM-I (Table 2 case I start), 100 s: %.4f %.4f %.4f %.4f %.4f %.4f, sum %.2e\n",
               s[0], s[1], s[2], s[3], s[4], s[5], s.sum());
   // volume is conserved: the sum is log det of the flow over time; RK4's per-step
   // volume error (~(omega h)^5) and the centred differences leave < 1e-3 per second
-  // (measured: |sum| <= 8.2e-4 over T = 30..400 s, 2.4e-4 at 60 s)
+  // (measured: |sum| <= 8.2e-4 over T = 30..400 s, 4.0e-4 at 100 s)
   EXPECT_LT(std::abs(s.sum()), 1e-3);
   // What a finite-time estimate can show of the conservative pairing: lambda_i + lambda_(7-i)
   // and the two exponents of the flow and energy directions (the middle ones) vanish like C / T.
-  // Measured on this start (gymsim lyapunov ... --duration 400 --history): T |pair sum| <= 3.99
-  // and T |middle| <= 3.28 over T = 20..60 s (4.94 over 10..400 s), while the estimates
+  // Measured on this start (gymsim lyapunov ... --duration 400 --history): T |pair sum| <= 4.34
+  // and T |middle| <= 3.75 over T = 20..100 s (4.94 over 10..400 s), while the estimates
   // themselves are up to 0.36 /s; the bound is C = 6. A damping of 0.1 /s (pair sums -> -0.1)
-  // exceeds it by T = 60 s. A 60 s estimate cannot show more: T lambda_1 itself only grows from
-  // 2.6 to 8.8 over 10..400 s (docs/analysis.md), so chaos is not asserted here.
+  // exceeds it from T = 60 s. A 100 s estimate cannot show more: T lambda_1 itself only grows
+  // from 2.6 to 8.8 over 10..400 s (docs/analysis.md), so chaos is not asserted here.
   constexpr double kC = 6;
   ASSERT_FALSE(r.history.empty());
   for (size_t k = 0; k < r.history.size(); ++k) {
@@ -72,7 +72,9 @@ TEST(Lyapunov, FreeGymnastIsConservative) {
       EXPECT_LT(T * std::abs(h[i] + h[5 - i]), kC) << "T = " << T << " " << i;
     EXPECT_LT(T * std::max(std::abs(h[2]), std::abs(h[3])), kC) << "T = " << T;
   }
-  EXPECT_NEAR(r.history_t.back(), 60, 1e-6);
+  EXPECT_NEAR(r.history_t.back(), 100, 1e-6);
+  // the largest estimate at 100 s, as the README's tour prints it (docs/figures.md)
+  testing::expect_figure("lyap.100.largest", {s[0]});
 }
 
 }  // namespace
