@@ -76,6 +76,7 @@ TEST(DdfcDesignModel, TorsoFivePercentHeavierConvergesOnTheNominalDesign) {
   EXPECT_TRUE(r.converged);
   EXPECT_LT(r.step_norm, 1e-6);
   EXPECT_EQ(r.controller["design_model"], model_path("gymnast-grm1.xml"));
+  testing::expect_figure("design_model.torso", {r.t_converged});  // the README's 68.7 s
 }
 
 class DdfcDesignModelCli : public testing::CliTest {};
