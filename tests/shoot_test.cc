@@ -3,6 +3,8 @@
 // nearest qd1 with an orbit where there is none.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <fstream>
 #include <limits>
 #include <string>
@@ -12,6 +14,7 @@
 #include "plugins/mujoco/model_builder.h"
 #include "plugins/scenario/scenario.h"
 #include "tests/support/cli_support.h"
+#include "tests/support/pins.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_support.h"
 
@@ -45,8 +48,10 @@ TEST(Shoot, OfSeveralOrbitsTheStraightBodyOneIsReturnedAndTheOthersListed) {
   }
   // the straight one: joints that bend little (0.12 measured; the others 0.58 and 1.92)
   EXPECT_LT(orbit.joint_motion, 0.3);
-  EXPECT_NEAR(orbit.x0[4], -0.52, 0.01);
-  EXPECT_NEAR(orbit.x0[5], -1.34, 0.01);
+  std::printf("straight orbit at qd1 = 8.3: qd2 %.6f, qd3 %.6f, joint motion %.4f\n", orbit.x0[4],
+              orbit.x0[5], orbit.joint_motion);
+  EXPECT_NEAR(orbit.x0[4], testing::pins::kStraightOrbitQd2, testing::pins::kOrbitTol);
+  EXPECT_NEAR(orbit.x0[5], testing::pins::kStraightOrbitQd3, testing::pins::kOrbitTol);
   // the listing carries the others' multipliers once asked for
   add_multipliers(robot.model.get(), robot.chain, orbit);
   // (on the section's 2n - 1 coordinates)

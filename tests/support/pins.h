@@ -38,4 +38,12 @@ inline constexpr double kLegsOrbitQd3 = 9.623573;
 // multiplier) lie below it; another orbit or another A moves these by far more
 inline constexpr double kAssessmentTol = 1e-4;
 
+// Shoot.OfSeveralOrbitsTheStraightBodyOneIsReturnedAndTheOthersListed: the straight-body
+// orbit's (qd2, qd3) of the test's seeded random gymnast at qd1 = 8.3, measured at e4b0014
+// (the test's print), to kOrbitTol (the shooting returns to 1e-6; another orbit of the family
+// or another seed moves them by 0.01 and more)
+inline constexpr double kStraightOrbitQd2 = -0.516707;
+inline constexpr double kStraightOrbitQd3 = -1.338423;
+inline constexpr double kOrbitTol = 1e-4;
+
 }  // namespace gymsim::testing::pins
