@@ -39,7 +39,15 @@ struct EmbeddedController::Impl {
   bool crossed_since_last(double q_now) const;
   void at_crossing(const Crossing& x, double q_now);
   Eigen::VectorXd command(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
-  RunResult result();
+  // the run's result for the steps seen so far; the energy at the end costs a MuJoCo pass
+  RunResult result(bool energy);
+  bool converged();
+  // q with the section joint's turns taken out, as a run's qpos() shows it
+  Eigen::VectorXd reduced(const Eigen::VectorXd& q) const {
+    Eigen::VectorXd r = q;
+    r[section.joint] -= kTwoPi * static_cast<double>(shift);
+    return r;
+  }
   void trampoline(mjData* d);
 
   Scenario scenario;  // with a copy of the program's model
@@ -66,7 +74,6 @@ struct EmbeddedController::Impl {
 
   // install(): the callback's step detection (one control() per step, the RK4 stages kept)
   std::unique_ptr<ControlBinding> binding;
-  mjData* bound = nullptr;
   double t_start = kNaN;
   Eigen::VectorXd x_start;
   int stages_left = 0;
@@ -107,13 +114,13 @@ void EmbeddedController::set_initial_state(const mjModel* m, mjData* d) const {
 
 void EmbeddedController::control(const mjModel* m, mjData* d) { impl_->control(m, d); }
 
-bool EmbeddedController::converged() const { return impl_->result().converged; }
+bool EmbeddedController::converged() const { return impl_->converged(); }
 double EmbeddedController::step_norm() const { return impl_->tally.step_norm; }
 long EmbeddedController::sections() const { return impl_->tally.sections; }
 const std::string& EmbeddedController::stopped() const { return impl_->stop; }
 
 std::string EmbeddedController::summary_json() const {
-  return gymsim::summary_json(impl_->scenario, impl_->result()).dump(2);
+  return gymsim::summary_json(impl_->scenario, impl_->result(true)).dump(2);
 }
 
 void EmbeddedController::install(mjData* d) {
@@ -122,14 +129,12 @@ void EmbeddedController::install(mjData* d) {
   Impl* impl = impl_.get();
   impl->binding = std::make_unique<ControlBinding>(
       d, [impl, d](double, const mjtNum*, const mjtNum*, mjtNum*) { impl->trampoline(d); });
-  impl->bound = d;
   impl->t_start = kNaN;
 }
 
 void EmbeddedController::uninstall() {
   if (!impl_) return;
   impl_->binding.reset();
-  impl_->bound = nullptr;
 }
 
 // Called at every stage MuJoCo computes controls: a step's first call is its start (control()
@@ -138,17 +143,16 @@ void EmbeddedController::uninstall() {
 void EmbeddedController::Impl::trampoline(mjData* d) {
   const mjModel* m = host_model;
   const double h = m->opt.timestep;
-  Eigen::VectorXd x(m->nq + m->nv);
-  x << Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq),
-      Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
   if (stages_left > 0 && d->time > t_start && d->time <= t_start + h * (1 + 1e-9)) {
     --stages_left;
     return;
   }
-  if (d->time == t_start && x == x_start) return;
+  const Eigen::Map<const Eigen::VectorXd> q(d->qpos, m->nq), qd(d->qvel, m->nv);
+  if (d->time == t_start && q == x_start.head(m->nq) && qd == x_start.tail(m->nv)) return;
   control(m, d);
   t_start = d->time;
-  x_start = x;
+  x_start.resize(m->nq + m->nv);
+  x_start << q, qd;
   stages_left = m->opt.integrator == mjINT_RK4 ? 3 : 0;
 }
 
@@ -169,9 +173,7 @@ void EmbeddedController::Impl::control(const mjModel* m, mjData* d) {
     scratch.set_state(d->time, q, qd);
     if (tally.steps == 0) tally.energy_start = scratch.energy();
   } else if (d->time > t_prev && crossed_since_last(q[section.joint])) {
-    Eigen::VectorXd reduced = q_prev;
-    reduced[section.joint] -= kTwoPi * static_cast<double>(shift);
-    scratch.set_state(t_prev, reduced, qd_prev);
+    scratch.set_state(t_prev, reduced(q_prev), qd_prev);
     scratch.set_torque(tau_prev);
     if (scratch.step() == StepStatus::crossed)
       at_crossing(scratch.last_crossing(), q[section.joint]);
@@ -189,8 +191,7 @@ void EmbeddedController::Impl::control(const mjModel* m, mjData* d) {
   tau_prev = tau;
   tally.t_end = d->time;
   tally.final_state.resize(m->nq + m->nv);
-  tally.final_state << q, qd;
-  tally.final_state[section.joint] -= kTwoPi * static_cast<double>(shift);
+  tally.final_state << reduced(q), qd;
 }
 
 // the section joint passed level + 2 pi k (some k) in the section's direction since the last
@@ -246,9 +247,7 @@ Eigen::VectorXd EmbeddedController::Impl::command(double t, const Eigen::VectorX
   if (auto* section_law = std::get_if<SectionLaw*>(&current))
     law = (*section_law)->between_crossings();
   if (!law || !stop.empty()) return Eigen::VectorXd::Zero(nu);
-  Eigen::VectorXd reduced = q;
-  reduced[section.joint] -= kTwoPi * static_cast<double>(shift);
-  scratch.set_state(t, reduced, qd);
+  scratch.set_state(t, reduced(q), qd);
   const mjData* stages = scratch.begin_step();
   if (!stages) {
     stop = scratch.divergence();
@@ -268,13 +267,11 @@ Eigen::VectorXd EmbeddedController::Impl::command(double t, const Eigen::VectorX
   return step_command.u;
 }
 
-// the run's result for the steps seen so far, completed by the controller's report
-RunResult EmbeddedController::Impl::result() {
+// completed by the controller's report, as a run's end completes it
+RunResult EmbeddedController::Impl::result(bool energy) {
   RunResult r = tally;
-  if (started) {
-    Eigen::VectorXd reduced = q_prev;
-    reduced[section.joint] -= kTwoPi * static_cast<double>(shift);
-    scratch.set_state(t_prev, reduced, qd_prev);
+  if (started && energy) {
+    scratch.set_state(t_prev, reduced(q_prev), qd_prev);
     r.energy_end = scratch.energy();
   }
   r.notes = scenario.notes;
@@ -286,6 +283,14 @@ RunResult EmbeddedController::Impl::result() {
   }
   if (RunObserver* o = controller.summary()) o->end(r);
   return r;
+}
+
+// Cheap enough for a program to ask before every step: a section law's criterion is the step
+// norm's, from the tally; a step law's own (composite control's) needs its report.
+bool EmbeddedController::Impl::converged() {
+  if (controller.acts_at_sections() || !controller.has_law())
+    return tally.status == RunStatus::ok && tally.step_norm < settings.converge_tol;
+  return result(false).converged;
 }
 
 }  // namespace gymsim

@@ -227,15 +227,17 @@ def _call(name: str, signature: inspect.Signature, args, kwargs):
         return getattr(_gymsim, name)(**arguments)
 
 
-def _function(name: str, positional: int, doc_extra: str = ""):
+def _function(name: str, positional: int, convert: Callable[[Any], Any] = lambda r: r):
+    """The public function `name`: the C++ one's signature, help and arguments converted (_call),
+    its answer passed through `convert`."""
     signature = _signature(getattr(_gymsim, name), positional)
 
     def call(*args, **kwargs):
-        return _call(name, signature, args, kwargs)
+        return convert(_call(name, signature, args, kwargs))
 
     call.__name__ = call.__qualname__ = name
     call.__signature__ = signature
-    call.__doc__ = _doc(getattr(_gymsim, name)) + doc_extra
+    call.__doc__ = _doc(getattr(_gymsim, name))
     return call
 
 
@@ -259,16 +261,7 @@ def _arrays(value: Any, key: str = "") -> Any:
     return [_arrays(v, key) for v in value]
 
 
-_DESIGN = _signature(_gymsim.design, 1)
-
-
-def design(*args, **kwargs) -> dict:
-    return _arrays(_call("design", _DESIGN, args, kwargs))
-
-
-design.__signature__ = _DESIGN
-design.__doc__ = _doc(_gymsim.design)
-
+design = _function("design", 1, _arrays)
 shoot = _function("shoot", 2)
 linearize = _function("linearize", 2)
 lyapunov = _function("lyapunov", 2)
@@ -277,6 +270,7 @@ sweep = _function("sweep", 2)
 render = _function("render", 2)
 stick = _function("stick", 2)
 
+_RUN_CPP = _signature(_gymsim.run, 1)
 _RUN = _signature(_gymsim.run, 1, [inspect.Parameter(
     "unwrap", inspect.Parameter.KEYWORD_ONLY, default=False, annotation="bool")])
 
@@ -285,7 +279,7 @@ def run(*args, **kwargs) -> Result:
     arguments = _RUN.bind(*args, **kwargs).arguments
     unwrap = bool(arguments.pop("unwrap", False))
     try:
-        raw = _call("run", _signature(_gymsim.run, 1), (), arguments)
+        raw = _call("run", _RUN_CPP, (), arguments)
     except RunError as e:
         e.result = Result(e.result, unwrap)
         raise

@@ -164,7 +164,6 @@ TEST(Embed, TheInstalledCallbackIsControlOncePerStep) {
     EXPECT_EQ(state(m.get(), called.get()), state(m.get(), installed.get())) << name;
     EXPECT_EQ(a.sections(), b.sections()) << name;
     // uninstalled: the input stays as it was left, no law writes it
-    const std::vector<double> ctrl(installed->ctrl, installed->ctrl + m->nu);
     installed->ctrl[0] = 123;
     mj_step(m.get(), installed.get());
     EXPECT_EQ(installed->ctrl[0], 123) << name;

@@ -569,7 +569,8 @@ def test_the_trajectory_has_the_csvs_named_columns_and_unwraps(tmp_path):
         with pytest.raises(ImportError):
             r.to_pandas()
     else:
-        assert list(r.to_pandas().columns)[:2] == ["t", "revolutions"] or "q1" in r.to_pandas()
+        frame = r.to_pandas()
+        assert np.array_equal(frame["q1"], r.trajectory["q1"]) and "qpos" not in frame
 
 
 def test_sim_steps_a_scenario_with_its_controller_as_run_does():
