@@ -457,18 +457,30 @@ void bind_sim(py::module_& m) {
            }),
            py::arg("scenario"), py::arg("set") = py::none())
       .def(
-          "step", [](Sim& s, long n) { translated({}, [&] { s.step(n); }); }, py::arg("n") = 1)
-      .def_property_readonly("t", &Sim::t)
-      .def_property_readonly("qpos", &Sim::qpos)
-      .def_property_readonly("qvel", &Sim::qvel)
-      .def_property_readonly("ctrl", &Sim::ctrl)
-      .def_property_readonly("timestep", &Sim::timestep)
-      .def_property_readonly("converged", [](const Sim& s) { return s.controller().converged(); })
-      .def_property_readonly("step_norm", [](const Sim& s) { return s.controller().step_norm(); })
-      .def_property_readonly("sections", [](const Sim& s) { return s.controller().sections(); })
-      .def("summary", [](const Sim& s) {
-        return python_of(nlohmann::json::parse(s.controller().summary_json()));
-      });
+          "step", [](Sim& s, long n) { translated({}, [&] { s.step(n); }); }, py::arg("n") = 1,
+          "Takes n steps of the model's timestep (each: the controller's input, then mj_step).")
+      .def_property_readonly("t", &Sim::t, "The time [s].")
+      .def_property_readonly("qpos", &Sim::qpos,
+                             "Joint angles [rad] (a copy), as MuJoCo has them: the section "
+                             "joint not wrapped.")
+      .def_property_readonly("qvel", &Sim::qvel, "Joint velocities [rad/s] (a copy).")
+      .def_property_readonly("ctrl", &Sim::ctrl, "The actuators' controls of the last step.")
+      .def_property_readonly("timestep", &Sim::timestep, "The model's timestep [s].")
+      .def_property_readonly(
+          "converged", [](const Sim& s) { return s.controller().converged(); },
+          "As run's summary says converged, for the steps taken so far.")
+      .def_property_readonly(
+          "step_norm", [](const Sim& s) { return s.controller().step_norm(); },
+          "|x(k) - x(k-1)| at the last section crossing (NaN before the second).")
+      .def_property_readonly(
+          "sections", [](const Sim& s) { return s.controller().sections(); },
+          "Section crossings so far.")
+      .def(
+          "summary",
+          [](const Sim& s) {
+            return python_of(nlohmann::json::parse(s.controller().summary_json()));
+          },
+          "summary.json's dict, as run returns it, for the steps taken so far.");
 }
 
 }  // namespace gymsim::python

@@ -292,61 +292,13 @@ run.__doc__ = _doc(_gymsim.run).replace(
     "added back\n\nReturns a gymsim.Result, an object", 1)
 
 
-class Sim:
+class Sim(_gymsim.Sim):
     """A scenario stepped from Python with its own controller, as a program's own loop steps it
     with gymsim::EmbeddedController in C++: MuJoCo's mj_step, the controller's input written
     before each step (a section law's pulses start at the first step after their crossing, in
     whole steps). Sim(scenario, set={...}); step(n) takes n model steps; t, qpos, qvel, ctrl
-    (numpy copies), converged, step_norm, sections, summary() as run's."""
+    (numpy copies), converged, step_norm, sections, timestep, summary() as run's."""
 
     def __init__(self, scenario: Source, *, set: Optional[Mapping] = None):
         with _source_file(scenario, "scenario") as path:
-            self._sim = _gymsim.Sim(path, set=_overrides(set))
-
-    def step(self, n: int = 1) -> None:
-        """Takes n steps of the model's timestep (each: the controller's input, then mj_step)."""
-        self._sim.step(int(n))
-
-    @property
-    def t(self) -> float:
-        """The time [s]."""
-        return self._sim.t
-
-    @property
-    def qpos(self) -> np.ndarray:
-        """Joint angles [rad], as MuJoCo has them (the section joint not wrapped)."""
-        return self._sim.qpos
-
-    @property
-    def qvel(self) -> np.ndarray:
-        """Joint velocities [rad/s]."""
-        return self._sim.qvel
-
-    @property
-    def ctrl(self) -> np.ndarray:
-        """The actuators' controls held over the last step."""
-        return self._sim.ctrl
-
-    @property
-    def converged(self) -> bool:
-        """As run's summary says converged, for the steps taken so far."""
-        return self._sim.converged
-
-    @property
-    def step_norm(self) -> float:
-        """|x(k) - x(k-1)| at the last section crossing (NaN before the second)."""
-        return self._sim.step_norm
-
-    @property
-    def sections(self) -> int:
-        """Section crossings so far."""
-        return self._sim.sections
-
-    @property
-    def timestep(self) -> float:
-        """The model's timestep [s]."""
-        return self._sim.timestep
-
-    def summary(self) -> dict:
-        """summary.json's dict, as run returns it, for the steps taken so far."""
-        return self._sim.summary()
+            super().__init__(path, set=_overrides(set))
