@@ -286,7 +286,7 @@ RunResult EmbeddedController::Impl::result(bool energy) {
 }
 
 // Cheap enough for a program to ask before every step: a section law's criterion is the step
-// norm's, from the tally; a step law's own (composite control's) needs its report.
+// norm's, from the tally; a step law's own (the upright law's) needs its report.
 bool EmbeddedController::Impl::converged() {
   if (controller.acts_at_sections() || !controller.has_law())
     return tally.status == RunStatus::ok && tally.step_norm < settings.converge_tol;
