@@ -364,40 +364,42 @@ def test_the_gil_is_released_while_cpp_runs():
     assert elapsed > 0.2 and len(during) > 0.2 * elapsed / 0.001 * 0.2
 
 
-# Ctrl-C reaches C++ work within 0.5 s of the signal: the work polls it before every simulated
-# step (runs, shootings, linearizations, designs and their trials) and a thread that waits for
-# others polls it every 5 ms. Measured on 2 shared cores: 1-22 ms for each job below (docs/
-# reliability.md); before designs and shootings polled it, 1.4-16 s. The bound leaves a loaded
-# CI machine room and still fails a job that is interrupted only when its design or grid ends.
-INTERRUPT_LATENCY = 0.5  # [s]
+# Ctrl-C reaches C++ work at once: the work polls it before every simulated step (runs,
+# shootings, linearizations, designs and their trials) and a thread that waits for others polls
+# it every 5 ms. What the test bounds is the work done after the signal, the process's CPU time
+# from the signal to the KeyboardInterrupt (all threads), not the wall time, which a loaded
+# machine stretches. Measured on 2 cores with both busy with other tests (5 tries of each job
+# below): 0.2-17.6 ms of CPU (4-40 ms of wall); a job that polled only when its design, trial
+# or grid search ended would spend 1-15 s of CPU. The bound is 5x the largest measured.
+INTERRUPT_CPU = 0.1  # [s]
 
 
-def interrupted_within(seconds, job):
-    """SIGINT 0.3 s into job(): KeyboardInterrupt, within `seconds` of the signal"""
+def interrupted_within(cpu_seconds, job):
+    """SIGINT 0.3 s into job(): KeyboardInterrupt, after at most `cpu_seconds` of CPU"""
     sent = []
 
     def interrupt():
-        sent.append(time.perf_counter())
+        sent.append(time.process_time())
         os.kill(os.getpid(), signal.SIGINT)
 
     timer = threading.Timer(0.3, interrupt)
     timer.start()
     with pytest.raises(KeyboardInterrupt):
         job()  # seconds of work at least: only the interrupt ends it this soon
-    late = time.perf_counter() - sent[0]
+    spent = time.process_time() - sent[0]
     timer.join()
-    assert late < seconds
+    assert spent < cpu_seconds
 
 
 def test_keyboard_interrupt_stops_a_long_run():
-    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.run(FREE, duration=1e6))
-    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.run(
+    interrupted_within(INTERRUPT_CPU, lambda: gymsim.run(FREE, duration=1e6))
+    interrupted_within(INTERRUPT_CPU, lambda: gymsim.run(
         FREE, duration=1e6, controller=lambda t, q, qd: np.zeros(2)))
-    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.run(DDFC, duration=1e6))
+    interrupted_within(INTERRUPT_CPU, lambda: gymsim.run(DDFC, duration=1e6))
 
 
 def test_keyboard_interrupt_stops_a_sweep_on_threads():
-    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.sweep(
+    interrupted_within(INTERRUPT_CPU, lambda: gymsim.sweep(
         FREE, vary={"initial.qvel.1": (-1, 1, 4)}, duration=1e5, threads=2))
 
 
@@ -405,10 +407,10 @@ def test_keyboard_interrupt_stops_designs_and_shooting():
     """the automatic DDFC design (15 s of trials on two threads), a sweep whose runs each make
     one, and a grid search for a 4-link orbit (2.8 s) are interrupted while they work"""
     auto = {"ddfc.design": "auto"}
-    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.run(DDFC, set=auto))
-    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.sweep(
+    interrupted_within(INTERRUPT_CPU, lambda: gymsim.run(DDFC, set=auto))
+    interrupted_within(INTERRUPT_CPU, lambda: gymsim.sweep(
         DDFC, vary={"initial.qvel.1": (-1, 1, 2)}, set=auto, threads=2))
-    interrupted_within(INTERRUPT_LATENCY, lambda: gymsim.shoot(CHAIN4, 7.5))
+    interrupted_within(INTERRUPT_CPU, lambda: gymsim.shoot(CHAIN4, 7.5))
 
 
 class MallInfo2(ctypes.Structure):
