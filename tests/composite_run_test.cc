@@ -86,6 +86,11 @@ TEST(CompositeRun, Chain4ShippedScenariosConverge) {
     EXPECT_TRUE(o.r.converged) << file;
     // the property is convergence; the limit is a pin (tests/support/pins.h)
     EXPECT_LT(settle(o.r, "settle_time_1e-6"), testing::pins::kChain4Settle) << file;
+    // the figures the docs state (docs/figures.md)
+    if (std::string(file) == "scenarios/composite-chain4.xml")
+      testing::expect_figure("chain4.time", {settle(o.r, "settle_time_1e-2")});
+    else
+      testing::expect_figure("chain4_hip.max_u", {o.r.max_abs_u});
   }
 }
 
@@ -132,7 +137,8 @@ TEST(CompositeRun, StepLikeTargetsAreEachReachedWithinTheirHold) {
     const double from = t["from"].get<double>();
     std::printf("target %zu from %.0f s: within 1e-2 after %.2f s, max |u| %.2f N m\n", i, from,
                 settle(o.r, "settle_time_1e-2", i) - from, t["max_abs_u"].get<double>());
-    EXPECT_NEAR(from, 30.0 * static_cast<double>(i), 1e-6);
+    // the step grid's time (30000 steps of 1 ms summed per 30 s: measured 4.9e-11 off 30 i s)
+    EXPECT_NEAR(from, 30.0 * static_cast<double>(i), 1e-9);
     // within the 30 s hold (the property), and within a pin of it (tests/support/pins.h)
     EXPECT_LT(settle(o.r, "settle_time_1e-2", i) - from, testing::pins::kStepLikeSettle) << i;
   }

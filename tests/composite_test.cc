@@ -133,8 +133,10 @@ TEST(CompositeCoordinates, GravityTermsAgreeWithMujocoAndTheEnergyDerivation) {
     EXPECT_LT(worst_bias, 1e-13) << file;  // the same sums, rounding only
     EXPECT_LT(worst_ref, 1e-13) << file;
     EXPECT_LT(worst_jac, 1e-13) << file;
-    EXPECT_LT(worst_dg, 1e-8) << file;  // central differences, step 1e-6
-    EXPECT_LT(worst_quad, 1e-7) << file;
+    // central differences, step 1e-6: truncation ~1e-12 and rounding eps / 1e-6 ~ 2e-10
+    // (measured 1.1e-10 and 1.3e-10)
+    EXPECT_LT(worst_dg, 1e-8) << file;
+    EXPECT_LT(worst_quad, 1e-8) << file;
   }
 }
 #pragma GCC diagnostic pop

@@ -161,7 +161,8 @@ TEST(Lqr, SolvesTheRiccatiEquationAndStabilises) {
     EXPECT_LT(r.spectral_radius, 1.0);
     // optimality: K is the gradient condition of the DARE, B'P(A + BK) + RK = 0
     const Eigen::MatrixXd grad = B.transpose() * r.P * (A + B * r.K) + 0.1 * r.K;
-    EXPECT_LT(grad.norm(), 1e-8 * (1 + r.P.norm()));
+    // SLICOT's solution is backward stable: measured 3.5e-14 over the 20 systems; 1e-11
+    EXPECT_LT(grad.norm(), 1e-11 * (1 + r.P.norm()));
   }
 }
 

@@ -77,8 +77,9 @@ TEST(DdfcRun, EveryShippedScenarioIsSchur) {
     // copies scatter by ~sqrt(eps |A_c|) ~ 1e-6
     EXPECT_LT(spectrum_distance(d.spectrum, expected), 1e-5) << file;
     // on all section coordinates the family eigenvalue 1 stays: the run settles on a
-    // nearby member of the family (docs/ddfc.md)
-    EXPECT_NEAR(d.spectrum_section.cwiseAbs().maxCoeff(), 1.0, 1e-6) << file;
+    // nearby member of the family (docs/ddfc.md); to the finite differences' accuracy (measured
+    // within 3.7e-10 of 1, as Linearize.FamilyEigenvalueOneAndQ1EigenvalueZero)
+    EXPECT_NEAR(d.spectrum_section.cwiseAbs().maxCoeff(), 1.0, 1e-8) << file;
   }
 }
 
@@ -124,6 +125,7 @@ TEST(DdfcRun, CaseIFromNearTheOrbitConverges) {
               r.step_norm, r.t_converged, r.max_abs_u);
   EXPECT_TRUE(r.converged);
   testing::expect_figure("case1.off.time", {r.t_converged});
+  testing::expect_figure("case1.off.max_u", {r.max_abs_u});
   // the law acted at every crossing after the first (the start is inside epsilon)
   ASSERT_GT(log.sections.size(), 10u);
   EXPECT_FALSE(log.sections[0].active);
@@ -132,9 +134,14 @@ TEST(DdfcRun, CaseIFromNearTheOrbitConverges) {
 
 TEST(DdfcRun, PaperCasesFromTheirOwnInitialConditionsConverge) {
   // Table 2 cases I and II from their own starts; the scenarios document what differs
-  for (const auto& [file, figure] :
-       {std::pair<const char*, const char*>{"scenarios/ddfc-grm1-case1.xml", "case1"},
-        {"scenarios/ddfc-grm1-case2.xml", "case2"}}) {
+  // the time, the settled state and the peak torque the docs state (docs/figures.md's ids)
+  struct Case {
+    const char *file, *time, *fixed_point, *max_u;
+  };
+  for (const Case& c :
+       {Case{"scenarios/ddfc-grm1-case1.xml", "case1.time", "case1.fixed_point", "case1.max_u"},
+        Case{"scenarios/ddfc-grm1-case2.xml", "case2.time", "case2.fixed_point", "case2.max_u"}}) {
+    const char* file = c.file;
     const Scenario sc = load_scenario(model_path(file));
     const RunResult r = run_scenario(sc);
     std::printf(
@@ -143,13 +150,9 @@ TEST(DdfcRun, PaperCasesFromTheirOwnInitialConditionsConverge) {
         file, r.step_norm, r.t_converged, r.fixed_point[3], r.fixed_point[4], r.fixed_point[5],
         r.max_abs_u);
     EXPECT_TRUE(r.converged) << file;
-    // the time, the settled state and the peak torque the docs state (docs/figures.md), to
-    // their digits
-    const std::string id = figure;
-    testing::expect_figure(id + ".time", {r.t_converged});
-    testing::expect_figure(id + ".fixed_point",
-                           {r.fixed_point[3], r.fixed_point[4], r.fixed_point[5]});
-    testing::expect_figure(id + ".max_u", {r.max_abs_u});
+    testing::expect_figure(c.time, {r.t_converged});
+    testing::expect_figure(c.fixed_point, {r.fixed_point[3], r.fixed_point[4], r.fixed_point[5]});
+    testing::expect_figure(c.max_u, {r.max_abs_u});
   }
 }
 
@@ -315,8 +318,9 @@ void expect_capture_within_100(const char* file, const char* figure, double t_ma
   EXPECT_TRUE(r.converged) << file;
   EXPECT_LT(r.t_converged, t_max) << file;
   EXPECT_LE(r.max_abs_u, 100) << file;
-  EXPECT_NEAR(r.controller["spectral_radius"].get<double>(), capture, 1e-6) << file;
-  EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), fast, 1e-6) << file;
+  // the radii placed, to place_poles()'s 1e-8 (measured within 8e-11)
+  EXPECT_NEAR(r.controller["spectral_radius"].get<double>(), capture, 1e-8) << file;
+  EXPECT_NEAR(r.controller["fast_stage"]["spectral_radius"].get<double>(), fast, 1e-8) << file;
 }
 
 // Case I: multipliers at 0.6, the fast stage's 0.1; from Table 2 case I's start in well under
@@ -365,7 +369,7 @@ TEST(DdfcRun, TheFastStageIsDesignedAgainWhereItTakesOver) {
       r.fixed_point[5];
   const DdfcDesign::Fast f = fast_stage_at(base, sc.model.get(), sc.chain, sc.section(), x);
   EXPECT_EQ(f.orbit_qd1, x[3]);
-  EXPECT_NEAR(f.spectral_radius, 0.1, 1e-6);
+  EXPECT_NEAR(f.spectral_radius, 0.1, 1e-8);  // place_poles()'s 1e-8 (measured 1e-10)
   EXPECT_GT((f.K - base.fast->K).norm(), 1e-3 * base.fast->K.norm());  // not the design orbit's
 }
 

@@ -70,8 +70,10 @@ TEST(Linearize, HalvingTheStepsChangesLittle) {
       linearize_poincare_map(o.robot.model.get(), kHandstand, o.orbit.x0, options);
   std::printf("step halving: A changes %.3g, B changes %.3g (relative)\n", relative(b.A, a.A),
               relative(b.B, a.B));
-  EXPECT_LT(relative(b.A, a.A), 1e-5);
-  EXPECT_LT(relative(b.B, a.B), 1e-5);
+  // central differences: halving their steps moves A by 2.9e-10 and B by 7.0e-9 (measured,
+  // the O(delta^2) truncation and the rounding eps / delta); the bound 1e-7 is 14x B's
+  EXPECT_LT(relative(b.A, a.A), 1e-7);
+  EXPECT_LT(relative(b.B, a.B), 1e-7);
 }
 
 TEST(Linearize, ThreadsGiveTheSerialResultBitForBit) {
@@ -100,15 +102,17 @@ TEST(Linearize, FamilyEigenvalueOneAndQ1EigenvalueZero) {
     for (auto e : es.eigenvalues()) best = std::min(best, std::abs(e - target));
     return best;
   };
-  // the family of periodic orbits: an eigenvalue 1 (to the FD accuracy)
-  EXPECT_LT(nearest(reduced.A, 1.0), 1e-6);
-  EXPECT_LT(nearest(six.A, 1.0), 1e-6);
+  // the family of periodic orbits: an eigenvalue 1, to the finite differences' accuracy
+  // (measured 2.8e-10 from 1 in both coordinates; the bound 1e-8)
+  EXPECT_LT(nearest(reduced.A, 1.0), 1e-8);
+  EXPECT_LT(nearest(six.A, 1.0), 1e-8);
   // q1 is always at the level on the section: a zero row in full coordinates
   EXPECT_LT(six.A.row(0).norm(), 1e-12);
   EXPECT_LT(nearest(six.A, 0.0), 1e-9);
   // the free map on the section is symplectic: case I's other multipliers lie on the unit circle
+  // (measured within 7.8e-9 of it: the finite differences' error; the bound 1e-7)
   Eigen::EigenSolver<Eigen::MatrixXd> es(reduced.A, false);
-  for (auto e : es.eigenvalues()) EXPECT_NEAR(std::abs(e), 1.0, 1e-6);
+  for (auto e : es.eigenvalues()) EXPECT_NEAR(std::abs(e), 1.0, 1e-7);
 }
 
 TEST(Linearize, MjdTransitionFdIsOffUnderRk4InMujoco222) {

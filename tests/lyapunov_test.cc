@@ -2,6 +2,9 @@
 // gymnast's structure (a conservative flow: the exponents sum to zero in pairs).
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 
 #include "plugins/analysis/lyapunov.h"
@@ -12,21 +15,34 @@ namespace gymsim {
 namespace {
 
 TEST(Lyapunov, KnownLinearMap) {
-  // x(k+1) = M x(k) with M upper triangular: exponents are log|M_ii| / dt, here
-  // 0.5, 0 and -0.2 per second; the off-diagonal terms make M non-normal
+  // x(k+1) = M x(k) with M = R U R^T, U upper triangular: the exponents are log|U_ii| / dt,
+  // here 0.5, 0 and -0.2 per second; U's off-diagonal terms make M non-normal, and the rotation
+  // R makes it full, so that the QR steps do not just read U's diagonal (with M = U they would,
+  // exactly, whatever the accumulator did wrong off the diagonal)
   const double dt = 0.01;
-  Eigen::Matrix3d M;
-  M << std::exp(0.5 * dt), 1.0, 0.3, 0, 1.0, 0.5, 0, 0, std::exp(-0.2 * dt);
+  Eigen::Matrix3d U;
+  U << std::exp(0.5 * dt), 1.0, 0.3, 0, 1.0, 0.5, 0, 0, std::exp(-0.2 * dt);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d M = R * U * R.transpose();
   LyapunovAccumulator acc(3);
   for (int k = 0; k < 200000; ++k) acc.add(M, dt);
   Eigen::VectorXd s = acc.spectrum();
   std::sort(s.data(), s.data() + 3, std::greater<>());
   std::printf("known map: %.6f %.6f %.6f (exact 0.5, 0, -0.2)\n", s[0], s[1], s[2]);
-  // the finite-time error is ~ log(transient growth) / T with T = 2000 s: ~1e-3 at most
-  EXPECT_NEAR(s[0], 0.5, 1e-3);
-  EXPECT_NEAR(s[1], 0.0, 1e-3);
-  EXPECT_NEAR(s[2], -0.2, 1e-3);
-  EXPECT_NEAR(acc.elapsed(), 2000, 1e-6);
+  // The finite-time error: M^k = V D^k V^-1, so a volume's growth over T differs from D's by a
+  // factor of at most cond(V) (V: M's unit eigenvectors), and each estimate by log(cond V) / T,
+  // here log(1.09e5) / 2000 s = 5.8e-3 /s (measured 4.3e-3, 3.2e-4, 4.6e-3). The exponents of
+  // an accumulator that did not re-orthonormalise would all be 0.5.
+  const double T = acc.elapsed();
+  EXPECT_NEAR(T, 2000, 1e-6);
+  Eigen::EigenSolver<Eigen::Matrix3d> es(M);
+  const Eigen::Matrix3d V = es.eigenvectors().real().colwise().normalized();
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(V).singularValues();
+  const double bound = std::log(sv(0) / sv(2)) / T;
+  EXPECT_NEAR(s[0], 0.5, bound);
+  EXPECT_NEAR(s[1], 0.0, bound);
+  EXPECT_NEAR(s[2], -0.2, bound);
 }
 
 TEST(Lyapunov, RotationHasZeroExponents) {
@@ -59,8 +75,8 @@ TEST(Lyapunov, FreeGymnastIsConservative) {
   // Measured on this start (gymsim lyapunov ... --duration 400 --history): T |pair sum| <= 4.34
   // and T |middle| <= 3.75 over T = 20..100 s (4.94 over 10..400 s), while the estimates
   // themselves are up to 0.36 /s; the bound is C = 6. A damping of 0.1 /s (pair sums -> -0.1)
-  // exceeds it from T = 60 s. A 100 s estimate cannot show more: T lambda_1 itself only grows
-  // from 2.6 to 8.8 over 10..400 s (docs/analysis.md), so chaos is not asserted here.
+  // exceeds it from T = 60 s. A 100 s estimate cannot show more: in that history T lambda_1
+  // itself stays between 2.6 and 8.8 over 10..400 s (6.8 at 400 s), so chaos is not asserted.
   constexpr double kC = 6;
   ASSERT_FALSE(r.history.empty());
   for (size_t k = 0; k < r.history.size(); ++k) {
@@ -73,8 +89,9 @@ TEST(Lyapunov, FreeGymnastIsConservative) {
     EXPECT_LT(T * std::max(std::abs(h[2]), std::abs(h[3])), kC) << "T = " << T;
   }
   EXPECT_NEAR(r.history_t.back(), 100, 1e-6);
-  // the largest estimate at 100 s, as the README's tour prints it (docs/figures.md)
+  // the estimates at 100 s, as the README's tour prints them (docs/figures.md)
   testing::expect_figure("lyap.100.largest", {s[0]});
+  testing::expect_figure("lyap.100", {s[0], s[1], s[2], s[3], s[4], s[5]});
 }
 
 }  // namespace

@@ -153,7 +153,9 @@ TEST(Shooting, FindsThePaperOrbitCaseI) {
     q = image->x.qpos;
     qd = image->x.qvel;
   }
-  EXPECT_LT((section_state(q, qd) - orbit.x0).norm(), 1e-5);
+  // ten returns of the shot orbit: measured 1.4e-8 off its start (the shooting's residual,
+  // grown along the family's neutral direction); the bound 1e-6
+  EXPECT_LT((section_state(q, qd) - orbit.x0).norm(), 1e-6);
 }
 
 TEST(Shooting, FindsCaseIIAndGrm2FromTheirGuesses) {

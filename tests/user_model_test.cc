@@ -109,6 +109,12 @@ struct Decay {
   double measured = 0, sampled = 0, predicted = 0;
 };
 
+// The decay rate measured between 30 and 55 s against the sampled loop's slow pole: they agree to
+// 1.2e-9-5.3e-7 relative over the scenarios and model variants below (the faster modes have
+// decayed by 30 s; what is left is their remainder). The bound is 20x the largest; a pole of
+// another model (another gear, damping, step) is off by 1e-3 and more.
+constexpr double kDecayTol = 1e-5;  // relative
+
 Decay composite_decay(const std::string& scenario, const std::vector<std::string>& set = {},
                       const Eigen::VectorXd& q_target = {}) {
   const Scenario sc = load_scenario(scenario, set);
@@ -531,7 +537,7 @@ TEST(UserModel, CompositeDecaysAtTheSampledLoopsPoleAtTenMilliseconds) {
   EXPECT_EQ(d.r.status, RunStatus::ok);
   EXPECT_TRUE(d.r.converged);
   EXPECT_LE(d.r.max_abs_u, 2.0);
-  EXPECT_NEAR(d.measured, d.sampled, 0.01 * std::abs(d.sampled));
+  EXPECT_NEAR(d.measured, d.sampled, kDecayTol * std::abs(d.sampled));
   EXPECT_GT(std::abs(d.measured - d.predicted), 0.03 * std::abs(d.predicted));
 }
 
@@ -550,8 +556,9 @@ TEST_F(ModelVariants, DampingKeepsTheUndampedSlowDecay) {
     std::printf("damping %s: measured %.4f /s (undamped %.4f), sampled %.4f /s\n", b, d.measured,
                 plain.measured, d.sampled);
     EXPECT_EQ(d.r.status, RunStatus::ok) << d.r.message;
-    EXPECT_NEAR(d.measured, plain.measured, 0.05 * std::abs(plain.measured)) << b;
-    EXPECT_NEAR(d.measured, d.sampled, 0.01 * std::abs(d.sampled)) << b;
+    // the damped decay is the undamped one to 6e-5 relative (measured, both dampings); 1e-3
+    EXPECT_NEAR(d.measured, plain.measured, 1e-3 * std::abs(plain.measured)) << b;
+    EXPECT_NEAR(d.measured, d.sampled, kDecayTol * std::abs(d.sampled)) << b;
   }
 }
 
@@ -578,7 +585,7 @@ TEST_F(ModelVariants, AnyStepIntegratorArmatureSpringOrGear) {
                 d.measured, d.sampled, d.r.max_abs_u);
     EXPECT_EQ(d.r.status, RunStatus::ok) << name << ": " << d.r.message;
     EXPECT_TRUE(d.r.converged) << name;
-    EXPECT_NEAR(d.measured, d.sampled, 0.01 * std::abs(d.sampled)) << name;
+    EXPECT_NEAR(d.measured, d.sampled, kDecayTol * std::abs(d.sampled)) << name;
     if (name == "gear2") {
       EXPECT_EQ(d.r.final_state, plain.r.final_state);
     }
@@ -670,7 +677,8 @@ TEST_F(ModelVariants, LinearizeDifferencesInsideTheActuatorRange) {
   const PoincareLinearization a = linearize_poincare_map(plain.get(), section, orbit.x0, o);
   const PoincareLinearization b = linearize_poincare_map(limited.get(), section, orbit.x0, o);
   EXPECT_EQ(b.input_steps.maxCoeff(), 0.025);
-  EXPECT_LT((a.B - b.B).norm(), 1e-4 * a.B.norm()) << a.B << "\n" << b.B;
+  // the same finite differences on both: measured 8.5e-9 relative in B, 0 in A
+  EXPECT_LT((a.B - b.B).norm(), 1e-6 * a.B.norm()) << a.B << "\n" << b.B;
   EXPECT_LT((a.A - b.A).norm(), 1e-9 * a.A.norm());
 }
 
@@ -742,8 +750,10 @@ TEST_F(ModelVariants, ShootAndLinearizeOnEveryAcrobotVariant) {
     const PeriodicOrbit o = find_symmetric_orbit(m.get(), inspect_chain(m.get()), 6, shoot);
     EXPECT_LT((o.x0 - reference.x0).cwiseAbs().maxCoeff(), 1e-9) << to;
     const PoincareLinearization l = linearize_poincare_map(m.get(), top, o.x0, lin);
-    EXPECT_LT((l.B - at.B).norm(), 1e-6 * at.B.norm()) << to;
-    EXPECT_LT((l.A - at.A).norm(), 1e-6 * at.A.norm()) << to;
+    // the same orbit to 2e-15: A and B agree to 3.8e-11 relative (measured); the finite
+    // differences' rounding eps |P| / delta is ~1e-9 of them, the bound 1e-7
+    EXPECT_LT((l.B - at.B).norm(), 1e-7 * at.B.norm()) << to;
+    EXPECT_LT((l.A - at.A).norm(), 1e-7 * at.A.norm()) << to;
   }
   for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
            {R"(armature="0")", R"(armature="0.1")"},
@@ -755,7 +765,8 @@ TEST_F(ModelVariants, ShootAndLinearizeOnEveryAcrobotVariant) {
     if (to.find("timestep") == std::string::npos) {
       EXPECT_GT(std::abs(o.x0[3] - reference.x0[3]), 0.1) << to;  // another chain, another orbit
     } else {
-      EXPECT_LT(std::abs(o.x0[3] - reference.x0[3]), 1e-4);  // the same orbit, a coarser step
+      // the same orbit, a coarser step: RK4's O(h^4) moves it 5.0e-8 (measured); 1e-6
+      EXPECT_LT(std::abs(o.x0[3] - reference.x0[3]), 1e-6);
     }
   }
   for (const auto& [from, to, says] : std::vector<std::array<std::string, 3>>{
@@ -788,7 +799,7 @@ TEST_F(ModelVariants, APivotSpringMovesTheBalanceWhereGravityHoldsIt) {
   EXPECT_NEAR(target[0].get<double>(), q1, 1e-9);
   EXPECT_NEAR(target[1].get<double>(), 0, 1e-15);
   EXPECT_NEAR(d.r.final_state[0], q1, 1e-6);
-  EXPECT_NEAR(d.measured, d.sampled, 0.01 * std::abs(d.sampled));
+  EXPECT_NEAR(d.measured, d.sampled, kDecayTol * std::abs(d.sampled));
 }
 
 }  // namespace
