@@ -38,7 +38,7 @@ PY
 echo "| scenario | variant | time to converge | max abs u [N m] | settled qd (qd1, qd2, qd3) |"
 echo "|---|---|---|---|---|"
 row ddfc-grm2.xml "Table 4 (first four poles, eps 1.5)"
-row ddfc-grm2.xml "radial 0.8" --set ddfc.gains=radial --set ddfc.radius=0.8
+row ddfc-grm2.xml "radial 0.8, eps 1.5" --set ddfc.gains=radial --set ddfc.radius=0.8
 row ddfc-grm2.xml "literal paper design" --set ddfc.design=paper
 row ddfc-grm1-case1.xml "Table 2 poles (first four), eps 2" --set ddfc.gains=poles
 row ddfc-grm1-case1.xml "Table 2 poles, from 0.01 off the orbit" --set ddfc.gains=poles $off1

@@ -21,6 +21,9 @@ The checks, one line per problem and exit status 1 if there is any:
   unused          an id of the table is marked nowhere
   table           a row of the table without id or value, or an id given twice
   marker          an HTML comment that mentions fig but is not a marker as above (a typo)
+  asserted        a row names a test (`Suite.Name`) in its last column, but no test source
+                  under tests/ has its id as a string literal (the test reads the row with
+                  testing::expect_figure, so a change of the code fails there)
 """
 import os
 import re
@@ -36,7 +39,10 @@ def normal(text):
     return re.sub(r'\s+', ' ', text.replace('\u2212', '-').replace('\u00a0', ' '))
 
 
-def read_table(root, problems):
+TEST_NAME = re.compile(r'`([A-Z][A-Za-z0-9]*)\.([A-Z][A-Za-z0-9_]*)`')
+
+
+def read_table(root, problems, tested=None):
     figures = {}
     with open(os.path.join(root, TABLE), encoding='utf-8') as f:
         lines = f.read().splitlines()
@@ -51,7 +57,20 @@ def read_table(root, problems):
             problems.append(f'table: {TABLE}: {ident} is given twice')
         else:
             figures[ident] = normal(value).strip()
+            if tested is not None and len(cells) > 3 and TEST_NAME.search(cells[-1]):
+                tested.add(ident)
     return figures
+
+
+def test_literals(root):
+    """every string literal of the C++ tests"""
+    found = set()
+    for folder, _, names in os.walk(os.path.join(root, 'tests')):
+        for name in names:
+            if name.endswith(('.cc', '.h')):
+                with open(os.path.join(folder, name), encoding='utf-8') as f:
+                    found.update(re.findall(r'"([A-Za-z0-9_.-]+)"', f.read()))
+    return found
 
 
 def pages(root):
@@ -146,7 +165,12 @@ def main(argv):
     if not os.path.isfile(os.path.join(root, TABLE)):
         print(f'table: {TABLE} is missing under {root}')
         return 1
-    figures = read_table(root, problems)
+    tested = set()
+    figures = read_table(root, problems, tested)
+    literals = test_literals(root)
+    for ident in sorted(tested - literals):
+        problems.append(f'asserted: {ident} ({TABLE}) names a test, but no test under tests/ '
+                        f'reads it (testing::expect_figure)')
     used = set()
     for path in pages(root):
         with open(os.path.join(root, path), encoding='utf-8') as f:
