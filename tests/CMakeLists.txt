@@ -5,10 +5,18 @@ include(GoogleTest)
 add_library(gymsim_test_support STATIC support/png_reader.cc support/video_reader.cc)
 target_link_libraries(gymsim_test_support PUBLIC gymsim_plugins PRIVATE PkgConfig::FFMPEG PNG::PNG gymsim_warnings)
 
+# scripts/tolerance-audit.sh: every numeric assertion logs its measured error and its bound
+option(GYMSIM_TOLERANCE_AUDIT "log each test assertion's measured value and bound" OFF)
+set(audit_flags "")
+if(GYMSIM_TOLERANCE_AUDIT)
+  set(audit_flags -include ${CMAKE_CURRENT_SOURCE_DIR}/support/tolerance_audit.h)
+endif()
+
 # One executable per test file; each test knows where the models and gymsim are.
 function(gymsim_test name)
   add_executable(${name} ${name}.cc ${ARGN})
   target_link_libraries(${name} PRIVATE gymsim_test_support GTest::gtest_main gymsim_warnings)
+  target_compile_options(${name} PRIVATE ${audit_flags})
   target_compile_definitions(${name} PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}"
                                              GYMSIM_EXE="$<TARGET_FILE:gymsim>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
@@ -28,6 +36,7 @@ target_compile_definitions(bad_input_cli_test PRIVATE GYMSIM_VERSION="${PROJECT_
 # the installed interface (include/gymsim/embed.h) linked as a program links it: libgymsim alone
 add_executable(embed_test embed/embed_test.cc)
 target_link_libraries(embed_test PRIVATE gymsim::gymsim nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_options(embed_test PRIVATE ${audit_flags})
 target_compile_definitions(embed_test PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}"
                                               GYMSIM_EXE="$<TARGET_FILE:gymsim>"
                                               GYMSIM_VERSION="${PROJECT_VERSION}")
