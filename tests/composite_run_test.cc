@@ -47,15 +47,22 @@ double settle(const RunResult& r, const char* which, size_t target = 0) {
   return v.is_null() ? INFINITY : v.get<double>();
 }
 
+// docs/composite.md's table of these runs (the page is where they are written; each test here
+// checks its rows): the cell of `row` under `column`, to its digits
+void expect_row(const std::string& row, const char* column, const std::vector<double>& computed) {
+  testing::expect_table_cell("docs/composite.md", row, column, computed);
+}
+
 TEST(CompositeRun, AcrobotFig7ConvergesForEachTheta) {
   // paper 2, Fig. 7: K = (200, 6, 12, 8), Theta in {2.8, 3.0, 3.2}, from (0.4, 2.0) and
-  // (0.3, 1.5); 60 s at 1 kHz
+  // (0.3, 1.5); 90 s at 1 kHz (the paper's figure shows 60 s)
   for (const char* start : {"initial.qpos=0.4,2.0", "initial.qpos=0.3,1.5"}) {
+    std::vector<double> t2, t6, u;  // per Theta
     for (double theta : {2.8, 3.0, 3.2}) {
-      const Outcome o =
-          run("scenarios/composite-acrobot.xml", {start, fmt::format("composite.theta={}", theta)});
+      const Outcome o = run("scenarios/composite-acrobot.xml",
+                            {start, fmt::format("composite.theta={}", theta), "run.duration=90"});
       std::printf(
-          "Acrobot %s, Theta %.1f: |q|,|qd| < 1e-2 from %.2f s, < 1e-6 from %.2f s, at 60 s %.2g, "
+          "Acrobot %s, Theta %.1f: |q|,|qd| < 1e-2 from %.2f s, < 1e-6 from %.2f s, at 90 s %.2g, "
           "max |u| %.1f N m, min |h_c|/scale %.3f\n",
           start, theta, settle(o.r, "settle_time_1e-2"), settle(o.r, "settle_time_1e-6"), o.err,
           o.r.max_abs_u, o.r.controller["min_h_ratio"].get<double>());
@@ -64,14 +71,32 @@ TEST(CompositeRun, AcrobotFig7ConvergesForEachTheta) {
       EXPECT_FALSE(o.r.controller["singular"].get<bool>());
       EXPECT_LT(settle(o.r, "settle_time_1e-2"), 30);
       // the p loop is the slow one: its pole is -0.415, -0.305, -0.237 /s for Theta = 2.8,
-      // 3.0, 3.2, so 1e-6 takes about 35, 48 and 63 s; Theta = 3.2 misses 1e-6 at 60 s
-      EXPECT_LT(o.err, theta < 3.1 ? 1e-6 : 1e-5);
+      // 3.0, 3.2, so Theta = 3.2 misses 1e-6 at 60 s, the length of the paper's figure
+      EXPECT_EQ(settle(o.r, "settle_time_1e-6") < 60, theta < 3.1) << theta;
+      EXPECT_LT(o.err, 1e-6);
       EXPECT_LT(o.r.max_abs_u, 200);
+      t2.push_back(settle(o.r, "settle_time_1e-2"));
+      t6.push_back(settle(o.r, "settle_time_1e-6"));
+      u.push_back(o.r.max_abs_u);
+      if (std::string(start) == "initial.qpos=0.4,2.0") {
+        const std::string row = fmt::format("Acrobot, Θ = {:.1f}", theta);
+        expect_row(row, "1e-2 from", {t2.back()});
+        expect_row(row, "1e-6 from", {t6.back()});
+        expect_row(row, "max \\|u\\|", {u.back()});
+      }
       if (std::string(start) == "initial.qpos=0.4,2.0" && theta == 3.0) {
         // the shipped scenario's run, as the README states it (docs/figures.md)
-        testing::expect_figure("acrobot.time", {settle(o.r, "settle_time_1e-2")});
-        testing::expect_figure("acrobot.max_u", {o.r.max_abs_u});
+        testing::expect_figure("acrobot.time", {t2.back()});
+        testing::expect_figure("acrobot.max_u", {u.back()});
       }
+      if (std::string(start) == "initial.qpos=0.4,2.0" && theta == 3.2)
+        testing::expect_figure("acrobot.theta32.time_1e6", {t6.back()});
+    }
+    if (std::string(start) == "initial.qpos=0.3,1.5") {
+      const std::string row = "Acrobot, Θ = 2.8 / 3.0 / 3.2";
+      expect_row(row, "1e-2 from", t2);
+      expect_row(row, "1e-6 from", t6);
+      expect_row(row, "max \\|u\\|", u);
     }
   }
 }
@@ -86,8 +111,13 @@ TEST(CompositeRun, Chain4ShippedScenariosConverge) {
     EXPECT_TRUE(o.r.converged) << file;
     // the property is convergence; the limit is a pin (tests/support/pins.h)
     EXPECT_LT(settle(o.r, "settle_time_1e-6"), testing::pins::kChain4Settle) << file;
-    // the figures the docs state (docs/figures.md)
-    if (std::string(file) == "scenarios/composite-chain4.xml")
+    const bool first = std::string(file) == "scenarios/composite-chain4.xml";
+    const std::string row = first ? "chain4, centre q2" : "chain4, centre q3 (hip)";
+    expect_row(row, "1e-2 from", {settle(o.r, "settle_time_1e-2")});
+    expect_row(row, "1e-6 from", {settle(o.r, "settle_time_1e-6")});
+    expect_row(row, "max \\|u\\|", {o.r.max_abs_u});
+    // the figures the docs state in more than one place (docs/figures.md)
+    if (first)
       testing::expect_figure("chain4.time", {settle(o.r, "settle_time_1e-2")});
     else
       testing::expect_figure("chain4_hip.max_u", {o.r.max_abs_u});
@@ -132,6 +162,7 @@ TEST(CompositeRun, StepLikeTargetsAreEachReachedWithinTheirHold) {
   ASSERT_EQ(o.r.controller["targets"].size(), 3u);
   EXPECT_EQ(o.r.status, RunStatus::ok);
   EXPECT_TRUE(o.r.converged);
+  std::vector<double> after;  // each target's time within 1e-2 after its switch
   for (size_t i = 0; i < 3; ++i) {
     const auto& t = o.r.controller["targets"][i];
     const double from = t["from"].get<double>();
@@ -141,7 +172,10 @@ TEST(CompositeRun, StepLikeTargetsAreEachReachedWithinTheirHold) {
     EXPECT_NEAR(from, 30.0 * static_cast<double>(i), 1e-9);
     // within the 30 s hold (the property), and within a pin of it (tests/support/pins.h)
     EXPECT_LT(settle(o.r, "settle_time_1e-2", i) - from, testing::pins::kStepLikeSettle) << i;
+    after.push_back(settle(o.r, "settle_time_1e-2", i) - from);
   }
+  expect_row("chain4 steps, hip", "1e-2 from", after);
+  expect_row("chain4 steps, hip", "max \\|u\\|", {o.r.max_abs_u});
 }
 
 TEST(CompositeRun, GymnastHandstandIsCaughtFromEitherSide) {
@@ -156,6 +190,12 @@ TEST(CompositeRun, GymnastHandstandIsCaughtFromEitherSide) {
     EXPECT_LT(o.err, 1e-6) << start;
     EXPECT_NEAR(std::abs(o.r.final_state[0]), M_PI, 1e-6) << start;  // the handstand
     EXPECT_LE(o.r.max_abs_u, 300 + 1e-9);
+    if (std::string(start) == "initial.qpos=-3.041592653589793,0.1,0.1") {
+      const char* row = "GRM-I handstand, hip, Θ = 2.5, 300 N m limit";
+      expect_row(row, "1e-2 from", {settle(o.r, "settle_time_1e-2")});
+      expect_row(row, "1e-6 from", {settle(o.r, "settle_time_1e-6")});
+      expect_row(row, "max \\|u\\|", {o.r.max_abs_u});
+    }
   }
 }
 

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/doc_figures.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -84,13 +86,18 @@ TEST(Embed, CompositeControlEndsWhereTheRunEnds) {
 }
 
 // Paper 1's Table 4 start on GRM-II: the delayed-feedback law converges in the program's loop,
-// its pulses starting up to one step after their crossings. The times (measured, the first
-// crossing with step_norm < 1e-6): 48.688 s as the run's for the fast scenario; 129.94 s
-// against the run's 112.89 s for the paper's own gains (ddfc-grm2.xml, beyond its 120 s
-// run.duration: 300 s allowed here). docs/embedding.md has the table.
+// its pulses starting up to one step after their crossings. The times (the first crossing with
+// step_norm < 1e-6) are docs/embedding.md's: as the run's for the fast scenario, later than the
+// run's for the paper's own gains (ddfc-grm2.xml, beyond its 120 s run.duration: 300 s here).
 TEST(Embed, DdfcOnGrm2ConvergesInTheProgramsLoop) {
-  for (const auto& [name, seconds] :
-       {std::pair<const char*, double>{"ddfc-grm2-fast.xml", 120}, {"ddfc-grm2.xml", 300}}) {
+  struct Case {
+    const char* name;
+    double seconds;
+    const char* row;  // of docs/embedding.md's table
+  };
+  for (const auto& [name, seconds, row] :
+       {Case{"ddfc-grm2-fast.xml", 120, "ddfc-grm2-fast.xml (Table 4's start)"},
+        Case{"ddfc-grm2.xml", 300, "ddfc-grm2.xml (Table 4's start and gains)"}}) {
     const std::string path = scenario(name);
     const ModelPtr m = load(path);
     const DataPtr d(mj_makeData(m.get()), mj_deleteData);
@@ -105,6 +112,10 @@ TEST(Embed, DdfcOnGrm2ConvergesInTheProgramsLoop) {
     const nlohmann::json summary = nlohmann::json::parse(c.summary_json());
     EXPECT_EQ(summary["status"], "ok");
     EXPECT_GT(summary["controller_summary"]["active_sections"].get<long>(), 0) << name;
+    std::printf("%s in the program's loop: step_norm < 1e-6 from %.3f s\n", name,
+                summary["time_to_converge"].get<double>());
+    gymsim::testing::expect_table_cell("docs/embedding.md", row, "your loop",
+                                       {summary["time_to_converge"].get<double>()});
   }
 }
 
