@@ -35,7 +35,8 @@ TEST(DdfcDesignModel, TheDesignIsTheDesignModelsOwn) {
   EXPECT_NE(on_plant["K"], nominal["K"]);
   EXPECT_NE(on_plant["orbit"], nominal["orbit"]);
   EXPECT_FALSE(nominal.contains("on_plant"));
-  // on the plant's own orbit at the design's qd1
+  // on the plant's own orbit at the design's qd1 (the two shootings agree to 2.4e-13, measured;
+  // 1e-9 leaves rounding room, 1e3 below the shooting's 1e-6 return)
   for (int i = 0; i < 6; ++i) {
     EXPECT_NEAR(carried["on_plant"]["orbit"]["x0"][i].get<double>(),
                 on_plant["orbit"]["x0"][i].get<double>(), 1e-9);

@@ -175,7 +175,7 @@ TEST(Lqr, TinyInputMatricesLikeFiveMillisecondPulses) {
   const LqrResult r =
       discrete_lqr(A, B, Eigen::Matrix2d::Identity(), 1e-6 * Eigen::MatrixXd::Identity(1, 1));
   EXPECT_LT(r.spectral_radius, 1.0);
-  EXPECT_LT(r.residual, 1e-8);
+  EXPECT_LT(r.residual, 1e-11);  // measured 3.6e-14 on this badly scaled B; as below
 }
 
 TEST(Lqr, RejectsBadWeights) {
@@ -335,7 +335,8 @@ TEST(Lqr, ThrowsOnAnUncontrollableUnstableMode) {
     EXPECT_LT(ok.spectral_radius, 1.0);
     const Eigen::VectorXcd eig =
         Eigen::EigenSolver<Eigen::MatrixXd>(As + B * ok.K, false).eigenvalues();
-    EXPECT_LT((eig.array() - 0.5).abs().minCoeff(), 1e-8);  // the mode stays where it is
+    // the mode stays where it is: measured 1.9e-15 (rounding of a 2x2 eigenvalue); 1e-11
+    EXPECT_LT((eig.array() - 0.5).abs().minCoeff(), 1e-11);
   }
 }
 

@@ -86,6 +86,8 @@ void expect_one_run(const fs::path& dir) {
   for (const auto& row : trajectory) ASSERT_EQ(row.size(), trajectory[0].size());
   for (const auto& row : sections) ASSERT_EQ(row.size(), sections[0].size());
   EXPECT_EQ(std::stod(trajectory[1][4]), summary["settings"]["initial.qvel"][0].get<double>());
+  // the last row's time as the CSV prints it (%.17g): measured 2.2e-13 off the duration, the
+  // step grid's summed rounding; 1e-9 s is far below one step
   EXPECT_NEAR(std::stod(trajectory.back()[0]), summary["duration"].get<double>(), 1e-9);
   EXPECT_EQ(static_cast<long>(sections.size()) - 1, summary["sections"].get<long>());
 }
@@ -264,9 +266,10 @@ TEST_F(Publish, AKilledRunLeavesTheOldRunAndTheNextCleansUp) {
     const int status = std::system(("bash -c '" + script + "'").c_str());
     ASSERT_TRUE(WIFEXITED(status)) << delay;
     EXPECT_EQ(WEXITSTATUS(status), 128 + 9) << delay << ": the run was not killed";
-    if (mid_write)
+    if (mid_write) {
       EXPECT_NE(slurp(listing).find("trajectory.csv"), std::string::npos)
           << delay << ": no run was being written at the kill";
+    }
     EXPECT_EQ(contents(out), before) << delay;
   }
   fs::remove(listing);

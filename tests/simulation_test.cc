@@ -265,7 +265,9 @@ TEST(Simulation, SetStateStepsAsAResetData) {
               << integrator << " " << solver.value_or(-1) << " step " << i;
         }
       }
-      if (limited) EXPECT_GT(reach, 0.29);  // the limit bound
+      if (limited) {
+        EXPECT_GT(reach, 0.29);  // the limit bound
+      }
     }
   }
 }

@@ -460,7 +460,7 @@ TEST_F(ModelVariants, AFirstLinkTurnedAboutItsAxisMovesOnlyTheOriginOfQ1) {
     EXPECT_NEAR(sc.section().level, top, 1e-12) << turn;
     const PeriodicOrbit orbit = find_symmetric_orbit(sc.model.get(), sc.chain, 7.483);
     EXPECT_NEAR(orbit.x0[0], top, 1e-12) << turn;
-    EXPECT_NEAR(orbit.period, plain.period, 1e-9) << turn;
+    EXPECT_NEAR(orbit.period, plain.period, 1e-9) << turn;  // measured 2.4e-15 (rounding)
     EXPECT_LT((orbit.x0.tail(5) - plain.x0.tail(5)).norm(), 1e-9) << turn;
   }
   // DDFC from the fast case I's start, turned by 30 degrees
@@ -600,6 +600,8 @@ TEST_F(ModelVariants, AnyHingeAxisGivesTheSameMotion) {
     return edit(s, R"(fromto="0 -0.08 0 0 0.08 0")", R"(fromto="-0.08 0 0 0.08 0 0")");
   }));
   EXPECT_EQ(turned.r.status, RunStatus::ok);
+  // measured 2.7e-21: the same sums in other axes; 1e-9 is the regression pins' room for
+  // another libm (tests/support/pins.h), far below any change of the motion
   EXPECT_LT((turned.r.final_state - plain.r.final_state).cwiseAbs().maxCoeff(), 1e-9);
 }
 
@@ -748,6 +750,7 @@ TEST_F(ModelVariants, ShootAndLinearizeOnEveryAcrobotVariant) {
   for (const auto& [from, to] : same) {
     const ModelPtr m = model(from, to);
     const PeriodicOrbit o = find_symmetric_orbit(m.get(), inspect_chain(m.get()), 6, shoot);
+    // measured 2.3e-15 (rounding); 1e-9 as above, 1e3 below the shooting's 1e-6 return
     EXPECT_LT((o.x0 - reference.x0).cwiseAbs().maxCoeff(), 1e-9) << to;
     const PoincareLinearization l = linearize_poincare_map(m.get(), top, o.x0, lin);
     // the same orbit to 2e-15: A and B agree to 3.8e-11 relative (measured); the finite
