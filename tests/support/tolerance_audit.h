@@ -24,33 +24,33 @@ inline void log(const char* file, int line, const char* kind, double measured, d
   }
 }
 
-template <class A, class B, class T>
-bool near(const char* file, int line, const A& a, const B& b, const T& tol) {
-  log(file, line, "NEAR", std::abs(double(a) - double(b)), double(tol));
-  return false;
+inline void near(const char* file, int line, double a, double b, double tol) {
+  log(file, line, "NEAR", std::abs(a - b), tol);
 }
 
 template <class A, class B>
-bool compare(const char* file, int line, const char* kind, const A& a, const B& b) {
+void compare(const char* file, int line, const char* kind, const A& a, const B& b) {
   if constexpr (std::is_arithmetic_v<A> && std::is_arithmetic_v<B>)
     log(file, line, kind, double(a), double(b));
-  return false;
 }
 
 }  // namespace gymsim::testing::audit
 
-// Each macro logs, then is gtest's own (the else branch); the blocker keeps a caller's
-// `if (...) EXPECT_...; else ...` meaning what it says, and `<< message` still streams.
-#define GYMSIM_AUDIT_NEAR(a, b, t)                                       \
-  GTEST_AMBIGUOUS_ELSE_BLOCKER_                                          \
-  if (::gymsim::testing::audit::near(__FILE__, __LINE__, (a), (b), (t))) \
-    ;                                                                    \
-  else
-#define GYMSIM_AUDIT_COMPARE(kind, a, b)                                     \
-  GTEST_AMBIGUOUS_ELSE_BLOCKER_                                              \
-  if (::gymsim::testing::audit::compare(__FILE__, __LINE__, kind, (a), (b))) \
-    ;                                                                        \
-  else
+// Each macro is gtest's own with a predicate formatter that logs what it is given: gtest
+// evaluates each argument once, as without the audit, and no `if` is added around the assertion,
+// so `<< message` streams and an ASSERT_ returns from the test as usual.
+#define GYMSIM_AUDIT_NEAR_FORMAT                                                                 \
+  [](const char* a_text, const char* b_text, const char* t_text, double a_value, double b_value, \
+     double t_value) {                                                                           \
+    ::gymsim::testing::audit::near(__FILE__, __LINE__, a_value, b_value, t_value);               \
+    return ::testing::internal::DoubleNearPredFormat(a_text, b_text, t_text, a_value, b_value,   \
+                                                     t_value);                                   \
+  }
+#define GYMSIM_AUDIT_COMPARE_FORMAT(kind, helper)                                        \
+  [](const char* a_text, const char* b_text, const auto& a_value, const auto& b_value) { \
+    ::gymsim::testing::audit::compare(__FILE__, __LINE__, kind, a_value, b_value);       \
+    return ::testing::internal::helper(a_text, b_text, a_value, b_value);                \
+  }
 
 #undef EXPECT_NEAR
 #undef ASSERT_NEAR
@@ -62,25 +62,13 @@ bool compare(const char* file, int line, const char* kind, const A& a, const B& 
 #undef ASSERT_LE
 #undef ASSERT_GT
 #undef ASSERT_GE
-#define EXPECT_NEAR(a, b, t) \
-  GYMSIM_AUDIT_NEAR(a, b, t) \
-  EXPECT_PRED_FORMAT3(::testing::internal::DoubleNearPredFormat, a, b, t)
-#define ASSERT_NEAR(a, b, t) \
-  GYMSIM_AUDIT_NEAR(a, b, t) \
-  ASSERT_PRED_FORMAT3(::testing::internal::DoubleNearPredFormat, a, b, t)
-#define EXPECT_LT(a, b) \
-  GYMSIM_AUDIT_COMPARE("LT", a, b) EXPECT_PRED_FORMAT2(::testing::internal::CmpHelperLT, a, b)
-#define EXPECT_LE(a, b) \
-  GYMSIM_AUDIT_COMPARE("LE", a, b) EXPECT_PRED_FORMAT2(::testing::internal::CmpHelperLE, a, b)
-#define EXPECT_GT(a, b) \
-  GYMSIM_AUDIT_COMPARE("GT", a, b) EXPECT_PRED_FORMAT2(::testing::internal::CmpHelperGT, a, b)
-#define EXPECT_GE(a, b) \
-  GYMSIM_AUDIT_COMPARE("GE", a, b) EXPECT_PRED_FORMAT2(::testing::internal::CmpHelperGE, a, b)
-#define ASSERT_LT(a, b) \
-  GYMSIM_AUDIT_COMPARE("LT", a, b) ASSERT_PRED_FORMAT2(::testing::internal::CmpHelperLT, a, b)
-#define ASSERT_LE(a, b) \
-  GYMSIM_AUDIT_COMPARE("LE", a, b) ASSERT_PRED_FORMAT2(::testing::internal::CmpHelperLE, a, b)
-#define ASSERT_GT(a, b) \
-  GYMSIM_AUDIT_COMPARE("GT", a, b) ASSERT_PRED_FORMAT2(::testing::internal::CmpHelperGT, a, b)
-#define ASSERT_GE(a, b) \
-  GYMSIM_AUDIT_COMPARE("GE", a, b) ASSERT_PRED_FORMAT2(::testing::internal::CmpHelperGE, a, b)
+#define EXPECT_NEAR(a, b, t) EXPECT_PRED_FORMAT3(GYMSIM_AUDIT_NEAR_FORMAT, a, b, t)
+#define ASSERT_NEAR(a, b, t) ASSERT_PRED_FORMAT3(GYMSIM_AUDIT_NEAR_FORMAT, a, b, t)
+#define EXPECT_LT(a, b) EXPECT_PRED_FORMAT2(GYMSIM_AUDIT_COMPARE_FORMAT("LT", CmpHelperLT), a, b)
+#define EXPECT_LE(a, b) EXPECT_PRED_FORMAT2(GYMSIM_AUDIT_COMPARE_FORMAT("LE", CmpHelperLE), a, b)
+#define EXPECT_GT(a, b) EXPECT_PRED_FORMAT2(GYMSIM_AUDIT_COMPARE_FORMAT("GT", CmpHelperGT), a, b)
+#define EXPECT_GE(a, b) EXPECT_PRED_FORMAT2(GYMSIM_AUDIT_COMPARE_FORMAT("GE", CmpHelperGE), a, b)
+#define ASSERT_LT(a, b) ASSERT_PRED_FORMAT2(GYMSIM_AUDIT_COMPARE_FORMAT("LT", CmpHelperLT), a, b)
+#define ASSERT_LE(a, b) ASSERT_PRED_FORMAT2(GYMSIM_AUDIT_COMPARE_FORMAT("LE", CmpHelperLE), a, b)
+#define ASSERT_GT(a, b) ASSERT_PRED_FORMAT2(GYMSIM_AUDIT_COMPARE_FORMAT("GT", CmpHelperGT), a, b)
+#define ASSERT_GE(a, b) ASSERT_PRED_FORMAT2(GYMSIM_AUDIT_COMPARE_FORMAT("GE", CmpHelperGE), a, b)
