@@ -63,13 +63,15 @@ def read_table(root, problems, tested=None):
 
 
 def test_literals(root):
-    """every string literal of the C++ tests"""
+    """the string literals of the C++ tests that read figures (call testing::expect_figure)"""
     found = set()
     for folder, _, names in os.walk(os.path.join(root, 'tests')):
         for name in names:
-            if name.endswith(('.cc', '.h')):
+            if name.endswith('_test.cc'):
                 with open(os.path.join(folder, name), encoding='utf-8') as f:
-                    found.update(re.findall(r'"([A-Za-z0-9_.-]+)"', f.read()))
+                    text = f.read()
+                if 'expect_figure(' in text:
+                    found.update(re.findall(r'"([A-Za-z0-9_.-]+)"', text))
     return found
 
 

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <regex>
@@ -15,23 +16,30 @@
 namespace gymsim::testing {
 
 // The numbers of a row of docs/figures.md, the one place a figure the docs state is written:
-// "| `case1.time` | 86.6 s | ..." gives {86.6} and its decimals {1}; "(4.5568, 8.8701, −6.8868)"
-// three numbers. A test that computes the figure checks it against this (expect_figure), so
-// a change of the code or of a definition fails there instead of leaving the docs stale.
+// "| `case1.time` | 86.6 s | ..." gives {86.6}, its last digit worth 0.1; "(4.5568, 8.8701,
+// −6.8868)" three numbers. A test that computes the figure checks it against this (expect_figure),
+// so a change of the code or of a definition fails there instead of leaving the docs stale.
 struct Figure {
   std::vector<double> values;
-  std::vector<int> decimals;  // as written: the rounding the docs use
+  std::vector<double> units;  // the value of each number's last digit as written: its rounding
 };
 
-// the numbers of a cell as written, U+2212 read as '-', the figures' markers left out
+// the numbers of a cell as written, figures' markers left out: "−0.0494" (U+2212) and "-3" are
+// negative, the "-" of "2.9-3.2" is a range's; "1.48e11" and "76.2k" are one number each
 inline Figure numbers_of(std::string cell) {
   cell = std::regex_replace(cell, std::regex("<!--.*?-->"), "");
   for (size_t at; (at = cell.find("\u2212")) != std::string::npos;) cell.replace(at, 3, "-");
   Figure fig;
-  const std::regex number(R"(-?[0-9]+(\.([0-9]+))?)");
+  const std::regex number(R"(([0-9]+)(\.([0-9]+))?([eE]([-+]?[0-9]+))?(k?))");
   for (std::sregex_iterator m(cell.begin(), cell.end(), number), end; m != end; ++m) {
-    fig.values.push_back(std::stod(m->str()));
-    fig.decimals.push_back(static_cast<int>((*m)[2].length()));
+    const size_t at = static_cast<size_t>(m->position());
+    const bool negative = at > 0 && cell[at - 1] == '-' &&
+                          (at == 1 || !std::isdigit(static_cast<unsigned char>(cell[at - 2])));
+    const int exponent = (*m)[5].matched ? std::stoi((*m)[5].str()) : 0;
+    const double scale = (*m)[6].length() > 0 ? 1e3 : 1.0;
+    const double mantissa = std::stod((*m)[1].str() + (*m)[2].str());
+    fig.values.push_back((negative ? -1 : 1) * mantissa * std::pow(10.0, exponent) * scale);
+    fig.units.push_back(std::pow(10.0, exponent - int((*m)[3].length())) * scale);
   }
   return fig;
 }
@@ -74,7 +82,8 @@ inline Figure table_cell(const std::string& page, const std::string& row,
       previous.clear();
       continue;
     }
-    if (line.rfind("|---", 0) == 0) header = previous;  // the line above a rule is the header
+    if (std::regex_search(line, std::regex(R"(^\|\s*:?-{3,})")))
+      header = previous;  // the line above a rule is the header
     const std::vector<std::string> cells = cells_of(line);
     previous = cells;
     if (cells.empty() || cells[0] != row) continue;
@@ -94,7 +103,7 @@ inline void expect_digits(const Figure& fig, const std::vector<double>& computed
                           const std::string& what) {
   ASSERT_EQ(fig.values.size(), computed.size()) << what;
   for (size_t i = 0; i < computed.size(); ++i) {
-    const double half_unit = 0.5 * std::pow(10.0, -fig.decimals[i]);
+    const double half_unit = 0.5 * fig.units[i];
     EXPECT_LE(std::abs(computed[i] - fig.values[i]), half_unit + 1e-9 * std::abs(fig.values[i]))
         << what << " [" << i << "]: " << fig.values[i] << ", the code gives " << computed[i];
   }

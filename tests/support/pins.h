@@ -2,9 +2,10 @@
 // change shows. Each test's property (converges, stays Schur, reaches its target within the
 // hold) stands on its own; a pin bounds how far a number may move from what was measured, and
 // its comment says where the measurement came from. The figures the docs state are asserted
-// from docs/figures.md (testing::expect_figure), not pinned here. When a pin fails: rerun the test
-// (it prints the number), decide whether the change is meant, and if so write the new measurement
-// and commit here.
+// where the docs write them (testing::expect_figure for docs/figures.md's rows,
+// expect_table_cell for a page's table of runs: tests/support/doc_figures.h), not pinned here. When
+// a pin fails: rerun the test (it prints the number), decide whether the change is meant, and if so
+// write the new measurement and commit here.
 #pragma once
 
 #include <array>
