@@ -37,7 +37,7 @@ target_compile_definitions(bad_input_cli_test PRIVATE GYMSIM_VERSION="${PROJECT_
 add_executable(embed_test embed/embed_test.cc)
 target_link_libraries(embed_test PRIVATE gymsim::gymsim nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_options(embed_test PRIVATE ${audit_flags})
-target_include_directories(embed_test PRIVATE ${PROJECT_SOURCE_DIR})  # tests/support/doc_figures.h
+target_include_directories(embed_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)  # doc_figures.h
 target_compile_definitions(embed_test PRIVATE GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}"
                                               GYMSIM_EXE="$<TARGET_FILE:gymsim>"
                                               GYMSIM_VERSION="${PROJECT_VERSION}")

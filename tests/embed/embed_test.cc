@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/doc_figures.h"
+#include "doc_figures.h"  // tests/support/
 
 namespace {
 
@@ -85,37 +85,44 @@ TEST(Embed, CompositeControlEndsWhereTheRunEnds) {
   EXPECT_DOUBLE_EQ(summary["max_abs_u"].get<double>(), run["max_abs_u"].get<double>());
 }
 
-// Paper 1's Table 4 start on GRM-II: the delayed-feedback law converges in the program's loop,
-// its pulses starting up to one step after their crossings. The times (the first crossing with
-// step_norm < 1e-6) are docs/embedding.md's: as the run's for the fast scenario, later than the
-// run's for the paper's own gains (ddfc-grm2.xml, beyond its 120 s run.duration: 300 s here).
-TEST(Embed, DdfcOnGrm2ConvergesInTheProgramsLoop) {
+// Every scenario of docs/embedding.md's table converges in the program's loop at the time the
+// table gives: DDFC's the first crossing with step_norm < 1e-6 (its pulses start up to one step
+// after their crossings, which moves the transients of Table 4's gains and of case I), composite
+// control's the time converged() first holds. Each runs to its time (300 s at most; beyond
+// ddfc-grm2.xml's own 120 s run.duration).
+TEST(Embed, EachScenarioConvergesInTheProgramsLoopAtItsDocumentedTime) {
   struct Case {
     const char* name;
-    double seconds;
     const char* row;  // of docs/embedding.md's table
   };
-  for (const auto& [name, seconds, row] :
-       {Case{"ddfc-grm2-fast.xml", 120, "ddfc-grm2-fast.xml (Table 4's start)"},
-        Case{"ddfc-grm2.xml", 300, "ddfc-grm2.xml (Table 4's start and gains)"}}) {
+  for (const auto& [name, row] :
+       {Case{"composite-acrobot.xml", "composite-acrobot.xml"},
+        Case{"composite-chain4.xml", "composite-chain4.xml"},
+        Case{"ddfc-grm2.xml", "ddfc-grm2.xml (Table 4's start and gains)"},
+        Case{"ddfc-grm2-fast.xml", "ddfc-grm2-fast.xml (Table 4's start)"},
+        Case{"ddfc-grm1-case1.xml", "ddfc-grm1-case1.xml"},
+        Case{"ddfc-grm1-case1-fast.xml", "ddfc-grm1-case1-fast.xml"},
+        Case{"ddfc-grm1-case2-fast.xml", "ddfc-grm1-case2-fast.xml"}}) {
     const std::string path = scenario(name);
     const ModelPtr m = load(path);
     const DataPtr d(mj_makeData(m.get()), mj_deleteData);
     auto c = gymsim::EmbeddedController::from_scenario(path, m.get());
     c.set_initial_state(m.get(), d.get());
-    while (d->time < seconds && !c.converged()) {
+    while (d->time < 300 && !c.converged()) {
       c.control(m.get(), d.get());
       mj_step(m.get(), d.get());
     }
-    EXPECT_TRUE(c.converged()) << name << ": step_norm " << c.step_norm() << " at " << d->time;
-    EXPECT_LT(c.step_norm(), 1e-6) << name;
+    EXPECT_TRUE(c.converged()) << name << " at " << d->time;
     const nlohmann::json summary = nlohmann::json::parse(c.summary_json());
-    EXPECT_EQ(summary["status"], "ok");
-    EXPECT_GT(summary["controller_summary"]["active_sections"].get<long>(), 0) << name;
-    std::printf("%s in the program's loop: step_norm < 1e-6 from %.3f s\n", name,
-                summary["time_to_converge"].get<double>());
-    gymsim::testing::expect_table_cell("docs/embedding.md", row, "your loop",
-                                       {summary["time_to_converge"].get<double>()});
+    EXPECT_EQ(summary["status"], "ok") << name;
+    const bool ddfc = std::string(name).rfind("ddfc", 0) == 0;
+    if (ddfc) {
+      EXPECT_LT(c.step_norm(), 1e-6) << name;
+      EXPECT_GT(summary["controller_summary"]["active_sections"].get<long>(), 0) << name;
+    }
+    const double t = ddfc ? summary["time_to_converge"].get<double>() : d->time;
+    std::printf("%s in the program's loop: converged from %.3f s\n", name, t);
+    gymsim::testing::expect_table_cell("docs/embedding.md", row, "your loop", {t});
   }
 }
 
