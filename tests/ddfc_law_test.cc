@@ -175,7 +175,7 @@ TEST(Lqr, TinyInputMatricesLikeFiveMillisecondPulses) {
   const LqrResult r =
       discrete_lqr(A, B, Eigen::Matrix2d::Identity(), 1e-6 * Eigen::MatrixXd::Identity(1, 1));
   EXPECT_LT(r.spectral_radius, 1.0);
-  EXPECT_LT(r.residual, 1e-11);  // measured 3.6e-14 on this badly scaled B; as below
+  EXPECT_LT(r.residual, 1e-11);  // measured 3.6e-14 on this badly scaled B; as above
 }
 
 TEST(Lqr, RejectsBadWeights) {

@@ -31,15 +31,16 @@ TEST(Lyapunov, KnownLinearMap) {
   std::sort(s.data(), s.data() + 3, std::greater<>());
   std::printf("known map: %.6f %.6f %.6f (exact 0.5, 0, -0.2)\n", s[0], s[1], s[2]);
   // The finite-time error: M^k = V D^k V^-1, so a volume's growth over T differs from D's by a
-  // factor of at most cond(V) (V: M's unit eigenvectors), and each estimate by log(cond V) / T,
-  // here log(1.09e5) / 2000 s = 5.8e-3 /s (measured 4.3e-3, 3.2e-4, 4.6e-3). The exponents of
-  // an accumulator that did not re-orthonormalise would all be 0.5.
+  // factor of at most cond(V) (V: M's unit eigenvectors), and the sum of the i largest estimates
+  // from the exact sum by log(cond V) / T; an exponent is a difference of two such sums, within
+  // 2 log(cond V) / T, here 2 log(1.09e5) / 2000 s = 1.16e-2 /s (measured 4.3e-3, 3.2e-4,
+  // 4.6e-3). An accumulator that did not re-orthonormalise would give 0.5 for all three.
   const double T = acc.elapsed();
   EXPECT_NEAR(T, 2000, 1e-6);
   Eigen::EigenSolver<Eigen::Matrix3d> es(M);
   const Eigen::Matrix3d V = es.eigenvectors().real().colwise().normalized();
   const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(V).singularValues();
-  const double bound = std::log(sv(0) / sv(2)) / T;
+  const double bound = 2 * std::log(sv(0) / sv(2)) / T;
   EXPECT_NEAR(s[0], 0.5, bound);
   EXPECT_NEAR(s[1], 0.0, bound);
   EXPECT_NEAR(s[2], -0.2, bound);

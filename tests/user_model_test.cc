@@ -111,8 +111,9 @@ struct Decay {
 
 // The decay rate measured between 30 and 55 s against the sampled loop's slow pole: they agree to
 // 1.2e-9-5.3e-7 relative over the scenarios and model variants below (the faster modes have
-// decayed by 30 s; what is left is their remainder). The bound is 20x the largest; a pole of
-// another model (another gear, damping, step) is off by 1e-3 and more.
+// decayed by 30 s; what is left is their remainder). The bound is 19x the largest. The nearest
+// other pole among the variants is the damped Acrobot's, 6e-5 off (DampingKeepsTheUndamped...):
+// six times the bound.
 constexpr double kDecayTol = 1e-5;  // relative
 
 Decay composite_decay(const std::string& scenario, const std::vector<std::string>& set = {},

@@ -370,8 +370,12 @@ def test_the_gil_is_released_while_cpp_runs():
 # from the signal to the KeyboardInterrupt (all threads), not the wall time, which a loaded
 # machine stretches. Measured on 2 cores with both busy with other tests (5 tries of each job
 # below): 0.2-17.6 ms of CPU (4-40 ms of wall); a job that polled only when its design, trial
-# or grid search ended would spend 1-15 s of CPU. The bound is 5x the largest measured.
+# or grid search ended would spend 1-15 s of CPU. The bound is 5x the largest measured. CPU time
+# does not grow while a thread sleeps, so a wait that polled too seldom would not show in it:
+# the wall time from the signal is bounded too, loosely (3 s: a loaded machine's scheduling, far
+# below the seconds such a wait or a poll at the end of a design would take).
 INTERRUPT_CPU = 0.1  # [s]
+INTERRUPT_WALL = 3.0  # [s]
 
 
 def interrupted_within(cpu_seconds, job):
@@ -379,16 +383,18 @@ def interrupted_within(cpu_seconds, job):
     sent = []
 
     def interrupt():
-        sent.append(time.process_time())
+        sent.append((time.process_time(), time.perf_counter()))
         os.kill(os.getpid(), signal.SIGINT)
 
     timer = threading.Timer(0.3, interrupt)
     timer.start()
     with pytest.raises(KeyboardInterrupt):
         job()  # seconds of work at least: only the interrupt ends it this soon
-    spent = time.process_time() - sent[0]
+    spent = time.process_time() - sent[0][0]
+    late = time.perf_counter() - sent[0][1]
     timer.join()
     assert spent < cpu_seconds
+    assert late < INTERRUPT_WALL
 
 
 def test_keyboard_interrupt_stops_a_long_run():
