@@ -187,6 +187,8 @@ TEST(CompositeRun, GymnastHandstandIsCaughtFromEitherSide) {
                 start, settle(o.r, "settle_time_1e-2"), settle(o.r, "settle_time_1e-6"),
                 o.r.final_state[0], o.r.max_abs_u);
     EXPECT_TRUE(o.r.converged) << start;
+    // at 1e-6 by the end, the criterion of docs/composite.md's "1e-6 from" (measured 2e-11
+    // at the end of the run: the loop keeps contracting; a bound on it would be a pin)
     EXPECT_LT(o.err, 1e-6) << start;
     EXPECT_NEAR(std::abs(o.r.final_state[0]), M_PI, 1e-6) << start;  // the handstand
     EXPECT_LE(o.r.max_abs_u, 300 + 1e-9);

@@ -53,7 +53,9 @@ TEST(StickCanvas, ADiscCoversItsAreaAndIsSolidInsideAndClearOutside) {
   EXPECT_EQ(coverage(c, 50, 40), 1);  // the centre's pixel
   EXPECT_EQ(coverage(c, 50, 52), 0);  // beyond the edge
   EXPECT_EQ(coverage(c, 38, 40), 0);
-  // on the edge: about half covered
+  // on the edge: about half covered, by the half-plane estimate 0.5 - signed distance; 0.01 is
+  // that estimate's own error for a 10 px disc (its curvature, ~1/(12 r) = 0.008), the bound a
+  // drawing that computed the exact area would need (this one measures 2e-7 from the estimate)
   EXPECT_NEAR(coverage(c, 60, 40), 0.5 - (std::hypot(60.5 - 50.3, 40.5 - 40.7) - 10), 0.01);
   // a dot smaller than a pixel: a pixel wide, as faint as its area is smaller
   c.clear(kWhite);

@@ -117,6 +117,8 @@ TEST(PeriodicLqr, StabilisesAPeriodicSystem) {
     const Eigen::MatrixXd& next = p.P[(i + 1) % 3];
     const Eigen::MatrixXd K =
         -(R + B[i].transpose() * next * B[i]).inverse() * B[i].transpose() * next * A[i];
+    // the same formula from the stored P: measured 3e-12 relative (an inverse's rounding, cond
+    // of R + B'PB); 1e-8 leaves that room and is far below another P's gain
     EXPECT_LT((K - p.K[i]).norm(), 1e-8 * K.norm());
   }
   EXPECT_THROW(periodic_lqr({}, {}, Q, R), std::invalid_argument);
