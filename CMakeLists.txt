@@ -63,7 +63,7 @@ install(TARGETS gymsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS gymsim_library EXPORT gymsimTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/gymsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY plugins/embed/include/gymsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY models/ DESTINATION ${GYMSIM_INSTALL_MODELSDIR})
 install(FILES tools/plot.py tools/plot_analysis.py tools/figure_support.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/gymsim/tools)

@@ -10,7 +10,7 @@
 #              and their registry
 #   scenario   the parameter table, scenario files, a scenario's controller and run, summaries
 #   embed      a scenario's controller in a program's own mj_step loop: the shared library
-#              libgymsim (target gymsim_library, gymsim::gymsim; include/gymsim/embed.h)
+#              libgymsim (target gymsim_library, gymsim::gymsim; embed/include/gymsim/embed.h)
 #   batch      sweeps over parameters, on threads and MPI ranks
 #   render     off-screen pictures: renderer, encoder, video recorder, stick diagrams and videos
 #
@@ -79,12 +79,12 @@ gymsim_plugin(scenario gymsim_control
   scenario/scenario.cc
   scenario/scenario_run.cc
 )
-# The installed library: its interface is include/gymsim/embed.h alone (MuJoCo's headers and
+# The installed library: its interface is embed/include/gymsim/embed.h alone (MuJoCo's headers and
 # the standard library's), so a program links it without Eigen, SLICOT or FFmpeg; the static
 # libraries inside it keep their symbols to themselves (--exclude-libs).
 add_library(gymsim_library SHARED embed/embedded_controller.cc)
 add_library(gymsim::gymsim ALIAS gymsim_library)
-target_include_directories(gymsim_library PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+target_include_directories(gymsim_library PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/embed/include>
                                          $<INSTALL_INTERFACE:include>)
 target_link_libraries(gymsim_library PUBLIC mujoco::mujoco PRIVATE gymsim_scenario gymsim_warnings)
 target_link_options(gymsim_library PRIVATE -Wl,--exclude-libs,ALL)

@@ -10,11 +10,11 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 
 set(GYMSIM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)
 set(GYMSIM_PYTHON_EXE ${Python_EXECUTABLE} PARENT_SCOPE)
-# gymsim.Sim steps with the embedded controller (include/gymsim/embed.h): its source is built
+# gymsim.Sim steps with the embedded controller (plugins/embed/include/gymsim/embed.h): its source is built
 # into the module, which links the static libraries rather than libgymsim
 pybind11_add_module(_gymsim module.cc docs.cc laws.cc support.cc
                     ${PROJECT_SOURCE_DIR}/plugins/embed/embedded_controller.cc)
-target_include_directories(_gymsim PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(_gymsim PRIVATE ${PROJECT_SOURCE_DIR}/plugins/embed/include)
 target_link_libraries(_gymsim PRIVATE gymsim_plugins gymsim_warnings)
 target_compile_definitions(_gymsim PRIVATE GYMSIM_VERSION="${PROJECT_VERSION}"
                                            GYMSIM_MODELS_DIR="${GYMSIM_MODELS_DIR}")

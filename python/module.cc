@@ -337,7 +337,7 @@ py::object stick(const std::string& path, const std::string& out, std::optional<
 }
 
 // A scenario stepped by mj_step in a loop of its own, with its controller as a program's loop
-// has it (include/gymsim/embed.h): the Python class gymsim.Sim.
+// has it (plugins/embed/include/gymsim/embed.h): the Python class gymsim.Sim.
 class Sim {
  public:
   Sim(const std::string& path, const py::object& set)

@@ -33,7 +33,7 @@ target_compile_definitions(plot_reliability_test PRIVATE GYMSIM_PYTHON="${GYMSIM
 # --version prints the project's version
 target_compile_definitions(bad_input_cli_test PRIVATE GYMSIM_VERSION="${PROJECT_VERSION}")
 
-# the installed interface (include/gymsim/embed.h) linked as a program links it: libgymsim alone
+# the installed interface (plugins/embed/include/gymsim/embed.h) linked as a program links it: libgymsim alone
 add_executable(embed_test embed/embed_test.cc)
 target_link_libraries(embed_test PRIVATE gymsim::gymsim nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_options(embed_test PRIVATE ${audit_flags})

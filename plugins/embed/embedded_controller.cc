@@ -1,8 +1,8 @@
-// gymsim::EmbeddedController (include/gymsim/embed.h): a scenario's controller in a program's
-// own mj_step loop. The program's steps are watched, not taken: a scratch Simulator set to the
-// program's state computes what a step law reads (MuJoCo's position and velocity stages) and,
-// when the section joint passed the section between two calls, replays that one step to
-// locate the crossing as the closed loop does (sim/simulator.h).
+// gymsim::EmbeddedController (plugins/embed/include/gymsim/embed.h): a scenario's controller in a
+// program's own mj_step loop. The program's steps are watched, not taken: a scratch Simulator set
+// to the program's state computes what a step law reads (MuJoCo's position and velocity stages)
+// and, when the section joint passed the section between two calls, replays that one step to locate
+// the crossing as the closed loop does (sim/simulator.h).
 #include <fmt/format.h>
 
 #include <climits>

@@ -1,6 +1,6 @@
-// The installed interface, include/gymsim/embed.h, as a program of its own uses it: linked to
-// libgymsim alone (not to the static libraries the other tests use), its own mj_step loop, the
-// command line's runs as the reference.
+// The installed interface, <gymsim/embed.h> (plugins/embed/include/gymsim/), as a program of its
+// own uses it: linked to libgymsim alone (not to the static libraries the other tests use), its own
+// mj_step loop, the command line's runs as the reference.
 #include <gtest/gtest.h>
 #include <gymsim/embed.h>
 #include <mujoco/mujoco.h>

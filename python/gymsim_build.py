@@ -1,5 +1,7 @@
-"""The gymsim Python package's build (pyproject.toml has the metadata): the extension _gymsim is
-built by CMake, as the rest of gymsim, and the shipped models go into the package.
+"""The gymsim Python package's build, an in-tree PEP 517 backend (pyproject.toml names it and has
+the metadata): setuptools' own backend, whose setup script is the setup() call below instead of
+a setup.py at the checkout's root. The extension _gymsim is built by CMake, as the rest of gymsim,
+and the shipped models go into the package.
 
 GYMSIM_BUILD_DIR names a CMake build tree to build the extension in (an existing one is reused:
 nothing is built twice); otherwise a fresh one under the build folder, without the tests.
@@ -12,10 +14,11 @@ import subprocess
 import sys
 
 from setuptools import Extension, setup
+from setuptools import build_meta
 from setuptools.command.build_ext import build_ext
 from setuptools.command.build_py import build_py
 
-ROOT = pathlib.Path(__file__).resolve().parent
+ROOT = pathlib.Path(__file__).resolve().parent.parent  # the checkout
 
 
 def version() -> str:
@@ -51,8 +54,20 @@ class BuildPy(build_py):
                         dirs_exist_ok=True)
 
 
-setup(version=version(),
-      ext_modules=[Extension("gymsim._gymsim", sources=[])],
-      cmdclass={"build_ext": CMakeBuild, "build_py": BuildPy},
-      options={"build": {"build_base": "build/python-package"},
-               "egg_info": {"egg_base": "build/python-package"}})
+class Backend(build_meta._BuildMetaBackend):
+    """setuptools' backend; each hook sets sys.argv and runs the setup script, here this call"""
+
+    def run_setup(self, setup_script="setup.py"):
+        setup(version=version(),
+              ext_modules=[Extension("gymsim._gymsim", sources=[])],
+              cmdclass={"build_ext": CMakeBuild, "build_py": BuildPy},
+              options={"build": {"build_base": "build/python-package"},
+                       "egg_info": {"egg_base": "build/python-package"}})
+
+
+_BACKEND = Backend()
+get_requires_for_build_wheel = _BACKEND.get_requires_for_build_wheel
+get_requires_for_build_sdist = _BACKEND.get_requires_for_build_sdist
+prepare_metadata_for_build_wheel = _BACKEND.prepare_metadata_for_build_wheel
+build_wheel = _BACKEND.build_wheel
+build_sdist = _BACKEND.build_sdist

@@ -1,9 +1,9 @@
 // gymsim's controllers in a MuJoCo program of your own: the public header of the installed
 // library (find_package(gymsim CONFIG REQUIRED), target gymsim::gymsim).
 //
-//   mjModel* m = mj_loadXML("ddfc-grm2-table4.xml", nullptr, error, sizeof error);
+//   mjModel* m = mj_loadXML("my-scenario.xml", nullptr, error, sizeof error);
 //   mjData* d = mj_makeData(m);
-//   auto controller = gymsim::EmbeddedController::from_scenario("ddfc-grm2-table4.xml", m);
+//   auto controller = gymsim::EmbeddedController::from_scenario("my-scenario.xml", m);
 //   controller.set_initial_state(m, d);   // the scenario's start (its keyframe `initial`)
 //   while (d->time < 60) {
 //     controller.control(m, d);   // writes d->ctrl for the step about to be taken
@@ -16,9 +16,10 @@
 // kept, so your model may change or go afterwards) from the scenario's start.
 //
 // How it acts in your loop, as a digital controller at the model's timestep would:
-//  - A law sampled every step (composite control, joint PD) is sampled at the state control()
+//  - A law sampled every step (a law of the joint state) is sampled at the state control()
 //    is called with and held over the step: the motion is what `gymsim run` gives.
-//  - A law that acts at Poincare-section crossings (DDFC) learns of a crossing at the first
+//  - A law that acts at Poincare-section crossings (delayed feedback) learns of a crossing at the
+//  first
 //    control() after it: the crossing is located between your two steps on the controller's own
 //    scratch data (your mjData is never stepped), and the pulse the law answers starts with
 //    that step, its length rounded to whole steps (at least one). `gymsim run` instead starts
@@ -37,17 +38,17 @@
 
 namespace gymsim {
 
-// the version of the installed library ("0.1.0"), as `gymsim --version` and the CMake package
-// give it
+// the version of the installed library ("0.1.0"), as the command line and the CMake package report
+// it give it
 const char* version();
 
 class EmbeddedController {
  public:
   // Designs the controller `scenario` names for `model` (same joints and actuators as the
-  // scenario's robot). `overrides` are "name=value" parameters as `gymsim run --set` takes
-  // them ("ddfc.u_max=100"). Throws std::invalid_argument (a bad parameter or a model that is
-  // not the scenario's chain, the message naming it) or std::runtime_error (a design refused,
-  // a file not found).
+  // scenario's robot). `overrides` set the scenario's parameters, each
+  // "name=value" (docs/parameters.md). Throws std::invalid_argument (a bad parameter or a model
+  // that is not the scenario's chain, the message naming it) or std::runtime_error (a design
+  // refused, a file not found).
   static EmbeddedController from_scenario(const std::string& scenario, const mjModel* model,
                                           const std::vector<std::string>& overrides = {});
 
@@ -64,11 +65,11 @@ class EmbeddedController {
   void control(const mjModel* m, mjData* d);
 
   // As `gymsim run` reports: for a section law, |x(k) - x(k-1)| at the last crossing is below
-  // run.converge_tol; for a law with its own criterion (composite control), that criterion.
+  // run.converge_tol; for a law with its own criterion (a step law's), that criterion.
   bool converged() const;
   double step_norm() const;  // at the last crossing (NaN before the second)
   long sections() const;     // crossings seen
-  // the law asked to stop (a singular point of composite control): why; empty otherwise. The
+  // the law asked to stop (a singular point of the law): why; empty otherwise. The
   // input is then zero.
   const std::string& stopped() const;
   // summary.json as `gymsim run` writes it, for the steps control() has seen
