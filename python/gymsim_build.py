@@ -65,9 +65,8 @@ class Backend(build_meta._BuildMetaBackend):
                        "egg_info": {"egg_base": "build/python-package"}})
 
 
+# wheels from a checkout only: no sdist hooks (an sdist would need the whole CMake tree listed)
 _BACKEND = Backend()
 get_requires_for_build_wheel = _BACKEND.get_requires_for_build_wheel
-get_requires_for_build_sdist = _BACKEND.get_requires_for_build_sdist
 prepare_metadata_for_build_wheel = _BACKEND.prepare_metadata_for_build_wheel
 build_wheel = _BACKEND.build_wheel
-build_sdist = _BACKEND.build_sdist

@@ -340,10 +340,12 @@ py::object stick(const std::string& path, const std::string& out, std::optional<
 // has it (plugins/embed/include/gymsim/embed.h): the Python class gymsim.Sim.
 class Sim {
  public:
-  Sim(const std::string& path, const py::object& set)
-      : model_(load_model(path)),
+  Sim(const std::string& path, const py::object& set) : Sim(path, overrides_of(set)) {}
+  // the scenario's own model, its model.* parameters applied, as `run` steps it
+  Sim(const std::string& path, const std::vector<std::string>& overrides)
+      : model_(copy_model(load_scenario(path, overrides).model.get())),
         data_(make_data(model_.get())),
-        controller_(EmbeddedController::from_scenario(path, model_.get(), overrides_of(set))) {
+        controller_(EmbeddedController::from_scenario(path, model_.get(), overrides)) {
     controller_.set_initial_state(model_.get(), data_.get());
   }
 

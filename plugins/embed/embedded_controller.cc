@@ -5,6 +5,7 @@
 // the crossing as the closed loop does (sim/simulator.h).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <stdexcept>
@@ -149,7 +150,14 @@ void EmbeddedController::Impl::trampoline(mjData* d) {
   }
   const Eigen::Map<const Eigen::VectorXd> q(d->qpos, m->nq), qd(d->qvel, m->nv);
   if (d->time == t_start && q == x_start.head(m->nq) && qd == x_start.tail(m->nv)) return;
-  control(m, d);
+  try {  // no exception may unwind through MuJoCo's C frames
+    control(m, d);
+  } catch (const std::exception& e) {
+    stop = e.what();
+    tally.status = RunStatus::stopped;
+    tally.message = stop;
+    std::fill(d->ctrl, d->ctrl + m->nu, 0.0);
+  }
   t_start = d->time;
   x_start.resize(m->nq + m->nv);
   x_start << q, qd;

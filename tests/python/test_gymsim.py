@@ -589,6 +589,16 @@ def test_sim_steps_a_scenario_with_its_controller_as_run_does():
     assert np.allclose(np.concatenate([s.qpos, s.qvel]), run.summary["final_state"], rtol=0,
                        atol=1e-9)
     assert s.summary()["steps"] == run.summary["steps"]
+    # the model.* parameters are the plant's, in a Sim as in a run (the second link 10 % heavier
+    # moves the state at 5 s by 0.086 rad)
+    heavy = {"model.link2.mass": 1.1}
+    h = gymsim.Sim(ACROBOT, set=heavy)
+    h.step(5000)
+    run_heavy = gymsim.run(ACROBOT, duration=5, set=heavy)
+    assert np.allclose(np.concatenate([h.qpos, h.qvel]), run_heavy.summary["final_state"],
+                       rtol=0, atol=1e-9)
+    assert not np.allclose(h.qpos, gymsim.run(ACROBOT, duration=5).summary["final_state"][:2],
+                           rtol=0, atol=1e-3)
     d = gymsim.Sim(os.path.join(ROOT, "models", "scenarios", "ddfc-grm2-fast.xml"))
     while not d.converged and d.t < 120:
         d.step(500)

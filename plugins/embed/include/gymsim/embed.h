@@ -18,16 +18,19 @@
 // How it acts in your loop, as a digital controller at the model's timestep would:
 //  - A law sampled every step (a law of the joint state) is sampled at the state control()
 //    is called with and held over the step: the motion is what `gymsim run` gives.
-//  - A law that acts at Poincare-section crossings (delayed feedback) learns of a crossing at the
-//  first
-//    control() after it: the crossing is located between your two steps on the controller's own
-//    scratch data (your mjData is never stepped), and the pulse the law answers starts with
-//    that step, its length rounded to whole steps (at least one). `gymsim run` instead starts
-//    it at the crossing itself, so the two runs differ by up to one step's delay per pulse.
+//  - A law that acts at Poincare-section crossings (delayed feedback) learns of a crossing at
+//    the first control() after it: the crossing is located between your two steps on the
+//    controller's own scratch data (your mjData is never stepped), and the pulse the law
+//    answers starts with that step, its length rounded to whole steps (at least one). `gymsim run`
+//    instead starts it at the crossing itself, so the two runs differ by up to one step's delay per
+//    pulse.
 //
 // Your mjData is read (time, qpos, qvel) and only its ctrl is written. A time that goes back
-// (you reset your data) starts the section count again from that state; the law keeps its own
-// state (a delayed-feedback law's memory). Not thread-safe: one controller per mjData.
+// (you reset your data) starts locating crossings again from that state, the first one after it
+// with no step_norm of its own; the counts, converged() and the summary go on over all the steps
+// seen, and the law keeps its own state (a delayed-feedback law's memory): for a fresh start,
+// make a fresh controller. Not thread-safe: one controller per mjData, its calls from the
+// thread that steps it.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -38,8 +41,8 @@
 
 namespace gymsim {
 
-// the version of the installed library ("0.1.0"), as the command line and the CMake package report
-// it give it
+// the version of the installed library ("0.1.0"), as the command line and the CMake package
+// report it
 const char* version();
 
 class EmbeddedController {
@@ -69,8 +72,9 @@ class EmbeddedController {
   bool converged() const;
   double step_norm() const;  // at the last crossing (NaN before the second)
   long sections() const;     // crossings seen
-  // the law asked to stop (a singular point of the law): why; empty otherwise. The
-  // input is then zero.
+  // the law asked to stop (a singular point of the law), or control() failed inside the
+  // installed callback (install(), where no exception can pass through MuJoCo): why; empty
+  // otherwise. The input is then zero.
   const std::string& stopped() const;
   // summary.json as `gymsim run` writes it, for the steps control() has seen
   std::string summary_json() const;
